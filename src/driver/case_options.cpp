@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "driver/viscous_options.hpp"
 #include "mesh/grid_options.hpp"
 
 namespace osprey::driver {
@@ -17,7 +18,11 @@ void declare_case_options(Schema& s) {
   s.add("flow.mach", OptType::Real, "Free-stream Mach number").min(0.0, true).max(5.0);
   s.add("flow.alpha_deg", OptType::Real, "Angle of attack").def(0.0).range(-90, 90).unit("deg");
   s.add("flow.gamma", OptType::Real, "Ratio of specific heats").def(1.4).min(1.0, true).max(2.0);
-  s.choice("flow.model", {"euler"}, "Flow equations: euler (inviscid)").def("euler");
+  s.choice("flow.model", {"euler", "laminar", "rans-sa"},
+           "Flow equations: euler (inviscid), laminar (Navier-Stokes) or rans-sa "
+           "(Reynolds-averaged, Spalart-Allmaras; docs/viscous.md)")
+      .def("euler");
+  declare_viscous_options(s);  // [flow] viscous keys, [turbulence], [transition]
 
   mesh::declare_grid_options(s);
 
@@ -151,6 +156,9 @@ SolverOptions solver_options(const Config& c) {
   o.mg.smooth_corrections = c.boolean("multigrid.smooth_corrections");
   o.mg.correction_eps = c.real("multigrid.correction_eps");
   o.mg.fmg_cycles = static_cast<int>(c.integer("multigrid.fmg_cycles"));
+  o.viscous = viscous_options(c, fs.mach, o.gas.gamma);
+  matrix_dissipation_options(c, o.diss);
+  o.bc.no_slip_walls = o.viscous.viscous();
   o.xref = c.real("output.moment_x");
   o.yref = c.real("output.moment_y");
   return o;

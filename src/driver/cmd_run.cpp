@@ -19,6 +19,7 @@
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
+#include "driver/viscous_outputs.hpp"
 #include "mesh/grid_options.hpp"
 
 namespace osprey::driver {
@@ -88,7 +89,8 @@ int run_case(const RunArgs& a) {
 
   std::ostringstream hist;
   hist.precision(10);
-  hist << "iteration,work_units,wall_s,res_rho,res_rhou,res_rhov,res_rhoE,drop,cl,cd,cm\n";
+  hist << "iteration,work_units,wall_s,res_rho,res_rhou,res_rhov,res_rhoE,drop,cl,cd,cm"
+       << (solver.turbulent() ? ",res_nut" : "") << "\n";
   const std::string ckpt = out + "/checkpoint.h5";
   auto write_checkpoint = [&](long it) {
     io::FileData d = flow_file_data(solver, false);
@@ -125,6 +127,10 @@ int run_case(const RunArgs& a) {
       throw DivergenceError(m.str());
     }
     if (r0 <= 0) r0 = n.rms[0];
+    // Viscous flow from a uniform start has no density residual in the first
+    // cycle (only the wall shear acts): the reference is the largest of the
+    // first ten cycles instead.
+    if (solver.viscous() && rc.restart_file.empty() && it - it0 <= 10) r0 = std::max(r0, n.rms[0]);
     drop = std::log10(r0 / n.rms[0]);
     const bool done = drop >= rc.target_drop || it == it0 + rc.max_iterations;
     const bool hist_row = (it - it0) % rc.history_interval == 0 || done;
@@ -142,7 +148,9 @@ int run_case(const RunArgs& a) {
     if (hist_row) {
       hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << ","
            << n.rms[1] << "," << n.rms[2] << "," << n.rms[3] << "," << drop << "," << co.cl << ","
-           << co.cd << "," << co.cm << "\n";
+           << co.cd << "," << co.cm;
+      if (solver.turbulent()) hist << "," << solver.turbulence_residual();
+      hist << "\n";
     }
     if (print && root && !a.quiet) {
       const double el = wall - t_loop0;
@@ -185,7 +193,14 @@ int run_case(const RunArgs& a) {
     j["cd"] = co.cd;
     j["cm"] = co.cm;
     j["cd_pressure"] = co.cd_pressure;
-    j["cd_friction"] = 0.0;
+    j["cd_friction"] = co.cd_friction;
+    if (solver.viscous()) {
+      j["flow_model"] = cfg.string("flow.model");
+      j["reynolds"] = opt.viscous.reynolds;
+      // NASA TMR flat plate: C_f at x = 0.97 (TMR reports x = 0.97008).
+      if (cfg.string("grid.source") == "flatplate")
+        if (auto cf = skin_friction_at(solver, 0.97)) j["cf_x097"] = *cf;
+    }
     j["mach"] = opt.bc.far.fs.mach;
     j["alpha_deg"] = cfg.real("flow.alpha_deg");
     j["wall_seconds"] = wall;

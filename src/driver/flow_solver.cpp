@@ -36,6 +36,7 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
     if (l + 1 < levels()) L.weights = prolongation_weights(L.g, levels_[l + 1]->g);
   }
   fine_cells_ = static_cast<double>(cells());
+  setup_viscous();
   set_freestream();
 }
 
@@ -49,10 +50,15 @@ long FlowSolver::cells() const {
 void FlowSolver::set_freestream() {
   const Cons c = opt_.gas.cons(opt_.bc.far.fs.prim());
   for (auto& L : levels_) set_uniform(L->g, L->f.w, c);
+  if (turbulent())
+    for (auto& L : levels_) set_turbulence_freestream(L->g, L->visc, opt_.viscous);
   Kokkos::fence();
 }
 
-void FlowSolver::fill_bcs(int l) { apply_boundary_conditions(levels_[l]->g, levels_[l]->f, opt_.bc); }
+void FlowSolver::fill_bcs(int l) {
+  apply_boundary_conditions(levels_[l]->g, levels_[l]->f, opt_.bc);
+  if (turbulent()) turbulence_boundaries(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous);
+}
 
 void FlowSolver::count_work(int l, int evaluations) {
   const auto& e = levels_[l]->g.ext;
@@ -68,6 +74,7 @@ void FlowSolver::evaluate_residual(int l) {
   dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
   convective_fluxes(L.g, L.f, opt_.gas);
   wall_fluxes(L.g, L.f, opt_.bc);
+  if (viscous()) viscous_fluxes(l);
   assemble_residual(L.g, L.f, true, 1.0);
   stage_residual(L.g, L.f);
   count_work(l, 1);
@@ -80,13 +87,24 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms) {
   for (size_t m = 0; m < rk.alpha.size(); ++m) {
     fill_bcs(l);
     compute_cell_aux(L.g, L.f, opt_.gas);
-    if (m == 0) local_time_step(L.g, L.f, L.cfl);
+    if (m == 0) {
+      if (viscous())
+        viscous_step_start(l);
+      else
+        local_time_step(L.g, L.f, L.cfl);
+    }
     const bool diss = rk.beta[m] > 0.0;
     if (diss) dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
     convective_fluxes(L.g, L.f, opt_.gas);
     wall_fluxes(L.g, L.f, opt_.bc);
+    // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
+    if (diss && viscous()) viscous_fluxes(l);
     assemble_residual(L.g, L.f, diss, rk.beta[m]);
     stage_residual(L.g, L.f);
+    // SA on the finest level of the hierarchy only, once per step, from the
+    // first stage's fluxes (the state at the start of the step).
+    if (m == 0 && l == 0 && turbulent())
+      sa_residual_ = turbulence_step(L.g, L.f, L.visc, opt_.viscous);
     if (m == 0 && norms) *norms = residual_norms(L.g, L.f.res);
     smooth_residual(L.g, L.f, opt_.smoothing);
     rk_update(L.g, L.f, rk.alpha[m]);
@@ -106,6 +124,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
   // Restrict: W_H = I W_h, and the fine residual of the smoothed state.
   evaluate_residual(l);
   restrict_volume_weighted(F.g, F.f.w, C.g, C.f.w, NVAR);
+  if (turbulent()) restrict_eddy_viscosity(F.g, F.visc, C.g, C.visc);  // frozen mu_T
   restrict_sum(C.g, F.f.res, C.rsum, NVAR);
   // Forcing: P_H = Q R_h - R_H(I W_h); the coarse residual is taken without P.
   Kokkos::deep_copy(C.f.forcing.view(), 0.0);
@@ -117,7 +136,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
   // Prolong the correction W_H - I W_h (ghosts by the correction boundary rule).
   const Field4 dw = C.f.tmp;
   difference(C.g, C.f.w, C.w_restricted, dw, NVAR);
-  apply_correction_boundaries(C.g, dw);
+  apply_correction_boundaries(C.g, dw, opt_.bc.no_slip_walls);
   // The prolonged correction, optionally smoothed implicitly with the same
   // tridiagonal operator as the residual smoothing, then added with a positivity
   // safeguard (add_correction).
@@ -134,6 +153,10 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
 }
 
 ResidualNorms FlowSolver::iterate() {
+  const TransitionForcing& tf = opt_.viscous.transition;
+  if (turbulent() && tf.active() && iterations_ > 0 && iterations_ % tf.interval == 0)
+    update_transition();
+  ++iterations_;
   ResidualNorms n;
   if (levels() == 1)
     rk_step(0, &n);
@@ -161,6 +184,10 @@ void FlowSolver::full_multigrid_start() {
     Level& C = *saved[top];
     apply_boundary_conditions(C.g, C.f, opt_.bc);
     prolong_copy(F.g, F.weights, C.f.w, F.f.w, NVAR);
+    if (turbulent()) {
+      turbulence_boundaries(C.g, C.f, C.visc, opt_.viscous);
+      prolong_copy(F.g, F.weights, C.visc.t.nt, F.visc.t.nt, 1);
+    }
   }
   levels_ = std::move(saved);
   for (int l = 1; l < levels(); ++l) Kokkos::deep_copy(levels_[l]->f.forcing.view(), 0.0);
@@ -185,11 +212,65 @@ Coefficients FlowSolver::coefficients() {
   c.cd_pressure = c.cd;
   // Nose-up positive: a clockwise moment in the x-y plane.
   c.cm = -wf.mz / (q * opt_.chord);
+  if (viscous()) {
+    const WallForces vf = wall_friction_forces(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
+                                               opt_.viscous, opt_.xref, opt_.yref);
+    c.cd_friction = (vf.fx * ca + vf.fy * sa) / q;
+    c.cd += c.cd_friction;
+    c.cl += (vf.fy * ca - vf.fx * sa) / q;
+    c.cm -= vf.mz / (q * opt_.chord);
+  }
   return c;
 }
 
 BadCell FlowSolver::check_state() const {
   return find_bad_cell(levels_[0]->g, levels_[0]->f, opt_.gas);
+}
+
+// --- viscous hooks -------------------------------------------------------
+
+void FlowSolver::setup_viscous() {
+  if (!viscous()) return;
+  opt_.bc.no_slip_walls = true;
+  for (auto& L : levels_) L->visc = make_viscous_level(L->g, opt_.viscous);
+  if (!turbulent()) return;
+  // Exact wall distance once per grid on the finest level, restricted to the others.
+  set_wall_distance(levels_[0]->g, levels_[0]->visc);
+  for (int l = 1; l < levels(); ++l)
+    set_wall_distance(levels_[l]->g, levels_[l]->visc, &levels_[l - 1]->g, &levels_[l - 1]->visc);
+  if (opt_.viscous.transition.active()) update_transition(true);
+}
+
+std::string FlowSolver::update_transition(bool geometric) {
+  if (!turbulent() || !opt_.viscous.transition.active()) return "";
+  if (!geometric) update_auxiliary();
+  const std::string d = update_intermittency(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
+                                             opt_.viscous, opt_.bc, geometric);
+  for (int l = 1; l < levels(); ++l)
+    restrict_intermittency(levels_[l - 1]->g, levels_[l - 1]->visc, levels_[l]->g,
+                           levels_[l]->visc);
+  return d;
+}
+
+void FlowSolver::viscous_step_start(int l) {
+  Level& L = *levels_[l];
+  viscous_state(L.g, L.f, L.visc, opt_.viscous);
+  if (l == 0) update_eddy_viscosity(L.g, L.visc, opt_.viscous);
+  viscous_time_step(L.g, L.f, L.visc, opt_.viscous, L.cfl);
+}
+
+void FlowSolver::viscous_fluxes(int l) {
+  add_physical_dissipation(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous);
+}
+
+void FlowSolver::update_viscous_auxiliary() {
+  if (!viscous()) return;
+  update_auxiliary();
+  Level& L = *levels_[0];
+  viscous_state(L.g, L.f, L.visc, opt_.viscous);
+  viscous_node_values(L.g, L.visc.v);
+  update_eddy_viscosity(L.g, L.visc, opt_.viscous);
+  Kokkos::fence();
 }
 
 }  // namespace osprey::driver

@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "driver/viscous_model.hpp"
 #include "kernels/reductions.hpp"
 #include "kernels/transfer.hpp"
 #include "mesh/grid.hpp"
@@ -46,10 +47,12 @@ struct SolverOptions {
   MultigridOptions mg;
   Real xref = 0.25, yref = 0.0;  // moment reference point
   Real chord = 1.0;
+  ViscousOptions viscous;  // laminar / RANS-SA (viscous_model.hpp); Euler by default
 };
 
 struct Coefficients {
   Real cl = 0, cd = 0, cm = 0, cd_pressure = 0;
+  Real cd_friction = 0;  // viscous flow: cd = cd_pressure + cd_friction (cl, cm include friction)
 };
 
 class FlowSolver {
@@ -78,6 +81,18 @@ class FlowSolver {
   SolverOptions& options() { return opt_; }
   void set_circulation(Real gamma) { opt_.bc.far.circulation = gamma; }
 
+  // --- viscous flow (viscous_model.hpp) ---
+  bool viscous() const { return opt_.viscous.viscous(); }
+  bool turbulent() const { return opt_.viscous.turbulent(); }
+  const ViscousLevel& viscous_level(int l = 0) const { return levels_[l]->visc; }
+  // Cell and node states and mu_T of the finest level for outputs (after update_auxiliary).
+  void update_viscous_auxiliary();
+  // Forced transition: recomputes gamma_tr from the current wall pressure
+  // (`geometric`: from the geometry alone); returns a description.
+  std::string update_transition(bool geometric = false);
+  // RMS of the SA residual of the last fine-level step (0 without SA).
+  Real turbulence_residual() const { return sa_residual_; }
+
  private:
   struct Level {
     Geometry g;
@@ -87,6 +102,7 @@ class FlowSolver {
     Field4 weights;       // prolongation weights from the next coarser level to this one
     DissipationParams diss;
     Real cfl = 0;
+    ViscousLevel visc;  // viscous and SA fields (empty for Euler)
   };
   // Residual R(W) + P (+ time source) of level l into f.res, dissipation fully
   // re-evaluated. Counts one residual evaluation.
@@ -97,6 +113,13 @@ class FlowSolver {
   void cycle(int l, ResidualNorms* norms);
   void fill_bcs(int l);
   void count_work(int l, int evaluations);
+  // Viscous hooks (no-ops for Euler).
+  void setup_viscous();
+  void viscous_step_start(int l);
+  void viscous_fluxes(int l);
+
+  long iterations_ = 0;
+  Real sa_residual_ = 0;
 
   SolverOptions opt_;
   std::vector<std::unique_ptr<Level>> levels_;

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/viscous_outputs.hpp"
 
 namespace osprey::driver {
 
@@ -41,6 +42,8 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
     k.cell_fields = {{"density", rho},   {"velocity_x", u}, {"velocity_y", v}, {"pressure", p},
                      {"mach", mach},     {"cp", cp},        {"rho", c0},       {"rhou", c1},
                      {"rhov", c2},       {"rhoE", c3}};
+    // Viscous runs: viscosity, eddy viscosity, nu~ and the SA restart variable.
+    for (auto& fv : viscous_cell_fields(s, b)) k.cell_fields.push_back(std::move(fv));
     if (with_nodes) {
       k.x.resize(static_cast<size_t>(k.ni + 1) * (k.nj + 1));
       k.y.resize(k.x.size());
@@ -82,6 +85,7 @@ void load_state(FlowSolver& s, const std::string& file) {
     }
   }
   Kokkos::deep_copy(s.fields().w.view(), w);
+  load_viscous_state(s, d);
 }
 
 void write_surface_csv(FlowSolver& s, const std::string& path) {
@@ -90,14 +94,21 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
   const FreeStream fs = s.options().bc.far.fs;
   std::ostringstream os;
   os.precision(10);
-  os << "block,segment,index,x,y,s,cp\n";
+  // Viscous runs add skin friction, y+ and the boundary-layer integrals.
+  const ViscousSurface vs = viscous_surface(s);
+  const bool visc = !vs.cf.empty();
+  os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "") << "\n";
   double arc = 0;
   for (size_t k = 0; k < wd.x.size(); ++k) {
     const bool same = k > 0 && wd.block[k] == wd.block[k - 1] && wd.seg[k] == wd.seg[k - 1];
     const double len = std::hypot(wd.sx[k], wd.sy[k]);
     arc = same ? arc + 0.5 * len : 0.5 * len;
     os << wd.block[k] << "," << wd.seg[k] << "," << wd.t[k] << "," << wd.x[k] << "," << wd.y[k]
-       << "," << arc << "," << (wd.pw[k] - fs.p) / fs.q() << "\n";
+       << "," << arc << "," << (wd.pw[k] - fs.p) / fs.q();
+    if (visc)
+      os << "," << vs.cf[k] << "," << vs.cf_edge[k] << "," << vs.yplus[k] << "," << vs.dstar[k]
+         << "," << vs.theta[k] << "," << vs.ue[k];
+    os << "\n";
     arc += 0.5 * len;
   }
   write_file_atomic(path, os.str());

@@ -17,7 +17,8 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes);
 void load_state(FlowSolver& s, const std::string& file);
 
 // surface.csv: one row per wall face (block, segment, i-or-j index, x, y, s, cp),
-// s the arc length along each wall segment from its first face.
+// s the arc length along each wall segment from its first face; viscous runs
+// add cf, cf_edge, yplus, dstar, theta, ue (viscous_outputs.hpp).
 void write_surface_csv(FlowSolver& s, const std::string& path);
 
 }  // namespace osprey::driver

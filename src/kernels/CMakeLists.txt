@@ -1,8 +1,10 @@
 # osprey_kernels: the Kokkos side of the flow solver: block packs and metrics,
 # point functions (fluxes, switch, boundary states) and the named kernels
 # (residual, dissipation, Runge-Kutta stages, residual smoothing, multigrid
-# transfers, boundary conditions).
-add_library(osprey_kernels geometry.cpp boundary.cpp residual.cpp time_step.cpp reductions.cpp transfer.cpp)
+# transfers, boundary conditions), viscous fluxes, the Spalart-Allmaras model
+# and the wall distance.
+add_library(osprey_kernels geometry.cpp boundary.cpp residual.cpp time_step.cpp reductions.cpp transfer.cpp
+                           matrix_dissipation.cpp viscous.cpp turbulence.cpp wall_distance.cpp)
 target_include_directories(osprey_kernels PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos Kokkos::kokkoskernels osprey_mesh osprey_core
                       PRIVATE osprey_build_flags)

@@ -1,8 +1,11 @@
 // Boundary-condition kernels: each fills the NG ghost layers of the faces of
 // one boundary type (SPEC §3, seed 2.2.5.1). Walls and symmetry planes mirror
-// the interior state (normal relative velocity reversed); the far field sets
+// the interior state (normal relative velocity reversed; at no-slip walls of
+// viscous flow the whole relative velocity); the far field sets
 // the ghosts to the characteristic boundary state from Riemann invariants;
-// connections copy the donor's interior cells; corners are extrapolated.
+// outflow faces extrapolate (with the free-stream back pressure where the
+// outflow is subsonic); connections copy the donor's interior cells; corners
+// are extrapolated.
 #include "kernels/flow_fields.hpp"
 
 namespace osprey {
@@ -39,17 +42,52 @@ void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const F
       });
 }
 
-// Zero-gradient extrapolation (outflow).
-void extrapolate_state(const Geometry& g, const FaceList& f, const Field4& w, int nvar) {
+// Adiabatic no-slip walls (viscous flow): the ghost velocity mirrors the
+// interior velocity about the wall velocity, u_g = 2 u_w - u, so the face
+// value is u_w; density and pressure are kept, so the temperature is too
+// (zero normal temperature gradient).
+void no_slip_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
   if (f.n == 0) return;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
+  Kokkos::parallel_for(
+      "bc_wall_no_slip", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+        const int b = fb(k), sd = fs(k), t = ft(k);
+        int gj, gi, cj, ci, c0j, c0i;
+        ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
+        interior_cell(sd, t, l, ni(b), nj(b), cj, ci);
+        interior_cell(sd, t, 0, ni(b), nj(b), c0j, c0i);
+        const Real r = w(b, 0, cj, ci);
+        const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
+        // Wall velocity: the grid velocity of the first interior cell (rigid motion).
+        const Real ugx = 2.0 * ug(b, 0, c0j, c0i) - u, ugy = 2.0 * ug(b, 1, c0j, c0i) - v;
+        w(b, 0, gj, gi) = r;
+        w(b, 1, gj, gi) = r * ugx;
+        w(b, 2, gj, gi) = r * ugy;
+        w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ugx * ugx + ugy * ugy) - (u * u + v * v));
+      });
+}
+
+// Outflow: zero-gradient extrapolation, except that where the outflow is
+// subsonic the pressure is the free-stream (back) pressure, so that a
+// boundary layer may leave the domain without setting the pressure level
+// itself (the TMR flat plate's back-pressure outflow).
+void outflow_state(const Geometry& g, const FaceList& f, const Field4& w, const BoundaryParams& bp) {
+  if (f.n == 0) return;
+  const FaceGeometry geo = g.faces();
+  const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
+  const Gas gas = bp.gas;
+  const Real pb = bp.far.fs.p;
   Kokkos::parallel_for(
       "bc_outflow", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
         interior_cell(fs(k), ft(k), 0, ni(b), nj(b), cj, ci);
-        for (int v = 0; v < nvar; ++v) w(b, v, gj, gi) = w(b, v, cj, ci);
+        Real nx, ny, fx, fy;
+        face_frame(geo, b, fs(k), ft(k), ni(b), nj(b), nx, ny, fx, fy);
+        Prim q = gas.prim(load(w, b, cj, ci));
+        if (q.u * nx + q.v * ny < gas.sound_speed(q)) q.p = pb;
+        store(w, b, gj, gi, gas.cons(q));
       });
 }
 
@@ -169,21 +207,24 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
 }
 
 void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {
-  mirror_state(g, g.bc.wall, f.w, f.ug);
+  if (bp.no_slip_walls)
+    no_slip_state(g, g.bc.wall, f.w, f.ug);
+  else
+    mirror_state(g, g.bc.wall, f.w, f.ug);
   mirror_state(g, g.bc.symmetry, f.w, f.ug);
   farfield_state(g, g.bc.farfield, f.w, bp);
-  extrapolate_state(g, g.bc.outflow, f.w, NVAR);
+  outflow_state(g, g.bc.outflow, f.w, bp);
   apply_connections(g, f.w, NVAR);
   fill_corner_ghosts(g, f.w, NVAR);
 }
 
-void apply_correction_boundaries(const Geometry& g, const Field4& dw) {
+void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const FaceGeometry geo = g.faces();
   // Physical boundaries: the correction of the ghost equals that of its mirror cell
   // (normal momentum reversed at walls and symmetry planes, unchanged elsewhere),
   // so the prolonged correction is smooth up to the boundary.
-  auto mirror = [&](const FaceList& f, bool reflect) {
+  auto mirror = [&](const FaceList& f, bool reflect, bool reverse = false) {
     if (f.n == 0) return;
     const IntView1 fb = f.block, fs = f.side, ft = f.t;
     Kokkos::parallel_for(
@@ -193,7 +234,10 @@ void apply_correction_boundaries(const Geometry& g, const Field4& dw) {
           ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
           interior_cell(sd, t, l, ni(b), nj(b), cj, ci);
           Real mx = dw(b, 1, cj, ci), my = dw(b, 2, cj, ci);
-          if (reflect) {
+          if (reverse) {
+            mx = -mx;
+            my = -my;
+          } else if (reflect) {
             Real nx, ny, fx, fy;
             face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
             const Real mn = mx * nx + my * ny;
@@ -206,7 +250,7 @@ void apply_correction_boundaries(const Geometry& g, const Field4& dw) {
           dw(b, 3, gj, gi) = dw(b, 3, cj, ci);
         });
   };
-  mirror(g.bc.wall, true);
+  mirror(g.bc.wall, true, no_slip);
   mirror(g.bc.symmetry, true);
   mirror(g.bc.farfield, false);
   mirror(g.bc.outflow, false);

@@ -45,6 +45,14 @@ struct DissipationParams {
   bool enthalpy = true;   // 2nd/4th differences of rho H instead of rho E in the energy equation
   bool coarse = false;    // coarse multigrid level: constant eps2, no 4th differences
   Real coarse_eps2 = 0.0625;
+  // Matrix dissipation (SPEC §5 option; Swanson & Turkel, J. Comput. Phys. 101,
+  // 1992): the blended differences of the conserved variables multiplied by the
+  // face's |A| instead of a spectral radius, its eigenvalues limited below by
+  // vn (acoustic) and vl (convective) times |V_n| + c; on the finest level
+  // only (matrix_dissipation.cpp). Keeps the shear waves of boundary layers
+  // from the acoustic-speed dissipation of the scalar scheme.
+  bool matrix = false;
+  Real vn = 0.25, vl = 0.025;
 };
 
 // Far-field options: free stream plus an optional point vortex (SPEC §5 option).
@@ -59,6 +67,9 @@ struct BoundaryParams {
   Gas gas;
   FarFieldParams far;
   bool linear_wall_pressure = true;  // wall pressure by linear extrapolation (else the first cell's)
+  // Viscous flow: walls are no-slip and adiabatic (ghost velocity 2 u_wall - u,
+  // same density and pressure) instead of slip walls (viscous.hpp).
+  bool no_slip_walls = false;
 };
 
 enum class Smoothing { Off, Constant, Variable };
@@ -73,14 +84,18 @@ void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const Bou
 void apply_connections(const Geometry& g, const Field4& w, int nvar);
 void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar);
 // Boundary treatment of a multigrid correction: zero at physical boundaries
-// (mirrored at walls), donor values across connections.
-void apply_correction_boundaries(const Geometry& g, const Field4& dw);
+// (mirrored at walls), donor values across connections. No-slip walls reverse
+// the whole momentum correction.
+void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip = false);
 
 // --- residual (residual.cpp) ---
 void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas);
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas);
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas);
+// The matrix variant (dissipation_fluxes calls it when dp.matrix and !dp.coarse).
+void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f,
+                               const DissipationParams& dp, const Gas& gas);
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp);
 // R_c = sum of convective fluxes; when `with_dissipation`, R_d = beta sum(D) + (1 - beta) R_d.
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta);

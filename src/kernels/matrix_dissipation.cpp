@@ -1,0 +1,92 @@
+// Matrix artificial dissipation (SPEC §5 option): Swanson, R. C. and Turkel,
+// E., "On Central-Difference and Upwind Schemes", J. Comput. Phys. 101, 1992,
+// pp. 292-306. The face flux is
+//     D = |A_n| |S| [eps2 dW - eps4 d3W],
+// with the switch and coefficients of the scalar JST scheme (flux.hpp), dW and
+// d3W the first and third differences of the conserved variables across the
+// face, and |A_n| the absolute flux Jacobian in the face normal direction at
+// the mean state of the two cells, applied as
+//     |A| d = |l3| d + delta1 (1, u, v, H) + delta2 (0, nx, ny, V),
+//     delta1 = (a - |l3|) dp / c^2 + b rho dV / c,   delta2 = (a - |l3|) rho dV + b dp / c,
+//     a = (|l1| + |l2|) / 2,   b = (|l1| - |l2|) / 2,
+//     dp = (gamma - 1) (q^2/2 d0 - u d1 - v d2 + d3),   rho dV = nx d1 + ny d2 - V d0,
+// l1,2 = V_r +- c and l3 = V_r (V_r the normal velocity relative to the grid),
+// which reproduces |l_k| on each right eigenvector. The eigenvalues are limited
+// below, |l1,2| >= vn (|V_r| + c) and |l3| >= vl (|V_r| + c) (Swanson & Turkel:
+// vn = 0.25, vl = 0.025), which keeps the scheme stable at stagnation and sonic
+// points while the shear and entropy waves of a boundary layer get about vl
+// of the scalar scheme's dissipation.
+#include "kernels/flow_fields.hpp"
+
+namespace osprey {
+namespace {
+
+struct MatrixDissipation {
+  Field4 w, s, d;
+  Field3 p, vg;
+  JstCoefficients jst;
+  Gas gas;
+  Real vn, vl;
+  bool idir;
+  MatrixDissipation(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                    const Gas& ga, bool i_faces)
+      : w(f.w),
+        s(i_faces ? g.si : g.sj),
+        d(i_faces ? f.di : f.dj),
+        p(f.p),
+        vg(i_faces ? f.vgi : f.vgj),
+        jst(dp.jst),
+        gas(ga),
+        vn(dp.vn),
+        vl(dp.vl),
+        idir(i_faces) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
+    // Cells m2 | m1 || c0 | p1 along the face normal index.
+    const int di = idir ? 1 : 0, dj = idir ? 0 : 1;
+    const int j0 = j - dj, i0 = i - di;  // left cell
+    const Real g0 = pressure_switch(p(b, j0 - dj, i0 - di), p(b, j0, i0), p(b, j, i));
+    const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
+    Real e2, e4;
+    jst.eps(g0, g1, e2, e4);
+    Real dd[4], m[4];
+    for (int v = 0; v < NVAR; ++v) {
+      dd[v] = jst_difference(e2, e4, w(b, v, j0 - dj, i0 - di), w(b, v, j0, i0), w(b, v, j, i),
+                             w(b, v, j + dj, i + di));
+      m[v] = 0.5 * (w(b, v, j0, i0) + w(b, v, j, i));
+    }
+    const Prim q = gas.prim({m[0], m[1], m[2], m[3]});
+    const Real c = gas.sound_speed(q);
+    const Real h = (m[3] + q.p) / m[0];
+    const Real sx = s(b, 0, j, i), sy = s(b, 1, j, i);
+    const Real len = kmath::sqrt(sx * sx + sy * sy);
+    const Real nx = sx / len, ny = sy / len;
+    const Real vn_abs = q.u * nx + q.v * ny;
+    const Real vr = vn_abs - vg(b, j, i) / len;
+    const Real rad = kmath::fabs(vr) + c;
+    const Real l1 = kmath::fmax(kmath::fabs(vr + c), vn * rad);
+    const Real l2 = kmath::fmax(kmath::fabs(vr - c), vn * rad);
+    const Real l3 = kmath::fmax(kmath::fabs(vr), vl * rad);
+    const Real a = 0.5 * (l1 + l2) - l3, bb = 0.5 * (l1 - l2);
+    const Real q2 = q.u * q.u + q.v * q.v;
+    const Real dp = gas.gm1() * (0.5 * q2 * dd[0] - q.u * dd[1] - q.v * dd[2] + dd[3]);
+    const Real rdv = nx * dd[1] + ny * dd[2] - vn_abs * dd[0];
+    const Real d1 = a * dp / (c * c) + bb * rdv / c;
+    const Real d2 = a * rdv + bb * dp / c;
+    d(b, 0, j, i) = len * (l3 * dd[0] + d1);
+    d(b, 1, j, i) = len * (l3 * dd[1] + d1 * q.u + d2 * nx);
+    d(b, 2, j, i) = len * (l3 * dd[2] + d1 * q.v + d2 * ny);
+    d(b, 3, j, i) = len * (l3 * dd[3] + d1 * h + d2 * vn_abs);
+  }
+};
+
+}  // namespace
+
+void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                               const Gas& gas) {
+  for_each_cell("matrix_dissipation_flux_i", g.ext, Region::IFaces,
+                MatrixDissipation(g, f, dp, gas, true));
+  for_each_cell("matrix_dissipation_flux_j", g.ext, Region::JFaces,
+                MatrixDissipation(g, f, dp, gas, false));
+}
+
+}  // namespace osprey

@@ -1,0 +1,250 @@
+// Spalart-Allmaras kernels (see turbulence.hpp): boundary conditions, eddy
+// viscosity, cell gradients, face fluxes, residual with the implicit
+// operator, and the line-implicit update.
+#include "kernels/turbulence.hpp"
+
+#include <cmath>
+
+#include "kernels/reductions.hpp"
+
+namespace osprey {
+namespace {
+
+using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
+
+// Green-Gauss gradients of u, v, nu~ and rho of the interior cells, with face
+// values the mean of the two cells (ghosts carry the boundary values).
+struct CellGradients {
+  Field4 q, w, si, sj, grad;
+  Field3 vol;
+  CellGradients(const Geometry& g, const FlowFields& f, const ViscousFields& v,
+                const TurbulenceFields& t)
+      : q(v.q), w(f.w), si(g.si), sj(g.sj), grad(t.grad), vol(g.vol) {}
+  KOKKOS_INLINE_FUNCTION Real value(int k, int b, int j, int i) const {
+    return k < 3 ? q(b, k == 2 ? 3 : k, j, i) : w(b, 0, j, i);
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
+    const Real iv = 1.0 / vol(b, j, i);
+    for (int k = 0; k < 4; ++k) {
+      const Real c = value(k, b, j, i);
+      const Real fw = 0.5 * (c + value(k, b, j, i - 1)), fe = 0.5 * (c + value(k, b, j, i + 1));
+      const Real fs = 0.5 * (c + value(k, b, j - 1, i)), fn = 0.5 * (c + value(k, b, j + 1, i));
+      for (int d = 0; d < 2; ++d)
+        grad(b, 2 * k + d, j, i) = iv * (fe * si(b, d, j, i + 1) - fw * si(b, d, j, i) +
+                                         fn * sj(b, d, j + 1, i) - fs * sj(b, d, j, i));
+    }
+  }
+};
+
+// Flux of rho nu~ through a face (upwind convection with the continuity mass
+// flux, auxiliary-cell diffusion) and its derivatives by the two cells' rho nu~.
+struct FaceFlux {
+  Field4 q, qn, xv, s, fc, fd, w, nt, out;
+  Field3 mu_l;
+  SaConstants c;
+  bool idir;
+  FaceFlux(const Geometry& g, const FlowFields& f, const ViscousFields& v,
+           const TurbulenceFields& t, const SaParams& sp, bool i_faces)
+      : q(v.q),
+        qn(v.qn),
+        xv(v.xv),
+        s(i_faces ? g.si : g.sj),
+        fc(i_faces ? f.fi : f.fj),
+        fd(i_faces ? f.di : f.dj),
+        w(f.w),
+        nt(t.nt),
+        out(i_faces ? t.fi : t.fj),
+        mu_l(v.mu_l),
+        c(sp.c),
+        idir(i_faces) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
+    const AuxCell a = aux_cell(xv, s, idir, b, j, i);
+    const Real m = fc(b, 0, j, i) - fd(b, 0, j, i);
+    const Real rl = w(b, 0, a.jl, a.il), rr = w(b, 0, a.jr, a.ir);
+    const Real ml = kmath::fmax(m, 0.0), mr = kmath::fmin(m, 0.0);
+    const Real conv = ml * q(b, 3, a.jl, a.il) + mr * q(b, 3, a.jr, a.ir);
+    const Grad2 gn = aux_gradient(a, q, qn, b, 3);
+    const Real sx = s(b, 0, j, i), sy = s(b, 1, j, i);
+    const Real mu = 0.5 * (mu_l(b, a.jl, a.il) + mu_l(b, a.jr, a.ir));
+    const Real rnt = 0.5 * (nt(b, 0, a.jl, a.il) + nt(b, 0, a.jr, a.ir));
+    const Real kd = sa_diffusivity(c, mu, rnt) / c.sigma;
+    // Normal part of the diffusion for the Jacobian: |S|^2 / (d1 . S).
+    const Real dn = kd * (sx * sx + sy * sy) / kmath::fabs(a.d1x * sx + a.d1y * sy);
+    out(b, 0, j, i) = conv - kd * (gn.x * sx + gn.y * sy);
+    out(b, 1, j, i) = (ml + dn) / rl;
+    out(b, 2, j, i) = (mr - dn) / rr;
+  }
+};
+
+struct Residual {
+  Field4 q, w, nt, grad, fi, fj, dist, res, lhs;
+  Field3 vol, mu_l;
+  SaConstants c;
+  Residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
+           const TurbulenceFields& t, const SaParams& sp)
+      : q(v.q),
+        w(f.w),
+        nt(t.nt),
+        grad(t.grad),
+        fi(t.fi),
+        fj(t.fj),
+        dist(t.dist),
+        res(t.res),
+        lhs(t.lhs),
+        vol(g.vol),
+        mu_l(v.mu_l),
+        c(sp.c) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
+    const Real rho = w(b, 0, j, i), rnt = nt(b, 0, j, i), nut = q(b, 3, j, i);
+    const Real nu = mu_l(b, j, i) / rho;
+    const Real uy = grad(b, 1, j, i), vx = grad(b, 2, j, i);
+    const Real nx = grad(b, 4, j, i), ny = grad(b, 5, j, i);
+    const Real rx = grad(b, 6, j, i), ry = grad(b, 7, j, i);
+    const Real omega = kmath::fabs(vx - uy);
+    const SaSource src = sa_source(c, rho, nut, nu, omega, dist(b, 0, j, i));
+    // Non-conservative diffusion terms of the conservative form (ICCFD7-1902).
+    const Real diff = c.cb2 / c.sigma * rho * (nx * nx + ny * ny) -
+                      sa_diffusivity(c, rho * nu, rnt) / (rho * c.sigma) * (rx * nx + ry * ny);
+    const Real vo = vol(b, j, i);
+    res(b, 0, j, i) = fi(b, 0, j, i + 1) - fi(b, 0, j, i) + fj(b, 0, j + 1, i) - fj(b, 0, j, i) -
+                      vo * (src.s + diff);
+    lhs(b, 0, j, i) = -fj(b, 1, j, i);
+    lhs(b, 1, j, i) =
+        fi(b, 1, j, i + 1) - fi(b, 2, j, i) + fj(b, 1, j + 1, i) - fj(b, 2, j, i) + vo * src.jac;
+    lhs(b, 2, j, i) = fj(b, 2, j + 1, i);
+  }
+};
+
+}  // namespace
+
+TurbulenceFields make_turbulence_fields(const Geometry& g) {
+  TurbulenceFields t;
+  const PackExtents& e = g.ext;
+  t.nt = make_field4("sa_rho_nut", e, 1);
+  t.dist = make_field4("sa_wall_distance", e, 1);
+  t.gamma = make_field4("sa_intermittency", e, 1);
+  t.grad = make_field4("sa_gradients", e, 8);
+  t.fi = make_field4("sa_flux_i", e, 3);
+  t.fj = make_field4("sa_flux_j", e, 3);
+  t.lhs = make_field4("sa_lhs", e, 3);
+  t.res = make_field4("sa_residual", e, 1);
+  t.tmp = make_field4("sa_scratch", e, 2);
+  Kokkos::deep_copy(t.gamma.view(), 1.0);
+  return t;
+}
+
+void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
+                            const SaParams& sp) {
+  const Field4 nt = t.nt, w = f.w;
+  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
+  const FaceGeometry geo = g.faces();
+  const Real nut_inf = sp.nut_inf;
+  // kind: 0 wall (antisymmetric), 1 symmetry (mirror), 2 outflow, 3 far field.
+  auto fill = [&](const FaceList& fl, int kind) {
+    if (fl.n == 0) return;
+    const IntView1 fb = fl.block, fs = fl.side, ft = fl.t;
+    Kokkos::parallel_for(
+        "sa_bc", Policy2({0, 0}, {fl.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+          const int b = fb(k), sd = fs(k), tt = ft(k);
+          int gj, gi, cj, ci, c0j, c0i;
+          ghost_cell(sd, tt, l, ni(b), nj(b), gj, gi);
+          interior_cell(sd, tt, l, ni(b), nj(b), cj, ci);
+          interior_cell(sd, tt, 0, ni(b), nj(b), c0j, c0i);
+          if (kind == 0) {
+            nt(b, 0, gj, gi) = -nt(b, 0, cj, ci);
+          } else if (kind == 1) {
+            nt(b, 0, gj, gi) = nt(b, 0, cj, ci);
+          } else {
+            bool inflow = false;
+            if (kind == 3) {
+              Real nx, ny, fx, fy;
+              face_frame(geo, b, sd, tt, ni(b), nj(b), nx, ny, fx, fy);
+              inflow = w(b, 1, gj, gi) * nx + w(b, 2, gj, gi) * ny < 0.0;
+            }
+            const Real nut = inflow ? nut_inf : nt(b, 0, c0j, c0i) / w(b, 0, c0j, c0i);
+            nt(b, 0, gj, gi) = w(b, 0, gj, gi) * nut;
+          }
+        });
+  };
+  fill(g.bc.wall, 0);
+  fill(g.bc.symmetry, 1);
+  fill(g.bc.outflow, 2);
+  fill(g.bc.farfield, 3);
+  apply_connections(g, nt, 1);
+  fill_corner_ghosts(g, nt, 1);
+}
+
+void sa_eddy_viscosity(const Geometry& g, const ViscousFields& v, const TurbulenceFields& t,
+                       const SaParams& sp) {
+  const Field4 nt = t.nt, gam = t.gamma, mt = v.mu_t;
+  const Field3 mu = v.mu_l;
+  const SaConstants c = sp.c;
+  for_each_cell(
+      "sa_eddy_viscosity", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
+        mt(b, 0, j, i) = gam(b, 0, j, i) * sa_eddy_viscosity(c, nt(b, 0, j, i), mu(b, j, i));
+      });
+}
+
+void sa_residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
+                 const TurbulenceFields& t, const SaParams& sp) {
+  for_each_cell("sa_cell_gradients", g.ext, Region::Cells, CellGradients(g, f, v, t));
+  for_each_cell("sa_flux_i", g.ext, Region::IFaces, FaceFlux(g, f, v, t, sp, true));
+  for_each_cell("sa_flux_j", g.ext, Region::JFaces, FaceFlux(g, f, v, t, sp, false));
+  for_each_cell("sa_residual", g.ext, Region::Cells, Residual(g, f, v, t, sp));
+}
+
+void sa_implicit_update(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
+                        const SaParams& sp) {
+  const Field4 nt = t.nt, res = t.res, lhs = t.lhs, tmp = t.tmp;
+  const Field3 dt = f.dt, vol = g.vol;
+  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
+  const Real ratio = sp.cfl_ratio;
+  const bool neg = sp.negative;
+  Kokkos::parallel_for(
+      "sa_line_implicit_update", Policy2({0, 0}, {g.ext.nb, g.ext.ni_max}),
+      KOKKOS_LAMBDA(int b, int i) {
+        if (i >= ni(b)) return;
+        const int n = nj(b);
+        // Thomas algorithm on a_j x_{j-1} + d_j x_j + c_j x_{j+1} = -R_j, ghost
+        // neighbours lagged (x = 0 there); tmp holds c'_j and d'_j.
+        Real cp = 0.0, dp = 0.0;
+        for (int j = 0; j < n; ++j) {
+          const Real a = j > 0 ? lhs(b, 0, j, i) : 0.0;
+          const Real c = j < n - 1 ? lhs(b, 2, j, i) : 0.0;
+          const Real d = vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
+          const Real m = d - a * cp;
+          cp = c / m;
+          dp = (-res(b, 0, j, i) - a * dp) / m;
+          tmp(b, 0, j, i) = cp;
+          tmp(b, 1, j, i) = dp;
+        }
+        Real x = 0.0;
+        for (int j = n - 1; j >= 0; --j) {
+          x = tmp(b, 1, j, i) - tmp(b, 0, j, i) * x;
+          const Real v = nt(b, 0, j, i) + x;
+          nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+        }
+      });
+}
+
+Real sa_residual_norm(const Geometry& g, const TurbulenceFields& t) {
+  const Field4 res = t.res;
+  const Field3 vol = g.vol;
+  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
+  Real s = 0;
+  Kokkos::parallel_reduce(
+      "sa_residual_norm",
+      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>(
+          {0, 0, 0}, {g.ext.nb, g.ext.nj_max, g.ext.ni_max}),
+      KOKKOS_LAMBDA(int b, int j, int i, Real& acc) {
+        if (i >= ni(b) || j >= nj(b)) return;
+        const Real r = res(b, 0, j, i) / vol(b, j, i);
+        acc += r * r;
+      },
+      s);
+  long n = 0;
+  for (int b = 0; b < g.ext.nb; ++b) n += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
+  return std::sqrt(s / static_cast<Real>(n));
+}
+
+}  // namespace osprey

@@ -1,0 +1,175 @@
+// Spalart-Allmaras point functions and kernels against hand computations, and
+// the exact wall distance on simple geometries.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernels/transfer.hpp"
+#include "kernels/turbulence.hpp"
+#include "kernels/wall_distance.hpp"
+#include "mesh/flat_plate.hpp"
+#include "support/device_access.hpp"
+#include "support/test_grids.hpp"
+
+using namespace osprey;
+using osprey::testing::HostField4;
+
+// Reference values: the TMR "SA" formulas evaluated by hand (a short Python
+// transcription of turbmodels.larc.nasa.gov/spalart.html with note 1(c),
+// independent of this code), rho (P - D) for (rho, nu~, nu, Omega, d).
+TEST(SpalartAllmaras, SourceMatchesHandComputation) {
+  const SaConstants c;
+  EXPECT_NEAR(c.cw1(), 3.2390678167757287, 1e-14);
+  struct Case {
+    double rho, nut, nu, om, d, s;
+  };
+  const Case cases[] = {
+      {1.1, 3e-5, 1e-5, 50.0, 0.01, 0.00020821214441509942},     // chi 3, ft2 active
+      {0.9, 2e-4, 1.5e-5, 1200.0, 0.002, 0.023686840294855658},  // chi 13, near-wall log layer
+      {1.0, 1e-5, 1e-5, 0.5, 0.003, -6.545562748482819e-05},     // r clipped at 10
+      {1.1, 3e-5, 1e-5, 1.0, 0.01, -6.366938731707697e-05},      // S~ limiter branch
+  };
+  for (const Case& k : cases) {
+    const SaSource s = sa_source(c, k.rho, k.nut, k.nu, k.om, k.d);
+    EXPECT_NEAR(s.s, k.s, 1e-12 * std::fabs(k.s) + 1e-20) << "nu~ " << k.nut << " Omega " << k.om;
+    EXPECT_GE(s.jac, 0.0);
+  }
+  // SA-neg branch: rho (cb1 (1 - ct3) Omega nu~ + cw1 (nu~/d)^2) > 0 for nu~ < 0.
+  const SaSource n = sa_source(c, 1.0, -2e-6, 1e-5, 30.0, 0.01);
+  EXPECT_NEAR(n.s, 1.7555627126710286e-06, 1e-18);
+  EXPECT_GT(n.jac, 0.0);
+  // Eddy viscosity rho nu~ fv1 (chi = 7.1: fv1 = 1/2) and zero for nu~ < 0.
+  EXPECT_NEAR(sa_eddy_viscosity(c, 7.1e-5, 1e-5), 3.55e-5, 1e-18);
+  EXPECT_EQ(sa_eddy_viscosity(c, -1e-5, 1e-5), 0.0);
+  // SA-neg diffusion coefficient mu + rho nu~ fn, fn = (cn1 + chi^3)/(cn1 - chi^3).
+  const double chi = -2.0, fn = (16.0 + chi * chi * chi) / (16.0 - chi * chi * chi);
+  EXPECT_NEAR(sa_diffusivity(c, 1e-5, chi * 1e-5), 1e-5 + chi * 1e-5 * fn, 1e-18);
+}
+
+TEST(SpalartAllmaras, DiffusionFluxOfLinearFieldOnDistortedGrid) {
+  // rho = 1 at rest, nu~ = a + b x + c y, node values exact: every interior
+  // face flux is -(1/sigma) (mu + rho nu~_face) grad(nu~) . S exactly.
+  osprey::testing::BoxSpec s;
+  s.ni = 10;
+  s.nj = 8;
+  s.distortion = 0.3;
+  s.shear = 0.3;
+  const Geometry g = build_geometry(osprey::testing::make_box(s));
+  FlowFields f = make_flow_fields(g);
+  ViscousFields v = make_viscous_fields(g, true);
+  TurbulenceFields t = make_turbulence_fields(g);
+  const Gas gas;
+  set_uniform(g, f.w, gas.cons({1.0, 0.0, 0.0, 1.0 / 1.4}));
+  const double a = 2e-4, bx = 1e-4, cy = -5e-5, mu = 1e-5;
+  auto nut = [&](double x, double y) { return a + bx * x + cy * y; };
+  HostField4 xc(g.xc), xn(g.xn);
+  osprey::testing::set_field4(v.q, 4, [&](int b, int k, int j, int i) {
+    return k == 3 ? nut(xc(b, 0, j, i), xc(b, 1, j, i)) : 0.0;
+  });
+  osprey::testing::set_field4(
+      t.nt, 1, [&](int b, int, int j, int i) { return nut(xc(b, 0, j, i), xc(b, 1, j, i)); });
+  osprey::testing::set_field4(v.qn, 4, [&](int b, int k, int j, int i) {
+    if (k != 3 || j < 0 || i < 0 || j > s.nj || i > s.ni) return 0.0;
+    return nut(xn(b, 0, j, i), xn(b, 1, j, i));
+  });
+  Kokkos::deep_copy(v.mu_l.view(), mu);
+  Kokkos::deep_copy(t.dist.view(), 1.0);
+  SaParams sp;
+  sa_residual(g, f, v, t, sp);
+  Kokkos::fence();
+  HostField4 fi(t.fi), fj(t.fj), si(g.si), sj(g.sj), q(v.q);
+  double worst = 0, scale = 0;
+  for (int j = 0; j < s.nj; ++j)
+    for (int i = 1; i < s.ni; ++i) {
+      const double nf = 0.5 * (q(0, 3, j, i) + q(0, 3, j, i - 1));
+      const double e = -(mu + nf) / sp.c.sigma * (bx * si(0, 0, j, i) + cy * si(0, 1, j, i));
+      worst = std::max(worst, std::fabs(fi(0, 0, j, i) - e));
+      scale = std::max(scale, std::fabs(e));
+    }
+  for (int j = 1; j < s.nj; ++j)
+    for (int i = 0; i < s.ni; ++i) {
+      const double nf = 0.5 * (q(0, 3, j, i) + q(0, 3, j - 1, i));
+      const double e = -(mu + nf) / sp.c.sigma * (bx * sj(0, 0, j, i) + cy * sj(0, 1, j, i));
+      worst = std::max(worst, std::fabs(fj(0, 0, j, i) - e));
+      scale = std::max(scale, std::fabs(e));
+    }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LT(worst, 1e-10 * scale);
+}
+
+TEST(SpalartAllmaras, ImplicitUpdateKeepsNuTildeNonNegative) {
+  // A wall-bounded box at rest with nu~ far above equilibrium: destruction
+  // dominates; the update with a large pseudo time step must not overshoot
+  // below zero (SA-neg, so nothing is clipped) and must reduce nu~ near the wall.
+  osprey::testing::BoxSpec s;
+  s.ni = 6;
+  s.nj = 12;
+  s.jmin = mesh::BcType::Wall;
+  const Geometry g = build_geometry(osprey::testing::make_box(s));
+  FlowFields f = make_flow_fields(g);
+  ViscousFields v = make_viscous_fields(g, true);
+  TurbulenceFields t = make_turbulence_fields(g);
+  const Gas gas;
+  set_uniform(g, f.w, gas.cons({1.0, 0.0, 0.0, 1.0 / 1.4}));
+  Kokkos::deep_copy(t.nt.view(), 1e-2);
+  wall_distance(g, t.dist);
+  Kokkos::deep_copy(f.dt.view(), 1e3);
+  Transport tr;
+  tr.mu_inf = 1e-5;
+  SaParams sp;
+  sp.nut_inf = 3e-5;
+  sp.negative = true;  // no clip: non-negativity must come from the scheme
+  BoundaryParams bp;
+  bp.no_slip_walls = true;
+  apply_boundary_conditions(g, f, bp);
+  sa_boundary_conditions(g, f, t, sp);
+  viscous_cell_state(g, f, v, tr, t.nt);
+  viscous_node_values(g, v);
+  sa_residual(g, f, v, t, sp);
+  sa_implicit_update(g, f, t, sp);
+  Kokkos::fence();
+  HostField4 nt(t.nt);
+  for (int j = 0; j < s.nj; ++j)
+    for (int i = 0; i < s.ni; ++i) EXPECT_GE(nt(0, 0, j, i), 0.0);
+  EXPECT_LT(nt(0, 0, 0, 3), 1e-2);
+}
+
+TEST(WallDistance, ExactOnFlatPlateGrid) {
+  // Symmetry plane for x < 0, plate from 0 to 2: d = y over the plate and the
+  // distance to the leading edge ahead of it.
+  mesh::FlatPlateSpec fs;
+  fs.cells_upstream = 8;
+  fs.cells_plate = 16;
+  fs.cells_normal = 12;
+  fs.le_spacing = 0.02;
+  fs.wall_spacing = 1e-3;
+  const Geometry g = build_geometry(mesh::make_flat_plate(fs));
+  const Field4 d = make_field4("d", g.ext, 1);
+  wall_distance(g, d);
+  Kokkos::fence();
+  HostField4 dh(d), xc(g.xc);
+  for (int j = 0; j < g.ext.nj_h(0); ++j)
+    for (int i = 0; i < g.ext.ni_h(0); ++i) {
+      const double x = xc(0, 0, j, i), y = xc(0, 1, j, i);
+      const double e = x >= 0 ? y : std::hypot(x, y);
+      EXPECT_NEAR(dh(0, 0, j, i), e, 1e-14) << i << " " << j;
+    }
+}
+
+TEST(WallDistance, ExactInCornerOfTwoWalls) {
+  // Walls on x = 0 and y = 0 of a distorted box: d = min(x, y).
+  osprey::testing::BoxSpec s;
+  s.ni = 14;
+  s.nj = 9;
+  s.distortion = 0.4;
+  s.imin = mesh::BcType::Wall;
+  s.jmin = mesh::BcType::Wall;
+  const Geometry g = build_geometry(osprey::testing::make_box(s));
+  const Field4 d = make_field4("d", g.ext, 1);
+  wall_distance(g, d);
+  Kokkos::fence();
+  HostField4 dh(d), xc(g.xc);
+  for (int j = 0; j < s.nj; ++j)
+    for (int i = 0; i < s.ni; ++i)
+      EXPECT_NEAR(dh(0, 0, j, i), std::min(xc(0, 0, j, i), xc(0, 1, j, i)), 1e-14);
+}
