@@ -1,0 +1,68 @@
+#include "driver/steady_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace osprey::driver {
+
+SteadyIterator::SteadyIterator(FlowSolver& s, long first_iteration, double r0)
+    : s_(s), it_(first_iteration), it0_(first_iteration), r0_(r0), restarted_(r0 > 0) {}
+
+SteadyIterator::Step SteadyIterator::next() {
+  Step st;
+  st.norms = s_.iterate();
+  st.iteration = ++it_;
+  co_valid_ = false;
+  const BadCell bad = s_.check_state();
+  if (bad.found || !std::isfinite(st.norms.rms[0])) {
+    std::ostringstream m;
+    if (bad.found)
+      m << "iteration " << it_ << ": non-physical state in block " << bad.block
+        << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
+        << bad.p;
+    else
+      m << "iteration " << it_ << ": the residual is not finite";
+    throw DivergenceError(m.str());
+  }
+  if (r0_ <= 0) r0_ = st.norms.rms[0];
+  // Viscous flow from a uniform start has almost no density residual in the
+  // first cycle (only the wall shear acts): the reference is the largest of the
+  // first ten cycles instead.
+  if (s_.viscous() && !restarted_ && it_ - it0_ <= 10) r0_ = std::max(r0_, st.norms.rms[0]);
+  st.drop = std::log10(r0_ / st.norms.rms[0]);
+  if (s_.options().bc.far.vortex) {
+    // Gamma = 0.5 |u_inf| c C_l, refreshed every cycle as the lift converges.
+    const Coefficients c = coefficients();
+    s_.set_circulation(0.5 * s_.options().bc.far.fs.mach * s_.options().chord * c.cl);
+  }
+  return st;
+}
+
+Coefficients SteadyIterator::coefficients() {
+  if (!co_valid_) {
+    co_ = s_.coefficients();
+    co_valid_ = true;
+  }
+  return co_;
+}
+
+SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop) {
+  SteadyIterator it(s);
+  SteadyResult r;
+  for (long k = 0; k < max_iterations; ++k) {
+    const SteadyIterator::Step st = it.next();
+    r.iterations = st.iteration;
+    r.drop = st.drop;
+    if (st.drop >= target_drop) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.co = s.coefficients();
+  return r;
+}
+
+}  // namespace osprey::driver

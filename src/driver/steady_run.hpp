@@ -1,0 +1,50 @@
+// The steady pseudo-time iteration with the bookkeeping every caller needs:
+// the residual-drop reference, the divergence stop with the cell location, and
+// the point-vortex circulation that follows the current lift. `osprey run`,
+// the regression tests and the benchmarks all iterate through it.
+#pragma once
+#include <string>
+
+#include "driver/flow_solver.hpp"
+
+namespace osprey::driver {
+
+class SteadyIterator {
+ public:
+  // r0 > 0: continue a run whose first density residual was r0 (restart).
+  explicit SteadyIterator(FlowSolver& s, long first_iteration = 0, double r0 = 0.0);
+
+  struct Step {
+    long iteration = 0;
+    ResidualNorms norms;
+    double drop = 0;  // orders of magnitude of the density residual below the reference
+  };
+  // One cycle. Throws DivergenceError naming the iteration, block and cell when
+  // the state becomes non-physical or the residual is not finite.
+  Step next();
+  // Force coefficients of the current state (after the latest circulation update).
+  Coefficients coefficients();
+  double reference() const { return r0_; }
+  long iteration() const { return it_; }
+
+ private:
+  FlowSolver& s_;
+  long it_ = 0, it0_ = 0;
+  double r0_ = 0;
+  bool restarted_ = false;
+  Coefficients co_;
+  bool co_valid_ = false;
+};
+
+struct SteadyResult {
+  long iterations = 0;
+  double drop = 0;
+  bool converged = false;
+  Coefficients co;
+};
+
+// Iterates until the density residual has dropped `target_drop` orders or
+// `max_iterations` cycles have run.
+SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop);
+
+}  // namespace osprey::driver
