@@ -10,7 +10,8 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.alpha.empty() || opt_.rk.alpha.size() != opt_.rk.beta.size())
     throw InputError("numerics: rk_alpha and rk_beta must have the same, non-zero length");
   if (opt_.rk.beta[0] != 1.0)
-    throw InputError("numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
+    throw InputError(
+        "numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
   auto fine = std::make_unique<Level>();
   fine->g = build_geometry(grid);
   levels_.push_back(std::move(fine));
@@ -57,7 +58,8 @@ void FlowSolver::set_freestream() {
 
 void FlowSolver::fill_bcs(int l) {
   apply_boundary_conditions(levels_[l]->g, levels_[l]->f, opt_.bc);
-  if (turbulent()) turbulence_boundaries(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous);
+  if (turbulent())
+    turbulence_boundaries(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous);
 }
 
 void FlowSolver::count_work(int l, int evaluations) {
@@ -146,6 +148,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
     SmoothingParams sp;
     sp.mode = Smoothing::Constant;
     sp.eps = opt_.mg.correction_eps;
+    sp.time_step_scaled = false;  // a correction is already a state change
     smooth_residual(F.g, F.f, sp);
   }
   add_correction(F.g, F.f.res, F.f.w, opt_.gas);

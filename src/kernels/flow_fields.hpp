@@ -8,21 +8,21 @@
 namespace osprey {
 
 struct FlowFields {
-  Field4 w;        // conserved state W, ghosts included
-  Field4 w0;       // W at the start of the pseudo-time step
-  Field4 rc;       // convective residual R_c = sum of F_c . S over the cell's faces
-  Field4 rd;       // blended dissipative residual R_d^(m, beta)
-  Field4 res;      // stage residual R_c - R_d + forcing (+ time source), smoothed in place
-  Field4 fi, fj;   // convective fluxes through i- and j-faces
-  Field4 di, dj;   // dissipative fluxes through i- and j-faces
-  Field4 forcing;  // FAS forcing function P (zero on the finest level)
-  Field4 tmp;      // scratch (residual smoothing, multigrid corrections)
-  Field3 p;        // pressure
+  Field4 w;             // conserved state W, ghosts included
+  Field4 w0;            // W at the start of the pseudo-time step
+  Field4 rc;            // convective residual R_c = sum of F_c . S over the cell's faces
+  Field4 rd;            // blended dissipative residual R_d^(m, beta)
+  Field4 res;           // stage residual R_c - R_d + forcing (+ time source), smoothed in place
+  Field4 fi, fj;        // convective fluxes through i- and j-faces
+  Field4 di, dj;        // dissipative fluxes through i- and j-faces
+  Field4 forcing;       // FAS forcing function P (zero on the finest level)
+  Field4 tmp;           // scratch (residual smoothing, multigrid corrections)
+  Field3 p;             // pressure
   Field3 lam_i, lam_j;  // convective spectral radii of the cells in i and j
-  Field3 dt;       // local pseudo-time step
-  Field3 scratch;  // scratch (tridiagonal coefficients)
-  Field4 ug;       // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
-  Field3 vgi, vgj; // grid speed through the faces, u_g . S; zero on static grids
+  Field3 dt;            // local pseudo-time step
+  Field3 scratch;       // scratch (tridiagonal coefficients)
+  Field4 ug;            // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
+  Field3 vgi, vgj;      // grid speed through the faces, u_g . S; zero on static grids
   // Dual time stepping (SPEC §7): R* = R + time_coef vol W + tsrc, with
   // time_coef = 3 / (2 dt) and tsrc = (-4 (W vol)^n + (W vol)^(n-1)) / (2 dt) on
   // the finest level; coarse levels carry only the time_coef term (tsrc enters
@@ -42,8 +42,8 @@ struct DissipationParams {
   // side of high-aspect-ratio cells (Martinelli 1987; Swanson & Turkel 1992).
   bool martinelli = false;
   Real sigma = 2.0 / 3.0;
-  bool enthalpy = true;   // 2nd/4th differences of rho H instead of rho E in the energy equation
-  bool coarse = false;    // coarse multigrid level: constant eps2, no 4th differences
+  bool enthalpy = true;  // 2nd/4th differences of rho H instead of rho E in the energy equation
+  bool coarse = false;   // coarse multigrid level: constant eps2, no 4th differences
   Real coarse_eps2 = 0.0625;
   // Matrix dissipation (SPEC §5 option; Swanson & Turkel, J. Comput. Phys. 101,
   // 1992): the blended differences of the conserved variables multiplied by the
@@ -66,7 +66,8 @@ struct FarFieldParams {
 struct BoundaryParams {
   Gas gas;
   FarFieldParams far;
-  bool linear_wall_pressure = true;  // wall pressure by linear extrapolation (else the first cell's)
+  bool linear_wall_pressure =
+      true;  // wall pressure by linear extrapolation (else the first cell's)
   // Viscous flow: walls are no-slip and adiabatic (ghost velocity 2 u_wall - u,
   // same density and pressure) instead of slip walls (viscous.hpp).
   bool no_slip_walls = false;
@@ -75,8 +76,14 @@ struct BoundaryParams {
 enum class Smoothing { Off, Constant, Variable };
 struct SmoothingParams {
   Smoothing mode = Smoothing::Constant;
-  Real eps = 0.6;          // constant coefficient
-  Real cfl_ratio = 2.5;    // CFL / CFL_unsmoothed for the variable coefficients
+  Real eps = 0.6;        // constant coefficient
+  Real cfl_ratio = 2.5;  // CFL / CFL_unsmoothed for the variable coefficients
+  // Smooth the update dt/V R rather than R itself (the residual is scaled
+  // before the solves and unscaled after). On stretched grids R grows with the
+  // cell size while dt/V shrinks with it, so smoothing R leaks the large
+  // residuals of big cells into small ones and amplifies them there; the
+  // update is the quantity whose smoothing the stability analysis assumes.
+  bool time_step_scaled = true;
 };
 
 // --- boundary conditions (boundary.cpp): one kernel per boundary type ---
@@ -94,8 +101,8 @@ void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas);
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas);
 // The matrix variant (dissipation_fluxes calls it when dp.matrix and !dp.coarse).
-void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f,
-                               const DissipationParams& dp, const Gas& gas);
+void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                               const Gas& gas);
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp);
 // R_c = sum of convective fluxes; when `with_dissipation`, R_d = beta sum(D) + (1 - beta) R_d.
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta);

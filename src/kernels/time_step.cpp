@@ -7,22 +7,24 @@ namespace osprey {
 
 void local_time_step(const Geometry& g, const FlowFields& f, Real cfl) {
   const Field3 vol = g.vol, li = f.lam_i, lj = f.lam_j, dt = f.dt;
-  for_each_cell("local_time_step", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    dt(b, j, i) = cfl * vol(b, j, i) / (li(b, j, i) + lj(b, j, i));
-  });
+  for_each_cell(
+      "local_time_step", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        dt(b, j, i) = cfl * vol(b, j, i) / (li(b, j, i) + lj(b, j, i));
+      });
 }
 
 void stage_residual(const Geometry& g, const FlowFields& f) {
   const Field4 rc = f.rc, rd = f.rd, P = f.forcing, res = f.res, w = f.w, ts = f.tsrc;
   const Field3 vol = g.vol;
   const Real tc = f.time_coef;
-  for_each_cell("stage_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    for (int v = 0; v < NVAR; ++v) {
-      Real r = rc(b, v, j, i) - rd(b, v, j, i) + P(b, v, j, i);
-      if (tc > 0.0) r += tc * vol(b, j, i) * w(b, v, j, i) + ts(b, v, j, i);
-      res(b, v, j, i) = r;
-    }
-  });
+  for_each_cell(
+      "stage_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        for (int v = 0; v < NVAR; ++v) {
+          Real r = rc(b, v, j, i) - rd(b, v, j, i) + P(b, v, j, i);
+          if (tc > 0.0) r += tc * vol(b, j, i) * w(b, v, j, i) + ts(b, v, j, i);
+          res(b, v, j, i) = r;
+        }
+      });
 }
 
 namespace {
@@ -110,6 +112,13 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
   const SmoothingParams s = sp;
   using P2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
+  const Field3 dt = f.dt, vol = g.vol;
+  if (sp.time_step_scaled)
+    for_each_cell(
+        "residual_smoothing_scale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+          const Real c = dt(b, j, i) / vol(b, j, i);
+          for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
+        });
   Kokkos::parallel_for(
       "residual_smoothing_i", P2({0, 0}, {nb, njmax}), KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
@@ -126,15 +135,22 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
           solve_line(s, res, dp, cp, lj, li, nj(d) + nj(b), LineJThroughCut{d, c, nj(d), b, i});
         }
       });
+  if (sp.time_step_scaled)
+    for_each_cell(
+        "residual_smoothing_unscale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+          const Real c = vol(b, j, i) / dt(b, j, i);
+          for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
+        });
 }
 
 void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
   const Field4 w = f.w, w0 = f.w0, res = f.res;
   const Field3 dt = f.dt, vol = g.vol;
-  for_each_cell("rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real c = alpha * dt(b, j, i) / vol(b, j, i);
-    for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
-  });
+  for_each_cell(
+      "rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real c = alpha * dt(b, j, i) / vol(b, j, i);
+        for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
+      });
 }
 
 }  // namespace osprey

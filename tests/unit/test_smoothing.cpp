@@ -22,6 +22,7 @@ TEST(Smoothing, ConstantCoefficientSolvesTheLineSystems) {
   SmoothingParams sp;
   sp.mode = Smoothing::Constant;
   sp.eps = 0.7;
+  sp.time_step_scaled = false;  // the tridiagonal algebra alone
   smooth_residual(g, f, sp);
   Kokkos::fence();
   HostField4 r(f.res);

@@ -1,0 +1,77 @@
+// Euler regression on the NACA 0012 (SPEC §11; issue acceptance):
+//  * M 0.8, alpha 1.25 on 256 x 64 with 4-level W-cycles: C_l and C_d in the
+//    band of published Euler results (AGARD AR-211, Vassberg & Jameson 2010),
+//    at least 10 orders of residual drop;
+//  * M 0.5: the spurious drag of shock-free flow (exact value 0) is below 5e-4
+//    and converges at an observed order of 1.5 or better on three nested grids;
+//  * multigrid does not change the converged answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/case_runner.hpp"
+
+using osprey::testing::run_case;
+
+TEST(EulerNaca0012, TransonicInThePublishedBand) {
+  const auto r = run_case("naca0012_euler_m080_a125.toml");
+  EXPECT_EQ(r.cells, 256 * 64);
+  EXPECT_EQ(r.levels, 4);
+  EXPECT_GE(r.run.drop, 10.0) << "cycles " << r.run.iterations;
+  EXPECT_GE(r.run.co.cl, 0.340);
+  EXPECT_LE(r.run.co.cl, 0.365);
+  EXPECT_GE(r.run.co.cd, 0.0215);
+  EXPECT_LE(r.run.co.cd, 0.0240);
+  RecordProperty("cl", std::to_string(r.run.co.cl));
+  RecordProperty("cd", std::to_string(r.run.co.cd));
+  RecordProperty("cycles", std::to_string(r.run.iterations));
+}
+
+TEST(EulerNaca0012, SubsonicSpuriousDragConvergesAtSecondOrder) {
+  // Nested grids: every cell count halves, the far field and clustering stay.
+  const char* grids[3][4] = {
+      {"grid.cells_airfoil=48", "grid.cells_wake=8", "grid.cells_normal=16", "64x16"},
+      {"grid.cells_airfoil=96", "grid.cells_wake=16", "grid.cells_normal=32", "128x32"},
+      {"grid.cells_airfoil=192", "grid.cells_wake=32", "grid.cells_normal=64", "256x64"}};
+  double cd[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto r = run_case("naca0012_euler_m050_a125.toml",
+                            {grids[k][0], grids[k][1], grids[k][2], "run.residual_drop=10"});
+    ASSERT_GE(r.run.drop, 10.0) << grids[k][3];
+    cd[k] = r.run.co.cd;
+    std::printf("M 0.5 spurious drag on %s: %.4e (%ld cycles)\n", grids[k][3], cd[k],
+                r.run.iterations);
+  }
+  EXPECT_LT(std::fabs(cd[2]), 5e-4);
+  EXPECT_LT(std::fabs(cd[1]), std::fabs(cd[0]));
+  EXPECT_LT(std::fabs(cd[2]), std::fabs(cd[1]));
+  // Exact drag is zero, so the observed order is log2 of successive ratios.
+  const double p1 = std::log2(std::fabs(cd[0] / cd[1])), p2 = std::log2(std::fabs(cd[1] / cd[2]));
+  std::printf("observed orders: %.3f, %.3f\n", p1, p2);
+  EXPECT_GE(p1, 1.5);
+  EXPECT_GE(p2, 1.5);
+}
+
+TEST(EulerNaca0012, MultigridDoesNotChangeTheAnswer) {
+  // A small subsonic case converged to round-off with 1, 2 and 4 levels: the
+  // discrete solution is the same, so C_l and C_d agree to 1e-9.
+  const std::vector<std::string> g = {"grid.cells_airfoil=48",    "grid.cells_wake=8",
+                                      "grid.cells_normal=32",     "run.residual_drop=12.5",
+                                      "run.max_iterations=20000", "numerics.farfield_vortex=false"};
+  double cl[3], cd[3];
+  const int levels[3] = {1, 2, 4};
+  for (int k = 0; k < 3; ++k) {
+    auto s = g;
+    s.push_back("multigrid.levels=" + std::to_string(levels[k]));
+    const auto r = run_case("naca0012_euler_m050_a125.toml", s);
+    ASSERT_TRUE(r.run.converged) << levels[k] << " levels: drop " << r.run.drop;
+    cl[k] = r.run.co.cl;
+    cd[k] = r.run.co.cd;
+    std::printf("%d level(s): %ld cycles, cl %.12f cd %.12e\n", levels[k], r.run.iterations, cl[k],
+                cd[k]);
+  }
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_NEAR(cl[k], cl[0], 1e-9);
+    EXPECT_NEAR(cd[k], cd[0], 1e-9);
+  }
+}
