@@ -223,6 +223,11 @@ int run_case(const RunArgs& a) {
 
 }  // namespace
 
+int run_case_file(const std::string& case_file, const std::string& out_dir,
+                  const std::vector<std::string>& sets, bool quiet) {
+  return run_case(RunArgs{case_file, out_dir, sets, quiet});
+}
+
 void add_run_command(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run a case file");

@@ -4,6 +4,8 @@
 // process exit code through `exit_code`.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace osprey::driver {
 
@@ -18,5 +20,11 @@ void add_analyze_command(CLI::App& app, CommandResult& result);           // cmd
 void add_flutter_boundary_command(CLI::App& app, CommandResult& result);  // cmd_flutter.cpp
 void add_ibl_command(CLI::App& app, CommandResult& result);               // cmd_ibl.cpp
 void add_grid_command(CLI::App& app, CommandResult& result);              // cmd_grid.cpp
+void add_sweep_command(CLI::App& app, CommandResult& result);             // cmd_sweep.cpp
+
+// `osprey run` on the current case communicator (kernels/parallel.hpp), for
+// the sweep: throws what the run throws; returns its exit code.
+int run_case_file(const std::string& case_file, const std::string& out_dir,
+                  const std::vector<std::string>& sets, bool quiet);
 
 }  // namespace osprey::driver

@@ -9,6 +9,7 @@
 #endif
 
 #include "kernels/kokkos_types.hpp"
+#include "kernels/parallel.hpp"
 #include "osprey/version.hpp"
 
 namespace osprey::driver {
@@ -31,26 +32,14 @@ Environment::~Environment() {
 #endif
 }
 
+// The case communicator (kernels/parallel.hpp): the world for `osprey run`,
+// the group of ranks running the current case in `osprey sweep`.
 int Environment::rank() {
-#ifdef OSPREY_HAVE_MPI
-  int r = 0, init = 0;
-  MPI_Initialized(&init);
-  if (init) MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-#else
-  return 0;
-#endif
+  return par::rank();
 }
 
 int Environment::size() {
-#ifdef OSPREY_HAVE_MPI
-  int s = 1, init = 0;
-  MPI_Initialized(&init);
-  if (init) MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-#else
-  return 1;
-#endif
+  return par::size();
 }
 
 std::string version_line() {

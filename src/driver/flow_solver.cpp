@@ -1,8 +1,11 @@
 #include "driver/flow_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
 
 namespace osprey::driver {
 
@@ -12,7 +15,18 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.beta[0] != 1.0)
     throw InputError("numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
   auto fine = std::make_unique<Level>();
-  fine->g = build_geometry(grid);
+  if (par::size() > 1) {
+    // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
+    // coarsens like the grid it comes from.
+    if (opt_.viscous.viscous())
+      throw InputError("viscous flow runs on one rank only (the decomposition covers Euler flow)");
+    const int multiple = 1 << (std::max(opt_.mg.levels, 1) - 1);
+    decomp_ = std::make_shared<const Decomposition>(grid, par::size(), par::rank(), multiple);
+    fine->g = build_geometry(decomp_->local);
+    attach_halo(fine->g, decomp_, 0);
+  } else {
+    fine->g = build_geometry(grid);
+  }
   levels_.push_back(std::move(fine));
   for (int l = 1; l < opt_.mg.levels; ++l) {
     std::string why;
@@ -21,6 +35,7 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
                        std::to_string(l) + " cannot be built: " + why);
     auto c = std::make_unique<Level>();
     c->g = coarsen_geometry(levels_.back()->g);
+    if (decomp_) attach_halo(c->g, decomp_, l);
     levels_.push_back(std::move(c));
   }
   for (int l = 0; l < levels(); ++l) {
@@ -35,12 +50,17 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
     }
     if (l + 1 < levels()) L.weights = prolongation_weights(L.g, levels_[l + 1]->g);
   }
-  fine_cells_ = static_cast<double>(cells());
+  fine_cells_ = static_cast<double>(local_cells());
+  global_cells_ = decomp_ ? static_cast<long>(grid.cells()) : local_cells();
   setup_viscous();
   set_freestream();
 }
 
 long FlowSolver::cells() const {
+  return global_cells_ > 0 ? global_cells_ : local_cells();
+}
+
+long FlowSolver::local_cells() const {
   long n = 0;
   const auto& e = levels_[0]->g.ext;
   for (int b = 0; b < e.nb; ++b) n += static_cast<long>(e.ni_h(b)) * e.nj_h(b);
@@ -49,6 +69,7 @@ long FlowSolver::cells() const {
 
 void FlowSolver::set_freestream() {
   const Cons c = opt_.gas.cons(opt_.bc.far.fs.prim());
+  aux_current_ = false;
   for (auto& L : levels_) set_uniform(L->g, L->f.w, c);
   if (turbulent())
     for (auto& L : levels_) set_turbulence_freestream(L->g, L->visc, opt_.viscous);
@@ -157,6 +178,7 @@ ResidualNorms FlowSolver::iterate() {
   if (turbulent() && tf.active() && iterations_ > 0 && iterations_ % tf.interval == 0)
     update_transition();
   ++iterations_;
+  aux_current_ = false;
   ResidualNorms n;
   if (levels() == 1)
     rk_step(0, &n);
@@ -175,7 +197,7 @@ void FlowSolver::full_multigrid_start() {
     levels_.clear();
     for (int l = top; l <= last; ++l) levels_.push_back(std::move(saved[l]));
     const double fc = fine_cells_;
-    fine_cells_ = static_cast<double>(cells());
+    fine_cells_ = static_cast<double>(local_cells());
     for (int c = 0; c < opt_.mg.fmg_cycles; ++c) iterate();
     work_units_ = work_units_ * fine_cells_ / fc;  // keep work units in finest-grid terms
     fine_cells_ = fc;
@@ -190,13 +212,16 @@ void FlowSolver::full_multigrid_start() {
     }
   }
   levels_ = std::move(saved);
+  aux_current_ = false;
   for (int l = 1; l < levels(); ++l) Kokkos::deep_copy(levels_[l]->f.forcing.view(), 0.0);
 }
 
 void FlowSolver::update_auxiliary() {
+  if (decomp_ && aux_current_) return;
   fill_bcs(0);
   compute_cell_aux(levels_[0]->g, levels_[0]->f, opt_.gas);
   Kokkos::fence();
+  aux_current_ = true;
 }
 
 Coefficients FlowSolver::coefficients() {

@@ -18,6 +18,10 @@
 #include "kernels/transfer.hpp"
 #include "mesh/grid.hpp"
 
+namespace osprey {
+struct Decomposition;  // kernels/halo.hpp
+}
+
 namespace osprey::driver {
 
 struct RkScheme {
@@ -72,6 +76,8 @@ class FlowSolver {
   BadCell check_state() const;
 
   int levels() const { return static_cast<int>(levels_.size()); }
+  // Null on one rank; else how the grid is cut over the ranks.
+  const Decomposition* decomposition() const { return decomp_.get(); }
   long cells() const;
   double work_units() const { return work_units_; }
   const Geometry& geometry(int l = 0) const { return levels_[l]->g; }
@@ -120,6 +126,13 @@ class FlowSolver {
 
   long iterations_ = 0;
   Real sa_residual_ = 0;
+  // More than one rank: this rank's pieces of the grid (kernels/halo.hpp).
+  std::shared_ptr<const Decomposition> decomp_;
+  long global_cells_ = 0;
+  // Decomposed runs: update_auxiliary is collective (halo exchange), so a
+  // repeated call on an unchanged state (root-only outputs) must not exchange.
+  bool aux_current_ = false;
+  long local_cells() const;
 
   SolverOptions opt_;
   std::vector<std::unique_ptr<Level>> levels_;

@@ -7,6 +7,7 @@
 // outflow is subsonic); connections copy the donor's interior cells; corners
 // are extrapolated.
 #include "kernels/flow_fields.hpp"
+#include "kernels/halo.hpp"
 
 namespace osprey {
 namespace {
@@ -216,6 +217,7 @@ void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const Bou
   outflow_state(g, g.bc.outflow, f.w, bp);
   apply_connections(g, f.w, NVAR);
   fill_corner_ghosts(g, f.w, NVAR);
+  halo_exchange(g, f.w, NVAR);  // decomposed levels: cuts and connections across pieces
 }
 
 void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip) {
@@ -256,6 +258,7 @@ void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_sl
   mirror(g.bc.outflow, false);
   apply_connections(g, dw, NVAR);
   fill_corner_ghosts(g, dw, NVAR);
+  halo_exchange(g, dw, NVAR);
 }
 
 FlowFields make_flow_fields(const Geometry& g) {

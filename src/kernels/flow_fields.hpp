@@ -79,6 +79,17 @@ struct SmoothingParams {
   Real cfl_ratio = 2.5;    // CFL / CFL_unsmoothed for the variable coefficients
 };
 
+// Smoothing coefficient of a cell in one direction: constant, or Jameson's
+// variable coefficient eps = max(0, ((R / (1 + psi r))^2 - 1) / 4), with R the
+// ratio of the CFL number to the unsmoothed one and r the ratio of the other
+// direction's spectral radius to this one's (Blazek, 2015, §9.4).
+KOKKOS_INLINE_FUNCTION Real smooth_eps(const SmoothingParams& sp, Real lam_this, Real lam_other) {
+  if (sp.mode == Smoothing::Constant) return sp.eps;
+  const Real psi = 0.25;
+  const Real x = sp.cfl_ratio / (1.0 + psi * lam_other / lam_this);
+  return kmath::fmax(0.0, 0.25 * (x * x - 1.0));
+}
+
 // --- boundary conditions (boundary.cpp): one kernel per boundary type ---
 void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const BoundaryParams& bp);
 void apply_connections(const Geometry& g, const Field4& w, int nvar);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "mesh/partition.hpp"
 
 namespace osprey {
 namespace {
@@ -43,6 +44,7 @@ Boundaries make_boundaries(const std::vector<std::vector<mesh::BoundarySegment>>
   for (size_t b = 0; b < segs.size(); ++b) {
     for (size_t s = 0; s < segs[b].size(); ++s) {
       const auto& g = segs[b][s];
+      if (g.name == mesh::halo_segment_name()) continue;  // filled by the halo exchange
       Host& l = h[static_cast<int>(g.type)];
       const int n = g.end - g.begin;
       for (int k = 0; k < n; ++k) {

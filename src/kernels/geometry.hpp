@@ -9,6 +9,7 @@
 // across a physical boundary face, or the donor cell across a connection;
 // corner ghosts are extrapolated. The same rule serves every level.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ struct FaceGeometry {
   Field4 si, sj, fci, fcj;
 };
 
+struct HaloPlan;  // decomposed levels only (halo.hpp)
+
 struct Geometry {
   PackExtents ext;
   Field3 vol;        // cell volume (area in 2-D)
@@ -54,6 +57,9 @@ struct Geometry {
   Boundaries bc;
   int level = 0;
   std::vector<std::string> block_names;
+  // Set on the levels of a decomposed case: halo segments are filled by the
+  // exchange, reductions are global (halo.hpp).
+  std::shared_ptr<const HaloPlan> halo;
   FaceGeometry faces() const { return {si, sj, fci, fcj}; }
 };
 

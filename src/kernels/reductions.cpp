@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "kernels/parallel.hpp"
+
 namespace osprey {
 namespace {
 using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>;
@@ -24,6 +26,10 @@ ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
       s);
   ResidualNorms n;
   for (int b = 0; b < g.ext.nb; ++b) n.cells += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
+  if (g.halo) {  // decomposed: over all ranks
+    for (int v = 0; v < NVAR; ++v) s.v[v] = par::sum(s.v[v]);
+    n.cells = par::sum(n.cells);
+  }
   for (int v = 0; v < NVAR; ++v) n.rms[v] = std::sqrt(s.v[v] / static_cast<Real>(n.cells));
   return n;
 }
@@ -48,7 +54,12 @@ BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
       },
       Kokkos::Min<long>(first));
   BadCell bc;
-  if (first == Kokkos::reduction_identity<long>::min()) return bc;
+  const bool here = first != Kokkos::reduction_identity<long>::min();
+  if (g.halo && par::max(here ? 1.0 : 0.0) > 0.0 && !here) {
+    bc.found = true;  // on another rank (which reports the cell)
+    return bc;
+  }
+  if (!here) return bc;
   bc.found = true;
   bc.i = static_cast<int>(first % nim);
   bc.j = static_cast<int>((first / nim) % njm);
@@ -65,7 +76,8 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
                                 Real xref, Real yref) {
   const FaceList& fl = g.bc.wall;
   WallForces out;
-  if (fl.n == 0) return out;
+  // A rank of a decomposed level may hold no wall, but joins the global sum.
+  if (fl.n == 0 && !g.halo) return out;
   const Field3 p = f.p;
   const FaceGeometry fg = g.faces();
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
@@ -93,6 +105,8 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
         acc.v[2] += (x - xref) * Fy - (y - yref) * Fx;
       },
       s);
+  if (g.halo)
+    for (int k = 0; k < 3; ++k) s.v[k] = par::sum(s.v[k]);
   out.fx = s.v[0];
   out.fy = s.v[1];
   out.mz = s.v[2];

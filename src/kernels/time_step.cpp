@@ -2,6 +2,7 @@
 // residual smoothing (scalar tridiagonal solves along i then j lines), and the
 // Runge-Kutta stage update W^m = W^0 - alpha_m dt/vol R.
 #include "kernels/flow_fields.hpp"
+#include "kernels/halo.hpp"
 
 namespace osprey {
 
@@ -26,17 +27,6 @@ void stage_residual(const Geometry& g, const FlowFields& f) {
 }
 
 namespace {
-
-// Smoothing coefficient of a cell in one direction: constant, or Jameson's
-// variable coefficient eps = max(0, ((R / (1 + psi r))^2 - 1) / 4), with R the
-// ratio of the CFL number to the unsmoothed one and r the ratio of the other
-// direction's spectral radius to this one's (Blazek, 2015, §9.4).
-KOKKOS_INLINE_FUNCTION Real smooth_eps(const SmoothingParams& sp, Real lam_this, Real lam_other) {
-  if (sp.mode == Smoothing::Constant) return sp.eps;
-  const Real psi = 0.25;
-  const Real x = sp.cfl_ratio / (1.0 + psi * lam_other / lam_this);
-  return kmath::fmax(0.0, 0.25 * (x * x - 1.0));
-}
 
 // Thomas algorithm on one line of n cells (1 + 2 eps) x_k - eps (x_{k-1} + x_{k+1}) = r_k,
 // Neumann ends; `at(k, b, j, i)` maps the line index to a cell (a line may run
@@ -103,6 +93,7 @@ struct LineJThroughCut {
 
 void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
   if (sp.mode == Smoothing::Off) return;
+  if (g.halo) return halo_smooth_residual(g, f, sp);  // lines split over pieces and ranks
   const Field4 res = f.res, dp = f.tmp;
   const Field3 cp = f.scratch, li = f.lam_i, lj = f.lam_j;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;

@@ -1,0 +1,602 @@
+#include "kernels/halo.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include "core/error.hpp"
+#include "kernels/parallel.hpp"
+
+namespace osprey {
+
+using HostInt = Kokkos::View<int*, Layout, HostSpace>;
+using HostReal = Kokkos::View<Real*, Layout, HostSpace>;
+using RealBuf = Kokkos::View<Real*, Layout, MemSpace>;
+
+namespace {
+
+IntView1 upload(const std::string& label, const std::vector<int>& v) {
+  IntView1 d(label, std::max<size_t>(v.size(), 1));
+  auto h = Kokkos::create_mirror_view(d);
+  for (size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+
+// A cell of a piece: (global piece index, j, i) in the piece's local indices.
+struct CellRef {
+  int piece, j, i;
+};
+
+// One phase of the exchange: ghost cell <- donor cell pairs, this rank's side.
+struct Phase {
+  std::vector<int> peers;               // ranks exchanged with (this rank included)
+  std::vector<int> send_off, recv_off;  // per peer, into the cell lists (size peers + 1)
+  IntView1 sb, sj, si;                  // donor cells this rank sends (local block index)
+  IntView1 rb, rj, ri, rswap;           // ghost cells this rank fills, matched in order
+  int nsend = 0, nrecv = 0;
+};
+
+// The lines of one direction: this rank's segments, by stage (position along the line).
+struct Lines {
+  int stages = 0;
+  bool jdir = false;
+  std::vector<int> stage_off;  // local segments of stage s: [stage_off[s], stage_off[s+1])
+  IntView1 b, fixed, start, count, dir, first, last;
+  int n = 0;
+  // Carries between stage s and s+1 of the same line: per stage, per peer, the
+  // local segments that send (stage s) and receive (stage s+1), in line order.
+  struct Hop {
+    std::vector<int> peers;
+    std::vector<std::vector<int>> send, recv;  // local segment indices per peer
+  };
+  std::vector<Hop> fwd;  // fwd[s]: stage s -> s+1 (size stages - 1)
+  std::vector<Hop> bwd;  // bwd[s]: stage s+1 -> s
+};
+
+}  // namespace
+
+struct HaloPlan {
+  int rank = 0;
+  Phase conn, icut, jcut;
+  Lines ilines, jlines;
+};
+
+namespace {
+
+struct PieceGeom {
+  int ni, nj, i0, j0;  // at this level
+};
+
+// Pieces and original segments at multigrid level `lev` (indices halved lev times).
+std::vector<PieceGeom> level_pieces(const mesh::Partition& p, int lev) {
+  std::vector<PieceGeom> v;
+  for (auto& pc : p.pieces)
+    v.push_back({(pc.i1 - pc.i0) >> lev, (pc.j1 - pc.j0) >> lev, pc.i0 >> lev, pc.j0 >> lev});
+  return v;
+}
+
+int piece_index(const mesh::Partition& p, int b, int pi, int pj) {
+  int first = 0;
+  for (int k = 0; k < b; ++k) first += p.px[k] * p.py[k];
+  return first + pj * p.px[b] + pi;
+}
+
+// Piece of block b holding cell t along side s (level `lev` indices).
+int side_piece(const mesh::Partition& p, const mesh::Block& blk, int b, int side, int t, int lev) {
+  const int ni = blk.ni >> lev, nj = blk.nj >> lev;
+  const int i = side == 0 ? 0 : side == 1 ? ni - 1 : t;
+  const int j = side == 2 ? 0 : side == 3 ? nj - 1 : t;
+  return p.piece_at(b, i << lev, j << lev);
+}
+
+struct Pair {
+  CellRef ghost, donor;
+  int swap;
+};
+
+Phase make_phase(const std::vector<Pair>& pairs, const mesh::Partition& p, int me) {
+  // Pairs keep their global order inside each peer's list on both sides.
+  std::map<int, std::vector<const Pair*>> out, in;
+  for (auto& q : pairs) {
+    const int gr = p.pieces[q.ghost.piece].rank, dr = p.pieces[q.donor.piece].rank;
+    if (dr == me) out[gr].push_back(&q);
+    if (gr == me) in[dr].push_back(&q);
+  }
+  Phase ph;
+  std::vector<int> peers;
+  for (auto& [r, v] : out) peers.push_back(r);
+  for (auto& [r, v] : in)
+    if (!out.count(r)) peers.push_back(r);
+  std::sort(peers.begin(), peers.end());
+  ph.peers = peers;
+  std::vector<int> sb, sj, si, rb, rj, ri, rs;
+  ph.send_off.push_back(0);
+  ph.recv_off.push_back(0);
+  for (int r : peers) {
+    for (auto* q : out[r]) {
+      sb.push_back(p.pieces[q->donor.piece].local), sj.push_back(q->donor.j),
+          si.push_back(q->donor.i);
+    }
+    for (auto* q : in[r]) {
+      rb.push_back(p.pieces[q->ghost.piece].local), rj.push_back(q->ghost.j),
+          ri.push_back(q->ghost.i);
+      rs.push_back(q->swap);
+    }
+    ph.send_off.push_back(static_cast<int>(sb.size()));
+    ph.recv_off.push_back(static_cast<int>(rb.size()));
+  }
+  ph.nsend = static_cast<int>(sb.size());
+  ph.nrecv = static_cast<int>(rb.size());
+  ph.sb = upload("halo_sb", sb), ph.sj = upload("halo_sj", sj), ph.si = upload("halo_si", si);
+  ph.rb = upload("halo_rb", rb), ph.rj = upload("halo_rj", rj), ph.ri = upload("halo_ri", ri);
+  ph.rswap = upload("halo_rswap", rs);
+  return ph;
+}
+
+struct Seg {
+  int piece, fixed, start, count, dir;
+};
+
+Lines make_lines(const std::vector<std::vector<Seg>>& lines, const mesh::Partition& p, int me,
+                 bool jdir) {
+  Lines L;
+  L.jdir = jdir;
+  for (auto& l : lines) L.stages = std::max(L.stages, static_cast<int>(l.size()));
+  // Local segments ordered by stage, then line.
+  std::vector<std::vector<std::pair<int, int>>> by_stage(L.stages);  // (line, pos)
+  for (size_t li = 0; li < lines.size(); ++li)
+    for (size_t s = 0; s < lines[li].size(); ++s)
+      if (p.pieces[lines[li][s].piece].rank == me)
+        by_stage[s].emplace_back(static_cast<int>(li), static_cast<int>(s));
+  std::map<std::pair<int, int>, int> local;  // (line, pos) -> local segment
+  std::vector<int> b, fx, st, ct, dr, fi, la;
+  L.stage_off.push_back(0);
+  for (int s = 0; s < L.stages; ++s) {
+    for (auto [li, pos] : by_stage[s]) {
+      const Seg& g = lines[li][pos];
+      local[{li, pos}] = static_cast<int>(b.size());
+      b.push_back(p.pieces[g.piece].local), fx.push_back(g.fixed), st.push_back(g.start);
+      ct.push_back(g.count), dr.push_back(g.dir), fi.push_back(pos == 0);
+      la.push_back(pos + 1 == static_cast<int>(lines[li].size()));
+    }
+    L.stage_off.push_back(static_cast<int>(b.size()));
+  }
+  L.n = static_cast<int>(b.size());
+  L.b = upload("line_b", b), L.fixed = upload("line_fixed", fx), L.start = upload("line_start", st);
+  L.count = upload("line_count", ct), L.dir = upload("line_dir", dr),
+  L.first = upload("line_first", fi);
+  L.last = upload("line_last", la);
+  auto hop = [&](int s, bool forward) {
+    // forward: stage s sends to s+1; backward: stage s+1 sends to s.
+    std::map<int, std::vector<int>> snd, rcv;
+    for (size_t li = 0; li < lines.size(); ++li) {
+      if (static_cast<int>(lines[li].size()) <= s + 1) continue;
+      const int from = forward ? s : s + 1, to = forward ? s + 1 : s;
+      const int rf = p.pieces[lines[li][from].piece].rank, rt = p.pieces[lines[li][to].piece].rank;
+      if (rf == me) snd[rt].push_back(local.at({static_cast<int>(li), from}));
+      if (rt == me) rcv[rf].push_back(local.at({static_cast<int>(li), to}));
+    }
+    Lines::Hop h;
+    for (auto& [r, v] : snd) h.peers.push_back(r);
+    for (auto& [r, v] : rcv)
+      if (!snd.count(r)) h.peers.push_back(r);
+    std::sort(h.peers.begin(), h.peers.end());
+    for (int r : h.peers) {
+      h.send.push_back(snd[r]);
+      h.recv.push_back(rcv[r]);
+    }
+    return h;
+  };
+  for (int s = 0; s + 1 < L.stages; ++s) {
+    L.fwd.push_back(hop(s, true));
+    L.bwd.push_back(hop(s, false));
+  }
+  return L;
+}
+
+#ifdef OSPREY_HAVE_MPI
+constexpr bool kHostAccessible = Kokkos::SpaceAccessibility<HostSpace, MemSpace>::accessible;
+// GPU-aware MPI (OSPREY_GPU_AWARE_MPI=1): device buffers go to MPI directly.
+bool gpu_aware() {
+  static const bool on = [] {
+    const char* e = std::getenv("OSPREY_GPU_AWARE_MPI");
+    return e && e[0] == '1';
+  }();
+  return on;
+}
+#endif
+
+// Moves the packed send buffer to the receive buffer through MPI (self: a copy).
+void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me) {
+#ifdef OSPREY_HAVE_MPI
+  const bool direct = kHostAccessible || gpu_aware();
+  HostReal hs, hr;
+  Real* sp = sbuf.data();
+  Real* rp = rbuf.data();
+  if (!direct) {
+    hs = Kokkos::create_mirror_view_and_copy(HostSpace(), sbuf);
+    hr = Kokkos::create_mirror_view(rbuf);
+    sp = hs.data(), rp = hr.data();
+  }
+  std::vector<MPI_Request> req;
+  const MPI_Comm c = par::comm();
+  for (size_t k = 0; k < ph.peers.size(); ++k) {
+    const int r = ph.peers[k];
+    const int ns = (ph.send_off[k + 1] - ph.send_off[k]) * nval;
+    const int nr = (ph.recv_off[k + 1] - ph.recv_off[k]) * nval;
+    Real* s = sp + static_cast<size_t>(ph.send_off[k]) * nval;
+    Real* d = rp + static_cast<size_t>(ph.recv_off[k]) * nval;
+    if (r == me) {  // pieces of this rank: a copy in the buffers' space
+      if (kHostAccessible || !direct) {
+        std::copy(s, s + ns, d);
+      } else {
+        const size_t s0 = static_cast<size_t>(ph.send_off[k]) * nval;
+        const size_t r0 = static_cast<size_t>(ph.recv_off[k]) * nval;
+        Kokkos::deep_copy(Kokkos::subview(rbuf, std::make_pair(r0, r0 + nr)),
+                          Kokkos::subview(sbuf, std::make_pair(s0, s0 + ns)));
+      }
+      continue;
+    }
+    if (nr > 0) {
+      req.emplace_back();
+      MPI_Irecv(d, nr, MPI_DOUBLE, r, 71, c, &req.back());
+    }
+    if (ns > 0) {
+      req.emplace_back();
+      MPI_Isend(s, ns, MPI_DOUBLE, r, 71, c, &req.back());
+    }
+  }
+  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  if (!direct) Kokkos::deep_copy(rbuf, hr);
+#else
+  (void)ph, (void)me;
+  Kokkos::deep_copy(rbuf, sbuf);
+  (void)nval;
+#endif
+}
+
+// One phase for a cell field of nvar variables.
+void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
+  if (ph.peers.empty()) return;
+  RealBuf sbuf("halo_send", std::max(1, ph.nsend * nvar)),
+      rbuf("halo_recv", std::max(1, ph.nrecv * nvar));
+  const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri;
+  Kokkos::parallel_for(
+      "halo_pack", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
+        for (int v = 0; v < nvar; ++v) sbuf(k * nvar + v) = w(sb(k), v, sj(k), si(k));
+      });
+  Kokkos::fence();
+  exchange_buffers(ph, nvar, sbuf, rbuf, me);
+  Kokkos::parallel_for(
+      "halo_unpack", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
+        for (int v = 0; v < nvar; ++v) w(rb(k), v, rj(k), ri(k)) = rbuf(k * nvar + v);
+      });
+  Kokkos::fence();
+}
+
+// One phase for the ghost geometry: volume, centroid and the two cell direction
+// vectors (swapped where an I side meets a J side, as donor_ghosts does).
+void phase_geometry(const Phase& ph, const Geometry& g, int me) {
+  if (ph.peers.empty()) return;
+  constexpr int NV = 7;
+  RealBuf sbuf("halo_send", std::max(1, ph.nsend * NV)),
+      rbuf("halo_recv", std::max(1, ph.nrecv * NV));
+  const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri,
+                 sw = ph.rswap;
+  const Field3 vol = g.vol;
+  const Field4 xc = g.xc, sic = g.sic, sjc = g.sjc;
+  Kokkos::parallel_for(
+      "halo_pack_geometry", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
+        const int b = sb(k), j = sj(k), i = si(k);
+        Real* o = &sbuf(k * NV);
+        o[0] = vol(b, j, i);
+        for (int c = 0; c < 2; ++c) {
+          o[1 + c] = xc(b, c, j, i);
+          o[3 + c] = sic(b, c, j, i);
+          o[5 + c] = sjc(b, c, j, i);
+        }
+      });
+  Kokkos::fence();
+  exchange_buffers(ph, NV, sbuf, rbuf, me);
+  Kokkos::parallel_for(
+      "halo_unpack_geometry", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
+        const int b = rb(k), j = rj(k), i = ri(k);
+        const Real* o = &rbuf(k * NV);
+        const bool s = sw(k) != 0;
+        vol(b, j, i) = o[0];
+        for (int c = 0; c < 2; ++c) {
+          xc(b, c, j, i) = o[1 + c];
+          sic(b, c, j, i) = s ? o[5 + c] : o[3 + c];
+          sjc(b, c, j, i) = s ? o[3 + c] : o[5 + c];
+        }
+      });
+  Kokkos::fence();
+}
+
+// Carries of the line solves between stages (host side; nval values per segment).
+void exchange_carries(const Lines::Hop& h, int nval, const HostReal& out, const HostReal& in,
+                      int me) {
+#ifdef OSPREY_HAVE_MPI
+  std::vector<std::vector<Real>> sb(h.peers.size()), rb(h.peers.size());
+  std::vector<MPI_Request> req;
+  for (size_t k = 0; k < h.peers.size(); ++k) {
+    for (int s : h.send[k])
+      for (int v = 0; v < nval; ++v) sb[k].push_back(out(s * nval + v));
+    rb[k].resize(h.recv[k].size() * nval);
+    if (h.peers[k] == me) {
+      rb[k] = sb[k];
+      continue;
+    }
+    if (!rb[k].empty()) {
+      req.emplace_back();
+      MPI_Irecv(rb[k].data(), static_cast<int>(rb[k].size()), MPI_DOUBLE, h.peers[k], 72,
+                par::comm(), &req.back());
+    }
+    if (!sb[k].empty()) {
+      req.emplace_back();
+      MPI_Isend(sb[k].data(), static_cast<int>(sb[k].size()), MPI_DOUBLE, h.peers[k], 72,
+                par::comm(), &req.back());
+    }
+  }
+  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (size_t k = 0; k < h.peers.size(); ++k)
+    for (size_t n = 0; n < h.recv[k].size(); ++n)
+      for (int v = 0; v < nval; ++v) in(h.recv[k][n] * nval + v) = rb[k][n * nval + v];
+#else
+  (void)h, (void)nval, (void)out, (void)in, (void)me;
+#endif
+}
+
+// The cell of local segment s at step k.
+struct LineCells {
+  IntView1 b, fixed, start, dir;
+  bool jdir;
+  KOKKOS_INLINE_FUNCTION void at(int s, int k, int& bb, int& j, int& i) const {
+    bb = b(s);
+    const int r = start(s) + dir(s) * k;
+    if (jdir)
+      j = r, i = fixed(s);
+    else
+      j = fixed(s), i = r;
+  }
+};
+
+void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, const Field4& dprime,
+                 const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me) {
+  if (L.stages == 0) return;
+  constexpr int NC = NVAR + 1;
+  Kokkos::View<Real*, Layout, MemSpace> cin("line_cin", std::max(1, L.n * NC)),
+      cout("line_cout", std::max(1, L.n * NC));
+  HostReal cin_h("line_cin_h", cin.extent(0)), cout_h("line_cout_h", cout.extent(0));
+  const LineCells lc{L.b, L.fixed, L.start, L.dir, L.jdir};
+  const IntView1 cnt = L.count, first = L.first, last = L.last;
+  const SmoothingParams s = sp;
+  // Forward sweep, stage by stage: the same recursion as solve_line (time_step.cpp).
+  for (int st = 0; st < L.stages; ++st) {
+    Kokkos::parallel_for(
+        "residual_smoothing_lines_forward",
+        Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
+        KOKKOS_LAMBDA(int sg) {
+          const int n = cnt(sg);
+          const bool f = first(sg) != 0, l = last(sg) != 0;
+          Real cprev = f ? 0.0 : cin(sg * NC);
+          Real dprev[NVAR];
+          for (int v = 0; v < NVAR; ++v) dprev[v] = f ? 0.0 : cin(sg * NC + 1 + v);
+          for (int k = 0; k < n; ++k) {
+            int b, j, i;
+            lc.at(sg, k, b, j, i);
+            const Real e = smooth_eps(s, lam_this(b, j, i), lam_other(b, j, i));
+            const Real lo = (k > 0 || !f) ? -e : 0.0, up = (k < n - 1 || !l) ? -e : 0.0;
+            const Real diag = 1.0 - lo - up;
+            const Real m = diag - lo * cprev;
+            const Real c = up / m;
+            cprime(b, j, i) = c;
+            for (int v = 0; v < NVAR; ++v) {
+              const Real d = (res(b, v, j, i) - lo * dprev[v]) / m;
+              dprime(b, v, j, i) = d;
+              dprev[v] = d;
+            }
+            cprev = c;
+          }
+          cout(sg * NC) = cprev;
+          for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = dprev[v];
+        });
+    if (st + 1 < L.stages) {
+      Kokkos::deep_copy(cout_h, cout);
+      exchange_carries(L.fwd[st], NC, cout_h, cin_h, me);
+      Kokkos::deep_copy(cin, cin_h);
+    }
+  }
+  // Backward sweep, last stage first; the carry is the next part's first value.
+  for (int st = L.stages - 1; st >= 0; --st) {
+    Kokkos::parallel_for(
+        "residual_smoothing_lines_backward",
+        Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
+        KOKKOS_LAMBDA(int sg) {
+          const int n = cnt(sg);
+          const bool l = last(sg) != 0;
+          Real next[NVAR];
+          for (int v = 0; v < NVAR; ++v) next[v] = l ? 0.0 : cin(sg * NC + 1 + v);
+          for (int k = n - 1; k >= 0; --k) {
+            int b, j, i;
+            lc.at(sg, k, b, j, i);
+            for (int v = 0; v < NVAR; ++v) {
+              const Real x = dprime(b, v, j, i) - cprime(b, j, i) * next[v];
+              res(b, v, j, i) = x;
+              next[v] = x;
+            }
+          }
+          for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = next[v];
+        });
+    if (st > 0) {
+      Kokkos::deep_copy(cout_h, cout);
+      exchange_carries(L.bwd[st - 1], NC, cout_h, cin_h, me);
+      Kokkos::deep_copy(cin, cin_h);
+    }
+  }
+  Kokkos::fence();
+}
+
+}  // namespace
+
+Decomposition::Decomposition(const mesh::Grid& g, int ranks, int rank_, int multiple)
+    : global(g), part(mesh::partition_grid(g, ranks, multiple)), rank(rank_) {
+  local = mesh::local_grid(g, part, rank);
+  if (local.blocks.empty())
+    throw InputError("decomposition over " + std::to_string(ranks) + " ranks leaves rank " +
+                     std::to_string(rank) + " without cells: " + part.describe());
+}
+
+void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int lev) {
+  const mesh::Partition& p = d->part;
+  const mesh::Grid& G = d->global;
+  const int me = d->rank;
+  const auto pg = level_pieces(p, lev);
+  auto plan = std::make_shared<HaloPlan>();
+  plan->rank = me;
+  // Phase A: the original connections, cell by cell, as make_boundaries lists them.
+  {
+    std::vector<Pair> pairs;
+    for (size_t b = 0; b < G.blocks.size(); ++b)
+      for (auto& seg : G.blocks[b].segments) {
+        if (seg.type != mesh::BcType::Connection) continue;
+        const int begin = seg.begin >> lev, end = seg.end >> lev, dbeg = seg.donor_begin >> lev;
+        const int n = end - begin, side = static_cast<int>(seg.side),
+                  ds = static_cast<int>(seg.donor_side);
+        for (int k = 0; k < n; ++k) {
+          const int t = begin + k, dt = seg.reversed ? dbeg + n - 1 - k : dbeg + k;
+          const int P = side_piece(p, G.blocks[b], static_cast<int>(b), side, t, lev);
+          const int Q = side_piece(p, G.blocks[seg.donor_block], seg.donor_block, ds, dt, lev);
+          const int tp = t - (is_i_side(side) ? pg[P].j0 : pg[P].i0);
+          const int tq = dt - (is_i_side(ds) ? pg[Q].j0 : pg[Q].i0);
+          for (int l = 0; l < NG; ++l) {
+            Pair q;
+            q.ghost.piece = P, q.donor.piece = Q;
+            ghost_cell(side, tp, l, pg[P].ni, pg[P].nj, q.ghost.j, q.ghost.i);
+            interior_cell(ds, tq, l, pg[Q].ni, pg[Q].nj, q.donor.j, q.donor.i);
+            q.swap = is_i_side(side) != is_i_side(ds);
+            pairs.push_back(q);
+          }
+        }
+      }
+    plan->conn = make_phase(pairs, p, me);
+  }
+  // Phases B1 / B2: the cuts inside each block.
+  {
+    std::vector<Pair> pi_pairs, pj_pairs;
+    for (size_t P = 0; P < p.pieces.size(); ++P) {
+      const mesh::Piece& pc = p.pieces[P];
+      const int b = pc.block, px = p.px[b], py = p.py[b];
+      const int ni = pg[P].ni, nj = pg[P].nj;
+      const int jlo = pc.pj == 0 ? -NG : 0, jhi = pc.pj == py - 1 ? nj + NG : nj;
+      for (int dirn = -1; dirn <= 1; dirn += 2) {
+        const int qi = pc.pi + dirn;
+        if (qi < 0 || qi >= px) continue;
+        const int Q = piece_index(p, b, qi, pc.pj);
+        for (int j = jlo; j < jhi; ++j)
+          for (int l = 0; l < NG; ++l) {
+            Pair q;
+            q.ghost = {static_cast<int>(P), j, dirn > 0 ? ni + l : -1 - l};
+            q.donor = {Q, j, dirn > 0 ? l : pg[Q].ni - 1 - l};
+            q.swap = 0;
+            pi_pairs.push_back(q);
+          }
+      }
+      for (int dirn = -1; dirn <= 1; dirn += 2) {
+        const int qj = pc.pj + dirn;
+        if (qj < 0 || qj >= py) continue;
+        const int R = piece_index(p, b, pc.pi, qj);
+        for (int i = -NG; i < ni + NG; ++i)
+          for (int l = 0; l < NG; ++l) {
+            Pair q;
+            q.ghost = {static_cast<int>(P), dirn > 0 ? nj + l : -1 - l, i};
+            q.donor = {R, dirn > 0 ? l : pg[R].nj - 1 - l, i};
+            q.swap = 0;
+            pj_pairs.push_back(q);
+          }
+      }
+    }
+    plan->icut = make_phase(pi_pairs, p, me);
+    plan->jcut = make_phase(pj_pairs, p, me);
+  }
+  // Lines of the residual smoothing, as smooth_residual runs them on the whole grid.
+  {
+    std::vector<std::vector<Seg>> il, jl;
+    for (size_t b = 0; b < G.blocks.size(); ++b) {
+      const int B = static_cast<int>(b), ni = G.blocks[b].ni >> lev, nj = G.blocks[b].nj >> lev;
+      for (int j = 0; j < nj; ++j) {
+        std::vector<Seg> line;
+        const int pj = p.pieces[p.piece_at(B, 0, j << lev)].pj;
+        for (int pi = 0; pi < p.px[b]; ++pi) {
+          const int P = piece_index(p, B, pi, pj);
+          line.push_back({P, j - pg[P].j0, 0, pg[P].ni, 1});
+        }
+        il.push_back(line);
+      }
+      // Partner columns across JMin-JMin connections (make_boundaries' jline map).
+      std::vector<int> pb(ni, -1), pcol(ni, -1);
+      for (auto& seg : G.blocks[b].segments) {
+        if (seg.type != mesh::BcType::Connection || seg.side != mesh::Side::JMin ||
+            seg.donor_side != mesh::Side::JMin)
+          continue;
+        const int begin = seg.begin >> lev, end = seg.end >> lev, dbeg = seg.donor_begin >> lev;
+        const int n = end - begin;
+        for (int k = 0; k < n; ++k) {
+          pb[begin + k] = seg.donor_block;
+          pcol[begin + k] = seg.reversed ? dbeg + n - 1 - k : dbeg + k;
+        }
+      }
+      auto column = [&](int blk, int i, bool down, std::vector<Seg>& line) {
+        const int pi = p.pieces[p.piece_at(blk, i << lev, 0)].pi;
+        const int py = p.py[blk];
+        for (int k = 0; k < py; ++k) {
+          const int P = piece_index(p, blk, pi, down ? py - 1 - k : k);
+          line.push_back({P, i - pg[P].i0, down ? pg[P].nj - 1 : 0, pg[P].nj, down ? -1 : 1});
+        }
+      };
+      for (int i = 0; i < ni; ++i) {
+        const int d = pb[i], c = pcol[i];
+        std::vector<Seg> line;
+        if (d < 0) {
+          column(B, i, false, line);
+        } else if (B < d || (B == d && i < c)) {
+          // The joined line: down the partner column from its far end, then up this one.
+          column(d, c, true, line);
+          column(B, i, false, line);
+        } else {
+          continue;
+        }
+        jl.push_back(line);
+      }
+    }
+    plan->ilines = make_lines(il, p, me, false);
+    plan->jlines = make_lines(jl, p, me, true);
+  }
+  g.halo = plan;
+  // Ghost geometry across the halos: connections, then the local rules (mirror
+  // images, corners) with complete inputs, then the cuts.
+  phase_geometry(plan->conn, g, me);
+  fill_ghost_geometry(g);
+  phase_geometry(plan->icut, g, me);
+  phase_geometry(plan->jcut, g, me);
+}
+
+void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
+  if (!g.halo) return;
+  const HaloPlan& h = *g.halo;
+  Kokkos::fence();
+  phase_field(h.conn, w, nvar, h.rank);
+  fill_corner_ghosts(g, w, nvar);
+  phase_field(h.icut, w, nvar, h.rank);
+  phase_field(h.jcut, w, nvar, h.rank);
+}
+
+void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
+  const HaloPlan& h = *g.halo;
+  Kokkos::fence();
+  solve_lines(h.ilines, sp, f.res, f.tmp, f.scratch, f.lam_i, f.lam_j, h.rank);
+  solve_lines(h.jlines, sp, f.res, f.tmp, f.scratch, f.lam_j, f.lam_i, h.rank);
+}
+
+}  // namespace osprey

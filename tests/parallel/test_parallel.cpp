@@ -1,0 +1,185 @@
+// MPI end to end through `mpiexec ... osprey`: the ensemble mode (8 cases on 2
+// ranks in 2 groups, a failing case reported without stopping the others,
+// each case equal to its serial run) and the domain decomposition (forces after
+// a fixed number of cycles equal for 1, 2, 3 and 4 ranks to 1e-12 relative,
+// also with cuts along j; summary.json `ranks`).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kDir = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/";
+
+fs::path scratch(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("osprey_parallel_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+// Runs `osprey ARGS` on n ranks (one thread each); returns the exit code.
+int mpirun(int n, const std::string& args, const fs::path& log, const std::string& env = "") {
+  std::ostringstream cmd;
+  cmd << "OMP_NUM_THREADS=1 OSPREY_PYTHON=/bin/false " << env << " " << OSPREY_MPIEXEC
+      << " --allow-run-as-root --oversubscribe -n " << n << " " << OSPREY_BIN << " " << args << " >"
+      << log.string() << " 2>&1";
+  const int rc = std::system(cmd.str().c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// sweep.csv as rows of column -> value (no quoted commas in these tests).
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> head;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(c);
+    if (!l.empty() && l.back() == ',') v.push_back("");
+    return v;
+  };
+  if (std::getline(in, line)) head = split(line);
+  while (std::getline(in, line)) {
+    const auto v = split(line);
+    std::map<std::string, std::string> r;
+    for (size_t k = 0; k < head.size() && k < v.size(); ++k) r[head[k]] = v[k];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  return nlohmann::json::parse(slurp(dir / "summary.json"));
+}
+
+double rel(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(a), 1e-300);
+}
+
+}  // namespace
+
+TEST(Sweep, EightCasesOnTwoRanksInTwoGroups) {
+  const fs::path out = scratch("sweep_grid");
+  ASSERT_EQ(
+      mpirun(2, "sweep " + kDir + "sweep_grid.toml -o " + out.string(), out.string() + ".log"), 0)
+      << slurp(out.string() + ".log");
+  const auto rows = read_csv(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 8u);
+  std::map<std::string, int> per_group;
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.at("status"), "ok") << r.at("error");
+    EXPECT_EQ(r.at("ranks"), "1");
+    EXPECT_EQ(r.at("cycles"), "20");
+    EXPECT_TRUE(std::isfinite(std::stod(r.at("cl"))));
+    ++per_group[r.at("group")];
+  }
+  // Both groups took cases from the shared queue.
+  EXPECT_EQ(per_group.size(), 2u);
+  // Grid order: the last key varies fastest.
+  EXPECT_EQ(rows[0].at("flow.mach"), "0.5");
+  EXPECT_EQ(rows[0].at("multigrid.levels"), "1");
+  EXPECT_EQ(rows[1].at("multigrid.levels"), "2");
+  EXPECT_EQ(rows[7].at("flow.mach"), "0.75");
+  // A case of the sweep is exactly its serial run.
+  const fs::path one = scratch("sweep_grid_case5");
+  ASSERT_EQ(mpirun(1,
+                   "run " + kDir + "small_case.toml -q -o " + one.string() +
+                       " --set run.max_iterations=20 --set flow.mach=0.7 --set multigrid.levels=2",
+                   one.string() + ".log"),
+            0);
+  const auto s1 = summary(one), s5 = summary(out / "case_005");
+  EXPECT_EQ(s1["cl"].get<double>(), s5["cl"].get<double>());
+  EXPECT_EQ(s1["cd"].get<double>(), s5["cd"].get<double>());
+}
+
+TEST(Sweep, FailedCaseIsReportedAndOthersRun) {
+  const fs::path out = scratch("sweep_list");
+  // Exit status 5: the sweep finished, some cases failed.
+  EXPECT_EQ(
+      mpirun(2, "sweep " + kDir + "sweep_list.toml -o " + out.string(), out.string() + ".log"), 5)
+      << slurp(out.string() + ".log");
+  const auto rows = read_csv(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("status"), "ok");
+  EXPECT_EQ(rows[1].at("status"), "failed");
+  EXPECT_NE(rows[1].at("error").find("multigrid.levels = 6"), std::string::npos)
+      << rows[1].at("error");
+  EXPECT_EQ(rows[2].at("status"), "ok");
+  EXPECT_EQ(rows[2].at("flow.alpha_deg"), "2.0");
+  EXPECT_TRUE(fs::exists(out / "case_001" / "error.txt"));
+}
+
+TEST(Sweep, GroupsOfTwoRanksRunDecomposedCases) {
+  const fs::path out = scratch("sweep_groups2");
+  ASSERT_EQ(
+      mpirun(4, "sweep " + kDir + "sweep_grid.toml -g 2 -o " + out.string(), out.string() + ".log"),
+      0)
+      << slurp(out.string() + ".log");
+  const auto rows = read_csv(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 8u);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.at("status"), "ok") << r.at("error");
+    EXPECT_EQ(r.at("ranks"), "2");
+  }
+}
+
+// Forces of a decomposed run against the serial run: 1e-12 relative.
+void expect_rank_independent(const std::vector<int>& ranks, const std::string& env,
+                             const std::string& sets) {
+  const fs::path ref = scratch("ranks1" + std::to_string(std::hash<std::string>{}(env + sets)));
+  ASSERT_EQ(mpirun(1, "run " + kDir + "small_case.toml -q -o " + ref.string() + sets,
+                   ref.string() + ".log"),
+            0)
+      << slurp(ref.string() + ".log");
+  const auto a = summary(ref);
+  for (int n : ranks) {
+    const fs::path o =
+        scratch("ranks" + std::to_string(n) + std::to_string(std::hash<std::string>{}(env + sets)));
+    ASSERT_EQ(mpirun(n, "run " + kDir + "small_case.toml -q -o " + o.string() + sets,
+                     o.string() + ".log", env),
+              0)
+        << slurp(o.string() + ".log");
+    const auto b = summary(o);
+    EXPECT_EQ(b["ranks"].get<int>(), n);
+    EXPECT_EQ(b["cells"], a["cells"]);
+    EXPECT_EQ(b["cycles"], a["cycles"]);
+    for (const char* k : {"cl", "cd", "cm"})
+      EXPECT_LE(rel(a[k].get<double>(), b[k].get<double>()), 1e-12)
+          << n << " ranks, " << k << ": " << a[k].get<double>() << " vs " << b[k].get<double>();
+  }
+}
+
+TEST(Decomposition, ForcesEqualOn1To4Ranks) {
+  expect_rank_independent({2, 3, 4}, "", "");
+}
+
+TEST(Decomposition, CutsAlongJAndFourPieceCorners) {
+  // Two pieces along j per block: 2 ranks cut j only, 4 ranks cut i and j.
+  expect_rank_independent({2, 4}, "OSPREY_PIECES_J=2", "");
+}
+
+TEST(Decomposition, SingleGridWithoutMultigrid) {
+  expect_rank_independent({3}, "", " --set multigrid.levels=1");
+}
