@@ -165,9 +165,14 @@ void expect_rank_independent(const std::vector<int>& ranks, const std::string& e
     EXPECT_EQ(b["ranks"].get<int>(), n);
     EXPECT_EQ(b["cells"], a["cells"]);
     EXPECT_EQ(b["cycles"], a["cycles"]);
-    for (const char* k : {"cl", "cd", "cm"})
+    for (const char* k : {"cl", "cd"})
       EXPECT_LE(rel(a[k].get<double>(), b[k].get<double>()), 1e-12)
           << n << " ranks, " << k << ": " << a[k].get<double>() << " vs " << b[k].get<double>();
+    // C_m is small here (~1e-3, a difference of larger moments), so the same
+    // absolute round-off is a larger relative one: 1e-12 of C_l instead.
+    EXPECT_LE(std::abs(a["cm"].get<double>() - b["cm"].get<double>()),
+              1e-12 * std::abs(a["cl"].get<double>()))
+        << n << " ranks, cm: " << a["cm"].get<double>() << " vs " << b["cm"].get<double>();
   }
 }
 
