@@ -17,6 +17,7 @@
 #include "driver/case_options.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/parallel_outputs.hpp"
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
@@ -96,7 +97,7 @@ int run_case(const RunArgs& a) {
     io::FileData d = flow_file_data(solver, false);
     d.attributes["iteration"] = static_cast<double>(it);
     d.attributes["residual_reference"] = r0;
-    if (root) io::write_file(ckpt, d, false);
+    write_flow_file(solver, ckpt, d, false);  // root, or all ranks collectively
   };
 
   long it = it0;
@@ -118,10 +119,10 @@ int run_case(const RunArgs& a) {
       }
       m << "; last good checkpoint: "
         << (std::filesystem::exists(ckpt) ? ckpt : std::string("none written"));
+      // The broken state, for a look in ParaView; the checkpoint stays untouched.
+      write_flow_file(solver, out + "/diverged.h5", flow_file_data(solver, true), true);
       if (root) {
         write_file_atomic(out + "/history.csv", hist.str());
-        // The broken state, for a look in ParaView; the checkpoint stays untouched.
-        io::write_file(out + "/diverged.h5", flow_file_data(solver, true), true);
         m << "; state at failure: " << out << "/diverged.xdmf";
       }
       throw DivergenceError(m.str());
@@ -175,10 +176,11 @@ int run_case(const RunArgs& a) {
   co = solver.coefficients();
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   const long iters = it - it0;
+  if (cfg.boolean("output.flow_file"))
+    write_flow_file(solver, out + "/flow.h5", flow_file_data(solver, true), true);
   if (root) {
     write_file_atomic(out + "/history.csv", hist.str());
     write_surface_csv(solver, out + "/surface.csv");
-    if (cfg.boolean("output.flow_file")) io::write_file(out + "/flow.h5", flow_file_data(solver, true), true);
     nlohmann::json j;
     j["case"] = name;
     j["cells"] = solver.cells();

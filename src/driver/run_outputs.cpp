@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
 
 namespace osprey::driver {
@@ -63,6 +64,7 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
 
 void load_state(FlowSolver& s, const std::string& file) {
   const io::FileData d = io::read_file(file);
+  if (s.decomposition()) return load_state_decomposed(s, d, file);  // pieces of the whole grid
   const Geometry& g = s.geometry();
   if (static_cast<int>(d.blocks.size()) != g.ext.nb)
     throw InputError(file + ": " + std::to_string(d.blocks.size()) + " blocks, the grid has " +

@@ -57,6 +57,8 @@ void write_text_attr(hid_t obj, const std::string& file, const std::string& name
   check(a >= 0 && H5Awrite(a, t, v.c_str()) >= 0, file, "writing attribute " + name);
 }
 
+}  // namespace
+
 std::string xdmf_text(const std::string& h5name, const FileData& d) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
@@ -97,8 +99,6 @@ std::string xdmf_text(const std::string& h5name, const FileData& d) {
   return x.str();
 }
 
-}  // namespace
-
 void write_file(const std::string& h5path, const FileData& d, bool xdmf) {
   const std::string tmp = temp_name_for(h5path);
   {
@@ -136,10 +136,13 @@ FileData read_file(const std::string& h5path) {
   if (!std::filesystem::exists(h5path)) throw IoError(h5path + ": file not found");
   H5Handle f(H5Fopen(h5path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   check(f >= 0, h5path, "opening");
-  // File attributes (numbers only; text attributes are informational).
-  const int nattr = H5Aget_num_attrs(f);
+  // File attributes (numbers only; text attributes are informational). They sit
+  // on the root group: H5Aget_num_attrs does not take a file id.
+  H5Handle root(H5Gopen2(f, "/", H5P_DEFAULT), H5Gclose);
+  check(root >= 0, h5path, "opening the root group");
+  const int nattr = H5Aget_num_attrs(root);
   for (int a = 0; a < nattr; ++a) {
-    H5Handle at(H5Aopen_by_idx(f, ".", H5_INDEX_NAME, H5_ITER_INC, a, H5P_DEFAULT, H5P_DEFAULT),
+    H5Handle at(H5Aopen_by_idx(root, ".", H5_INDEX_NAME, H5_ITER_INC, a, H5P_DEFAULT, H5P_DEFAULT),
                 H5Aclose);
     char name[256];
     H5Aget_name(at, sizeof name, name);

@@ -29,6 +29,10 @@ struct FileData {
 // Fields named "velocity_x"/"velocity_y" also appear as one XDMF vector "velocity".
 void write_file(const std::string& h5path, const FileData& data, bool xdmf);
 
+// The XDMF description of `d` (block names, sizes and cell field names; the
+// values are not used) for the HDF5 file named `h5name`.
+std::string xdmf_text(const std::string& h5name, const FileData& d);
+
 // Reads a file written by write_file (all cell fields). Throws IoError naming the
 // file and the missing item.
 FileData read_file(const std::string& h5path);

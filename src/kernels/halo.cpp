@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "kernels/parallel.hpp"
@@ -60,6 +61,10 @@ struct HaloPlan {
   int rank = 0;
   Phase conn, icut, jcut;
   Lines ilines, jlines;
+  // Position of each local wall face (face-list order) in the wall face list
+  // of the undivided grid, and that list's length.
+  std::vector<int> wall_key;
+  int wall_total = 0;
 };
 
 namespace {
@@ -573,6 +578,35 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
     plan->ilines = make_lines(il, p, me, false);
     plan->jlines = make_lines(jl, p, me, true);
   }
+  // Wall faces: the undivided list runs over blocks, their wall segments, cells.
+  {
+    std::vector<std::vector<int>> offset(G.blocks.size());
+    int total = 0;
+    for (size_t b = 0; b < G.blocks.size(); ++b)
+      for (auto& seg : G.blocks[b].segments) {
+        offset[b].push_back(total);
+        if (seg.type == mesh::BcType::Wall) total += (seg.end - seg.begin) >> lev;
+      }
+    plan->wall_total = total;
+    for (size_t P = 0; P < p.pieces.size(); ++P) {
+      const mesh::Piece& pc = p.pieces[P];
+      if (pc.rank != me) continue;
+      const mesh::Block& lb = d->local.blocks[pc.local];
+      for (auto& ls : lb.segments) {
+        if (ls.type != mesh::BcType::Wall || ls.name == mesh::halo_segment_name()) continue;
+        const bool iside = ls.side == mesh::Side::IMin || ls.side == mesh::Side::IMax;
+        const int off = iside ? pg[P].j0 : pg[P].i0;
+        for (int t = ls.begin >> lev; t < (ls.end >> lev); ++t) {
+          const int tg = t + off;
+          const auto& segs = G.blocks[pc.block].segments;
+          for (size_t so = 0; so < segs.size(); ++so)
+            if (segs[so].type == mesh::BcType::Wall && segs[so].side == ls.side &&
+                (segs[so].begin >> lev) <= tg && tg < (segs[so].end >> lev))
+              plan->wall_key.push_back(offset[pc.block][so] + tg - (segs[so].begin >> lev));
+        }
+      }
+    }
+  }
   g.halo = plan;
   // Ghost geometry across the halos: connections, then the local rules (mirror
   // images, corners) with complete inputs, then the cuts.
@@ -590,6 +624,40 @@ void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
   fill_corner_ghosts(g, w, nvar);
   phase_field(h.icut, w, nvar, h.rank);
   phase_field(h.jcut, w, nvar, h.rank);
+}
+
+void halo_ordered_wall_sum(const Geometry& g,
+                           const Kokkos::View<Real* [3], Layout, MemSpace>& terms, Real out[3]) {
+  const HaloPlan& h = *g.halo;
+  auto t = Kokkos::create_mirror_view_and_copy(HostSpace(), terms);
+  const int n = static_cast<int>(h.wall_key.size());
+  if (static_cast<int>(t.extent(0)) != n)
+    throw std::logic_error("halo_ordered_wall_sum: wall face list and plan differ");
+  // Every rank's (key, three terms), then the serial sum in the global order.
+  std::vector<Real> mine(4 * static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    mine[4 * k] = h.wall_key[k];
+    for (int c = 0; c < 3; ++c) mine[4 * k + 1 + c] = t(k, c);
+  }
+  std::vector<Real> all = mine;
+#ifdef OSPREY_HAVE_MPI
+  const int nr = par::size();
+  std::vector<int> counts(nr), displs(nr, 0);
+  int mc = static_cast<int>(mine.size());
+  MPI_Allgather(&mc, 1, MPI_INT, counts.data(), 1, MPI_INT, par::comm());
+  for (int r = 1; r < nr; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+  all.resize(static_cast<size_t>(displs[nr - 1] + counts[nr - 1]));
+  MPI_Allgatherv(mine.data(), mc, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 par::comm());
+#endif
+  std::vector<Real> ordered(3 * static_cast<size_t>(h.wall_total), 0.0);
+  for (size_t k = 0; k + 3 < all.size(); k += 4) {
+    const int key = static_cast<int>(all[k]);
+    for (int c = 0; c < 3; ++c) ordered[3 * key + c] = all[k + 1 + c];
+  }
+  for (int c = 0; c < 3; ++c) out[c] = 0.0;
+  for (int key = 0; key < h.wall_total; ++key)
+    for (int c = 0; c < 3; ++c) out[c] += ordered[3 * key + c];
 }
 
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {

@@ -50,6 +50,14 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
 // boundary conditions of every piece.
 void halo_exchange(const Geometry& g, const Field4& w, int nvar);
 
+// Sum over all ranks of per-wall-face terms (n faces x 3, this rank's wall
+// face list of the level) in the face order of the undivided grid, one term
+// after the other as the serial reduction adds them: wall forces that do not
+// depend on the rank count, so neither does the point-vortex circulation fed
+// back from C_l.
+void halo_ordered_wall_sum(const Geometry& g,
+                           const Kokkos::View<Real* [3], Layout, MemSpace>& terms, Real out[3]);
+
 // Residual smoothing along the global lines (smooth_residual on a decomposed level).
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp);
 

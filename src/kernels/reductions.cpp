@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "kernels/halo.hpp"
 #include "kernels/parallel.hpp"
 
 namespace osprey {
@@ -83,6 +84,33 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   const bool linear = bp.linear_wall_pressure;
   const Real pinf = bp.far.fs.p;
+  if (g.halo) {
+    // Decomposed: the same per-face terms, summed in the serial face order.
+    Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
+    Kokkos::parallel_for(
+        "wall_pressure_force_terms", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
+          const int b = fb(k), sd = fs(k), t = ft(k);
+          const Real pw = wall_pressure(p, linear, b, sd, t, ni(b), nj(b));
+          int fj, fi;
+          boundary_face(sd, t, ni(b), nj(b), fj, fi);
+          const bool is = is_i_side(sd);
+          const Real sg = outward_sign(sd);
+          const Real sx = sg * (is ? fg.si(b, 0, fj, fi) : fg.sj(b, 0, fj, fi));
+          const Real sy = sg * (is ? fg.si(b, 1, fj, fi) : fg.sj(b, 1, fj, fi));
+          const Real x = is ? fg.fci(b, 0, fj, fi) : fg.fcj(b, 0, fj, fi);
+          const Real y = is ? fg.fci(b, 1, fj, fi) : fg.fcj(b, 1, fj, fi);
+          const Real Fx = (pw - pinf) * sx, Fy = (pw - pinf) * sy;
+          terms(k, 0) = Fx;
+          terms(k, 1) = Fy;
+          terms(k, 2) = (x - xref) * Fy - (y - yref) * Fx;
+        });
+    Real tot[3];
+    halo_ordered_wall_sum(g, terms, tot);
+    out.fx = tot[0];
+    out.fy = tot[1];
+    out.mz = tot[2];
+    return out;
+  }
   Sum4 s;
   Kokkos::parallel_reduce(
       "wall_pressure_forces", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
@@ -105,8 +133,6 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
         acc.v[2] += (x - xref) * Fy - (y - yref) * Fx;
       },
       s);
-  if (g.halo)
-    for (int k = 0; k < 3; ++k) s.v[k] = par::sum(s.v[k]);
   out.fx = s.v[0];
   out.fy = s.v[1];
   out.mz = s.v[2];

@@ -1,8 +1,9 @@
 // MPI end to end through `mpiexec ... osprey`: the ensemble mode (8 cases on 2
 // ranks in 2 groups, a failing case reported without stopping the others,
-// each case equal to its serial run) and the domain decomposition (forces after
-// a fixed number of cycles equal for 1, 2, 3 and 4 ranks to 1e-12 relative,
-// also with cuts along j; summary.json `ranks`).
+// each case equal to its serial run), the domain decomposition (forces after
+// a fixed number of cycles equal for 1, 2, 3 and 4 ranks, also with cuts along
+// j; summary.json `ranks`) and the parallel HDF5 files (one flow.h5 equal to
+// the serial one, restarts on another rank count).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -14,7 +15,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 #include <vector>
+
+#include "io/flow_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -145,18 +149,20 @@ TEST(Sweep, GroupsOfTwoRanksRunDecomposedCases) {
   }
 }
 
-// Forces of a decomposed run against the serial run: 1e-12 relative.
+// Forces of a decomposed run against the serial run: 1e-12 relative is the
+// requirement; with the wall forces summed in the serial face order the runs
+// are in fact bitwise equal (one thread per rank), which is asserted too.
 void expect_rank_independent(const std::vector<int>& ranks, const std::string& env,
                              const std::string& sets) {
-  const fs::path ref = scratch("ranks1" + std::to_string(std::hash<std::string>{}(env + sets)));
+  const std::string tag = std::to_string(std::hash<std::string>{}(env + sets));
+  const fs::path ref = scratch("ranks1_" + tag);
   ASSERT_EQ(mpirun(1, "run " + kDir + "small_case.toml -q -o " + ref.string() + sets,
                    ref.string() + ".log"),
             0)
       << slurp(ref.string() + ".log");
   const auto a = summary(ref);
   for (int n : ranks) {
-    const fs::path o =
-        scratch("ranks" + std::to_string(n) + std::to_string(std::hash<std::string>{}(env + sets)));
+    const fs::path o = scratch("ranks" + std::to_string(n) + "_" + tag);
     ASSERT_EQ(mpirun(n, "run " + kDir + "small_case.toml -q -o " + o.string() + sets,
                      o.string() + ".log", env),
               0)
@@ -165,14 +171,11 @@ void expect_rank_independent(const std::vector<int>& ranks, const std::string& e
     EXPECT_EQ(b["ranks"].get<int>(), n);
     EXPECT_EQ(b["cells"], a["cells"]);
     EXPECT_EQ(b["cycles"], a["cycles"]);
-    for (const char* k : {"cl", "cd"})
-      EXPECT_LE(rel(a[k].get<double>(), b[k].get<double>()), 1e-12)
-          << n << " ranks, " << k << ": " << a[k].get<double>() << " vs " << b[k].get<double>();
-    // C_m is small here (~1e-3, a difference of larger moments), so the same
-    // absolute round-off is a larger relative one: 1e-12 of C_l instead.
-    EXPECT_LE(std::abs(a["cm"].get<double>() - b["cm"].get<double>()),
-              1e-12 * std::abs(a["cl"].get<double>()))
-        << n << " ranks, cm: " << a["cm"].get<double>() << " vs " << b["cm"].get<double>();
+    for (const char* k : {"cl", "cd", "cm"}) {
+      EXPECT_LE(rel(a[k].get<double>(), b[k].get<double>()), 1e-12) << n << " ranks, " << k;
+      EXPECT_EQ(a[k].get<double>(), b[k].get<double>())
+          << n << " ranks, " << k << " not bitwise equal";
+    }
   }
 }
 
@@ -187,4 +190,56 @@ TEST(Decomposition, CutsAlongJAndFourPieceCorners) {
 
 TEST(Decomposition, SingleGridWithoutMultigrid) {
   expect_rank_independent({3}, "", " --set multigrid.levels=1");
+}
+
+// flow.h5 written collectively on 3 ranks holds the same blocks and values as
+// the serial file; checkpoints restart on another rank count and continue
+// exactly like the serial restart.
+TEST(ParallelIo, OneFlowFileAndRestartOnAnotherRankCount) {
+  const std::string sets = " --set output.flow_file=true --set run.max_iterations=20";
+  const fs::path s1 = scratch("io1"), s3 = scratch("io3");
+  ASSERT_EQ(mpirun(1, "run " + kDir + "small_case.toml -q -o " + s1.string() + sets,
+                   s1.string() + ".log"),
+            0)
+      << slurp(s1.string() + ".log");
+  ASSERT_EQ(mpirun(3, "run " + kDir + "small_case.toml -q -o " + s3.string() + sets,
+                   s3.string() + ".log"),
+            0)
+      << slurp(s3.string() + ".log");
+  const osprey::io::FileData f1 = osprey::io::read_file((s1 / "flow.h5").string());
+  const osprey::io::FileData f3 = osprey::io::read_file((s3 / "flow.h5").string());
+  ASSERT_EQ(f1.blocks.size(), f3.blocks.size());
+  for (size_t b = 0; b < f1.blocks.size(); ++b) {
+    EXPECT_EQ(f1.blocks[b].ni, f3.blocks[b].ni);
+    EXPECT_EQ(f1.blocks[b].nj, f3.blocks[b].nj);
+    EXPECT_EQ(f1.blocks[b].x, f3.blocks[b].x);
+    EXPECT_EQ(f1.blocks[b].y, f3.blocks[b].y);
+    ASSERT_EQ(f1.blocks[b].cell_fields.size(), f3.blocks[b].cell_fields.size());
+    for (size_t k = 0; k < f1.blocks[b].cell_fields.size(); ++k) {
+      EXPECT_EQ(f1.blocks[b].cell_fields[k].first, f3.blocks[b].cell_fields[k].first);
+      EXPECT_EQ(f1.blocks[b].cell_fields[k].second, f3.blocks[b].cell_fields[k].second)
+          << f1.blocks[b].cell_fields[k].first;
+    }
+  }
+  EXPECT_TRUE(fs::exists(s3 / "flow.xdmf"));
+  // Restarts: the serial continuation from the serial checkpoint is the reference.
+  auto restart = [&](int n, const fs::path& from, const std::string& name) {
+    const fs::path o = scratch(name);
+    EXPECT_EQ(mpirun(n,
+                     "run " + kDir + "small_case.toml -q -o " + o.string() + sets +
+                         " --set run.restart=" + (from / "checkpoint.h5").string(),
+                     o.string() + ".log"),
+              0)
+        << slurp(o.string() + ".log");
+    return summary(o);
+  };
+  const auto ref = restart(1, s1, "re11");
+  EXPECT_EQ(ref["iterations"].get<int>(), 40);
+  for (const auto& [n, from, name] :
+       {std::tuple<int, fs::path, std::string>{2, s1, "re12"}, {1, s3, "re31"}, {4, s3, "re34"}}) {
+    const auto r = restart(n, from, name);
+    for (const char* k : {"cl", "cd", "cm"})
+      EXPECT_LE(rel(ref[k].get<double>(), r[k].get<double>()), 1e-12) << name << " " << k;
+    EXPECT_EQ(ref["cl"].get<double>(), r["cl"].get<double>()) << name;
+  }
 }
