@@ -12,12 +12,13 @@ cycles=${1:-20}
 work=${TMPDIR:-/tmp}/osprey_strong_scaling_$$
 mkdir -p perf/results "$work"
 sets=(--set grid.cells_airfoil=384 --set grid.cells_wake=64 --set grid.cells_normal=128
-      --set run.max_iterations=$cycles --set run.residual_drop=30 --set output.plots=false
+      --set run.max_iterations=$cycles --set run.residual_drop=20 --set output.plots=false
       --set output.flow_file=false)
 run() {  # name ranks threads
-  OMP_NUM_THREADS=$3 OMP_PROC_BIND=false mpiexec --allow-run-as-root --oversubscribe --bind-to none \
+  OMP_NUM_THREADS=$3 OMP_PROC_BIND=false mpiexec --allow-run-as-root --oversubscribe --bind-to none --mca mpi_yield_when_idle 1 \
     -n "$2" "$bin" run inputs/naca0012_euler_m080_a125.toml -q -o "$work/$1" "${sets[@]}" >"$work/$1.log" 2>&1
 }
+trap 'rm -rf "$work"' EXIT
 run r1t1 1 1
 run r2t1 2 1
 run r1t2 1 2

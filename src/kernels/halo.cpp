@@ -36,7 +36,10 @@ struct Phase {
   IntView1 sb, sj, si;                  // donor cells this rank sends (local block index)
   IntView1 rb, rj, ri, rswap;           // ghost cells this rank fills, matched in order
   int nsend = 0, nrecv = 0;
+  // Packed buffers, allocated once for up to kMaxVals values per cell.
+  RealBuf sbuf, rbuf;
 };
+constexpr int kMaxVals = 7;  // the ghost geometry; cell fields have NVAR
 
 // The lines of one direction: this rank's segments, by stage (position along the line).
 struct Lines {
@@ -53,6 +56,9 @@ struct Lines {
   };
   std::vector<Hop> fwd;  // fwd[s]: stage s -> s+1 (size stages - 1)
   std::vector<Hop> bwd;  // bwd[s]: stage s+1 -> s
+  // Carries (c', d'[NVAR]) per local segment, device and host.
+  Kokkos::View<Real*, Layout, MemSpace> cin, cout;
+  Kokkos::View<Real*, Layout, HostSpace> cin_h, cout_h;
 };
 
 }  // namespace
@@ -136,6 +142,8 @@ Phase make_phase(const std::vector<Pair>& pairs, const mesh::Partition& p, int m
   ph.sb = upload("halo_sb", sb), ph.sj = upload("halo_sj", sj), ph.si = upload("halo_si", si);
   ph.rb = upload("halo_rb", rb), ph.rj = upload("halo_rj", rj), ph.ri = upload("halo_ri", ri);
   ph.rswap = upload("halo_rswap", rs);
+  ph.sbuf = RealBuf("halo_send", std::max(1, ph.nsend * kMaxVals));
+  ph.rbuf = RealBuf("halo_recv", std::max(1, ph.nrecv * kMaxVals));
   return ph;
 }
 
@@ -197,6 +205,11 @@ Lines make_lines(const std::vector<std::vector<Seg>>& lines, const mesh::Partiti
     L.fwd.push_back(hop(s, true));
     L.bwd.push_back(hop(s, false));
   }
+  const size_t nc = static_cast<size_t>(std::max(1, L.n * (NVAR + 1)));
+  L.cin = Kokkos::View<Real*, Layout, MemSpace>("line_cin", nc);
+  L.cout = Kokkos::View<Real*, Layout, MemSpace>("line_cout", nc);
+  L.cin_h = Kokkos::View<Real*, Layout, HostSpace>("line_cin_h", nc);
+  L.cout_h = Kokkos::View<Real*, Layout, HostSpace>("line_cout_h", nc);
   return L;
 }
 
@@ -264,8 +277,7 @@ void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const Real
 // One phase for a cell field of nvar variables.
 void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
   if (ph.peers.empty()) return;
-  RealBuf sbuf("halo_send", std::max(1, ph.nsend * nvar)),
-      rbuf("halo_recv", std::max(1, ph.nrecv * nvar));
+  const RealBuf sbuf = ph.sbuf, rbuf = ph.rbuf;
   const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri;
   Kokkos::parallel_for(
       "halo_pack", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
@@ -284,9 +296,8 @@ void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
 // vectors (swapped where an I side meets a J side, as donor_ghosts does).
 void phase_geometry(const Phase& ph, const Geometry& g, int me) {
   if (ph.peers.empty()) return;
-  constexpr int NV = 7;
-  RealBuf sbuf("halo_send", std::max(1, ph.nsend * NV)),
-      rbuf("halo_recv", std::max(1, ph.nrecv * NV));
+  constexpr int NV = kMaxVals;
+  const RealBuf sbuf = ph.sbuf, rbuf = ph.rbuf;
   const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri,
                  sw = ph.rswap;
   const Field3 vol = g.vol;
@@ -371,9 +382,8 @@ void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, c
                  const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me) {
   if (L.stages == 0) return;
   constexpr int NC = NVAR + 1;
-  Kokkos::View<Real*, Layout, MemSpace> cin("line_cin", std::max(1, L.n * NC)),
-      cout("line_cout", std::max(1, L.n * NC));
-  HostReal cin_h("line_cin_h", cin.extent(0)), cout_h("line_cout_h", cout.extent(0));
+  const auto cin = L.cin, cout = L.cout;
+  const HostReal cin_h = L.cin_h, cout_h = L.cout_h;
   const LineCells lc{L.b, L.fixed, L.start, L.dir, L.jdir};
   const IntView1 cnt = L.count, first = L.first, last = L.last;
   const SmoothingParams s = sp;
