@@ -178,9 +178,9 @@ int run_case(const RunArgs& a) {
   const long iters = it - it0;
   if (cfg.boolean("output.flow_file"))
     write_flow_file(solver, out + "/flow.h5", flow_file_data(solver, true), true);
+  write_surface_csv(solver, out + "/surface.csv");  // every rank (decomposed: gathered)
   if (root) {
     write_file_atomic(out + "/history.csv", hist.str());
-    write_surface_csv(solver, out + "/surface.csv");
     nlohmann::json j;
     j["case"] = name;
     j["cells"] = solver.cells();

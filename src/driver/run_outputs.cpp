@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/environment.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
 
@@ -92,7 +93,10 @@ void load_state(FlowSolver& s, const std::string& file) {
 
 void write_surface_csv(FlowSolver& s, const std::string& path) {
   s.update_auxiliary();
-  const WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  // Decomposed: every rank's faces, in the serial order; rank 0 writes.
+  if (s.decomposition()) wd = gather_wall_faces(s, wd);
+  if (!Environment::root()) return;
   const FreeStream fs = s.options().bc.far.fs;
   std::ostringstream os;
   os.precision(10);

@@ -670,6 +670,13 @@ void halo_ordered_wall_sum(const Geometry& g,
     for (int c = 0; c < 3; ++c) out[c] += ordered[3 * key + c];
 }
 
+const std::vector<int>& halo_wall_keys(const Geometry& g) {
+  return g.halo->wall_key;
+}
+int halo_wall_total(const Geometry& g) {
+  return g.halo->wall_total;
+}
+
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
   const HaloPlan& h = *g.halo;
   Kokkos::fence();

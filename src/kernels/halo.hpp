@@ -58,6 +58,11 @@ void halo_exchange(const Geometry& g, const Field4& w, int nvar);
 void halo_ordered_wall_sum(const Geometry& g,
                            const Kokkos::View<Real* [3], Layout, MemSpace>& terms, Real out[3]);
 
+// Position of each wall face of `g` (face-list order) in the wall face list of
+// the undivided grid, and that list's length (for gathered surface outputs).
+const std::vector<int>& halo_wall_keys(const Geometry& g);
+int halo_wall_total(const Geometry& g);
+
 // Residual smoothing along the global lines (smooth_residual on a decomposed level).
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp);
 

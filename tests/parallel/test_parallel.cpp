@@ -222,6 +222,8 @@ TEST(ParallelIo, OneFlowFileAndRestartOnAnotherRankCount) {
     }
   }
   EXPECT_TRUE(fs::exists(s3 / "flow.xdmf"));
+  // surface.csv gathers every rank's wall faces in the serial order.
+  EXPECT_EQ(slurp(s1 / "surface.csv"), slurp(s3 / "surface.csv"));
   // Restarts: the serial continuation from the serial checkpoint is the reference.
   auto restart = [&](int n, const fs::path& from, const std::string& name) {
     const fs::path o = scratch(name);
