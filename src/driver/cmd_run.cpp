@@ -21,6 +21,7 @@
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
+#include "kernels/halo.hpp"
 #include "mesh/grid_options.hpp"
 
 namespace osprey::driver {
@@ -74,6 +75,7 @@ int run_case(const RunArgs& a) {
   say("osprey run " + a.case_file + ": " + std::to_string(solver.cells()) + " cells, " +
       std::to_string(solver.levels()) + " grid level(s), M " + fmt(opt.bc.far.fs.mach) +
       ", alpha " + fmt(cfg.real("flow.alpha_deg")) + " deg");
+  if (const Decomposition* d = solver.decomposition()) say("decomposition: " + d->part.describe());
   if (root) write_file_atomic(out + "/case.toml", cfg.dump());
 
   long it0 = 0;
