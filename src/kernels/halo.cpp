@@ -378,6 +378,47 @@ struct LineCells {
   }
 };
 
+// Forward Thomas sweep over one part of a line, continuing from the carry
+// (cprev, dprev) of the part before: solve_line's recursion (time_step.cpp),
+// with the line's ends where the part holds them (`f`, `l`).
+KOKKOS_INLINE_FUNCTION void forward_part(const SmoothingParams& s, const LineCells& lc, int sg,
+                                         int n, bool f, bool l, const Field4& res,
+                                         const Field4& dprime, const Field3& cprime,
+                                         const Field3& lam_this, const Field3& lam_other,
+                                         Real& cprev, Real dprev[NVAR]) {
+  for (int k = 0; k < n; ++k) {
+    int b, j, i;
+    lc.at(sg, k, b, j, i);
+    const Real e = smooth_eps(s, lam_this(b, j, i), lam_other(b, j, i));
+    const Real lo = (k > 0 || !f) ? -e : 0.0, up = (k < n - 1 || !l) ? -e : 0.0;
+    const Real diag = 1.0 - lo - up;
+    const Real m = diag - lo * cprev;
+    const Real c = up / m;
+    cprime(b, j, i) = c;
+    for (int v = 0; v < NVAR; ++v) {
+      const Real d = (res(b, v, j, i) - lo * dprev[v]) / m;
+      dprime(b, v, j, i) = d;
+      dprev[v] = d;
+    }
+    cprev = c;
+  }
+}
+
+// Back substitution over one part, from the first value `next` of the part after.
+KOKKOS_INLINE_FUNCTION void backward_part(const LineCells& lc, int sg, int n, const Field4& res,
+                                          const Field4& dprime, const Field3& cprime,
+                                          Real next[NVAR]) {
+  for (int k = n - 1; k >= 0; --k) {
+    int b, j, i;
+    lc.at(sg, k, b, j, i);
+    for (int v = 0; v < NVAR; ++v) {
+      const Real x = dprime(b, v, j, i) - cprime(b, j, i) * next[v];
+      res(b, v, j, i) = x;
+      next[v] = x;
+    }
+  }
+}
+
 void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, const Field4& dprime,
                  const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me) {
   if (L.stages == 0) return;
@@ -393,27 +434,12 @@ void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, c
         "residual_smoothing_lines_forward",
         Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
         KOKKOS_LAMBDA(int sg) {
-          const int n = cnt(sg);
           const bool f = first(sg) != 0, l = last(sg) != 0;
           Real cprev = f ? 0.0 : cin(sg * NC);
           Real dprev[NVAR];
           for (int v = 0; v < NVAR; ++v) dprev[v] = f ? 0.0 : cin(sg * NC + 1 + v);
-          for (int k = 0; k < n; ++k) {
-            int b, j, i;
-            lc.at(sg, k, b, j, i);
-            const Real e = smooth_eps(s, lam_this(b, j, i), lam_other(b, j, i));
-            const Real lo = (k > 0 || !f) ? -e : 0.0, up = (k < n - 1 || !l) ? -e : 0.0;
-            const Real diag = 1.0 - lo - up;
-            const Real m = diag - lo * cprev;
-            const Real c = up / m;
-            cprime(b, j, i) = c;
-            for (int v = 0; v < NVAR; ++v) {
-              const Real d = (res(b, v, j, i) - lo * dprev[v]) / m;
-              dprime(b, v, j, i) = d;
-              dprev[v] = d;
-            }
-            cprev = c;
-          }
+          forward_part(s, lc, sg, cnt(sg), f, l, res, dprime, cprime, lam_this, lam_other, cprev,
+                       dprev);
           cout(sg * NC) = cprev;
           for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = dprev[v];
         });
@@ -429,19 +455,10 @@ void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, c
         "residual_smoothing_lines_backward",
         Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
         KOKKOS_LAMBDA(int sg) {
-          const int n = cnt(sg);
           const bool l = last(sg) != 0;
           Real next[NVAR];
           for (int v = 0; v < NVAR; ++v) next[v] = l ? 0.0 : cin(sg * NC + 1 + v);
-          for (int k = n - 1; k >= 0; --k) {
-            int b, j, i;
-            lc.at(sg, k, b, j, i);
-            for (int v = 0; v < NVAR; ++v) {
-              const Real x = dprime(b, v, j, i) - cprime(b, j, i) * next[v];
-              res(b, v, j, i) = x;
-              next[v] = x;
-            }
-          }
+          backward_part(lc, sg, cnt(sg), res, dprime, cprime, next);
           for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = next[v];
         });
     if (st > 0) {
