@@ -16,6 +16,11 @@ namespace osprey::driver {
 
 Environment::Environment(int& argc, char**& argv) {
 #ifdef OSPREY_HAVE_MPI
+  // Waiting ranks yield the core instead of spinning (Open MPI; users may set
+  // their own): on shared or oversubscribed nodes a spinning rank steals the
+  // core its peer needs to send the awaited message (2 ranks on this 2-core
+  // machine under load: 0.44 s per cycle spinning, 0.09 s yielding).
+  setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
 #endif
