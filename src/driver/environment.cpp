@@ -9,12 +9,18 @@
 #endif
 
 #include "kernels/kokkos_types.hpp"
+#include "kernels/parallel.hpp"
 #include "osprey/version.hpp"
 
 namespace osprey::driver {
 
 Environment::Environment(int& argc, char**& argv) {
 #ifdef OSPREY_HAVE_MPI
+  // Waiting ranks yield the core instead of spinning (Open MPI; users may set
+  // their own): on shared or oversubscribed nodes a spinning rank steals the
+  // core its peer needs to send the awaited message (2 ranks on this 2-core
+  // machine under load: 0.44 s per cycle spinning, 0.09 s yielding).
+  setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
 #endif
@@ -31,26 +37,14 @@ Environment::~Environment() {
 #endif
 }
 
+// The case communicator (kernels/parallel.hpp): the world for `osprey run`,
+// the group of ranks running the current case in `osprey sweep`.
 int Environment::rank() {
-#ifdef OSPREY_HAVE_MPI
-  int r = 0, init = 0;
-  MPI_Initialized(&init);
-  if (init) MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-#else
-  return 0;
-#endif
+  return par::rank();
 }
 
 int Environment::size() {
-#ifdef OSPREY_HAVE_MPI
-  int s = 1, init = 0;
-  MPI_Initialized(&init);
-  if (init) MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-#else
-  return 1;
-#endif
+  return par::size();
 }
 
 std::string version_line() {

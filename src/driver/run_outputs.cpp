@@ -5,6 +5,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/environment.hpp"
+#include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
 
 namespace osprey::driver {
@@ -63,6 +65,7 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
 
 void load_state(FlowSolver& s, const std::string& file) {
   const io::FileData d = io::read_file(file);
+  if (s.decomposition()) return load_state_decomposed(s, d, file);  // pieces of the whole grid
   const Geometry& g = s.geometry();
   if (static_cast<int>(d.blocks.size()) != g.ext.nb)
     throw InputError(file + ": " + std::to_string(d.blocks.size()) + " blocks, the grid has " +
@@ -90,7 +93,10 @@ void load_state(FlowSolver& s, const std::string& file) {
 
 void write_surface_csv(FlowSolver& s, const std::string& path) {
   s.update_auxiliary();
-  const WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  // Decomposed: every rank's faces, in the serial order; rank 0 writes.
+  if (s.decomposition()) wd = gather_wall_faces(s, wd);
+  if (!Environment::root()) return;
   const FreeStream fs = s.options().bc.far.fs;
   std::ostringstream os;
   os.precision(10);

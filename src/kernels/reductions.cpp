@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
+
 namespace osprey {
 namespace {
 using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>;
@@ -24,6 +27,10 @@ ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
       s);
   ResidualNorms n;
   for (int b = 0; b < g.ext.nb; ++b) n.cells += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
+  if (g.halo) {  // decomposed: over all ranks
+    for (int v = 0; v < NVAR; ++v) s.v[v] = par::sum(s.v[v]);
+    n.cells = par::sum(n.cells);
+  }
   for (int v = 0; v < NVAR; ++v) n.rms[v] = std::sqrt(s.v[v] / static_cast<Real>(n.cells));
   return n;
 }
@@ -48,7 +55,12 @@ BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
       },
       Kokkos::Min<long>(first));
   BadCell bc;
-  if (first == Kokkos::reduction_identity<long>::min()) return bc;
+  const bool here = first != Kokkos::reduction_identity<long>::min();
+  if (g.halo && par::max(here ? 1.0 : 0.0) > 0.0 && !here) {
+    bc.found = true;  // on another rank (which reports the cell)
+    return bc;
+  }
+  if (!here) return bc;
   bc.found = true;
   bc.i = static_cast<int>(first % nim);
   bc.j = static_cast<int>((first / nim) % njm);
@@ -65,12 +77,40 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
                                 Real xref, Real yref) {
   const FaceList& fl = g.bc.wall;
   WallForces out;
-  if (fl.n == 0) return out;
+  // A rank of a decomposed level may hold no wall, but joins the global sum.
+  if (fl.n == 0 && !g.halo) return out;
   const Field3 p = f.p;
   const FaceGeometry fg = g.faces();
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   const bool linear = bp.linear_wall_pressure;
   const Real pinf = bp.far.fs.p;
+  if (g.halo) {
+    // Decomposed: the same per-face terms, summed in the serial face order.
+    Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
+    Kokkos::parallel_for(
+        "wall_pressure_force_terms", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
+          const int b = fb(k), sd = fs(k), t = ft(k);
+          const Real pw = wall_pressure(p, linear, b, sd, t, ni(b), nj(b));
+          int fj, fi;
+          boundary_face(sd, t, ni(b), nj(b), fj, fi);
+          const bool is = is_i_side(sd);
+          const Real sg = outward_sign(sd);
+          const Real sx = sg * (is ? fg.si(b, 0, fj, fi) : fg.sj(b, 0, fj, fi));
+          const Real sy = sg * (is ? fg.si(b, 1, fj, fi) : fg.sj(b, 1, fj, fi));
+          const Real x = is ? fg.fci(b, 0, fj, fi) : fg.fcj(b, 0, fj, fi);
+          const Real y = is ? fg.fci(b, 1, fj, fi) : fg.fcj(b, 1, fj, fi);
+          const Real Fx = (pw - pinf) * sx, Fy = (pw - pinf) * sy;
+          terms(k, 0) = Fx;
+          terms(k, 1) = Fy;
+          terms(k, 2) = (x - xref) * Fy - (y - yref) * Fx;
+        });
+    Real tot[3];
+    halo_ordered_wall_sum(g, terms, tot);
+    out.fx = tot[0];
+    out.fy = tot[1];
+    out.mz = tot[2];
+    return out;
+  }
   Sum4 s;
   Kokkos::parallel_reduce(
       "wall_pressure_forces", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
