@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "driver/unsteady_options.hpp"
 #include "driver/viscous_options.hpp"
 #include "mesh/grid_options.hpp"
 
@@ -11,7 +12,10 @@ namespace osprey::driver {
 void declare_case_options(Schema& s) {
   s.section("case", "What the case is.");
   s.add("case.name", OptType::String, "Name used in outputs and messages").def("");
-  s.choice("case.type", {"steady"}, "Kind of run: steady (pseudo-time to a steady state)")
+  s.choice("case.type", {"steady", "forced", "aeroelastic"},
+           "Kind of run: steady (pseudo-time to a steady state), forced (prescribed sinusoidal "
+           "pitch/heave from the steady state) or aeroelastic (the typical section coupled to "
+           "the flow; [unsteady], [structure], [motion])")
       .def("steady");
 
   s.section("flow", "Free-stream conditions and the flow model (SPEC §2, §4).");
@@ -109,6 +113,8 @@ void declare_case_options(Schema& s) {
   s.add("output.plots", OptType::Bool, "Write PNG plots of C_p and the convergence history").def(true);
   s.add("output.moment_x", OptType::Real, "Moment reference point x/c").def(0.25);
   s.add("output.moment_y", OptType::Real, "Moment reference point y/c").def(0.0);
+
+  declare_unsteady_options(s);  // [unsteady], [structure], [motion]
 }
 
 SolverOptions solver_options(const Config& c) {

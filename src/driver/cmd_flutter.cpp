@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "driver/cfd_aero_model.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
@@ -52,8 +53,16 @@ class RecordingModel : public st::AeroModel {
   std::string dir_;
 };
 
-std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method) {
-  // flutter.aero selects the plug-in; only the analytic model exists so far.
+std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method,
+                                          const std::string& out = "") {
+  // flutter.aero selects the plug-in: coupled CFD runs of a case file, or analytic.
+  if (cfg.string("flutter.aero") == "cfd") {
+    if (!cfg.has("flutter.case"))
+      throw InputError(cfg.source() + ": key 'flutter.case': aero = \"cfd\" needs the "
+                       "aeroelastic case file to run");
+    return std::make_unique<CfdAeroModel>(cfg.file("flutter.case"), st::section_from_config(cfg),
+                                          out.empty() ? "" : out + "/runs", false);
+  }
   return std::make_unique<st::AnalyticAeroModel>(
       st::section_from_config(cfg), st::thin_airfoil_from_config(cfg), method,
       st::time_domain_from_config(cfg), st::motion_from_config(cfg));
@@ -81,7 +90,6 @@ void run_flutter(const FlutterCliOptions& o) {
   Config cfg = Config::load(schema, o.file, o.sets);
   st::FlutterSearchOptions search = st::flutter_search_from_config(cfg);
   auto method = st::analytic_method_from_config(cfg);
-  auto model = make_model(cfg, method);
   std::vector<double> machs = cfg.reals("flutter.mach");
   if (machs.empty())
     throw InputError(o.file + ": key 'flutter.mach': give at least one Mach number");
@@ -90,6 +98,8 @@ void run_flutter(const FlutterCliOptions& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
+  auto model = make_model(cfg, method, out);
+  const bool cfd = cfg.string("flutter.aero") == "cfd";
   write_file_atomic(out + "/case.toml", cfg.dump());
 
   std::unique_ptr<RecordingModel> recorder;
@@ -103,7 +113,7 @@ void run_flutter(const FlutterCliOptions& o) {
 
   // The eigenvalue analysis of the same linear system, as a reference for the time domain.
   std::unique_ptr<st::AeroModel> reference;
-  if (method == st::AnalyticAeroModel::Method::TimeDomain)
+  if (method == st::AnalyticAeroModel::Method::TimeDomain && !cfd)
     reference = make_model(cfg, st::AnalyticAeroModel::Method::Eigenvalues);
 
   std::ostringstream sweep, pts;

@@ -19,6 +19,7 @@
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
+#include "driver/unsteady_run.hpp"
 #include "driver/viscous_outputs.hpp"
 #include "mesh/grid_options.hpp"
 
@@ -66,6 +67,9 @@ int run_case(const RunArgs& a) {
   auto say = [&](const std::string& m) {
     if (root && !a.quiet) std::cout << m << std::endl;
   };
+
+  // Real-time cases (forced motion, aeroelastic) have their own loop (unsteady_run.hpp).
+  if (cfg.string("case.type") != "steady") return run_unsteady_case(cfg, a.case_file, out, a.quiet);
 
   const mesh::Grid grid = mesh::build_grid(cfg);
   SolverOptions opt = solver_options(cfg);

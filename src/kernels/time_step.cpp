@@ -131,8 +131,13 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
 void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
   const Field4 w = f.w, w0 = f.w0, res = f.res;
   const Field3 dt = f.dt, vol = g.vol;
+  // Dual time stepping (SPEC §7): the time_coef vol W part of R* is taken
+  // point-implicitly at the new stage, which divides the update by
+  // 1 + alpha dt* time_coef and keeps the explicit stages stable when dt*
+  // exceeds 2 dt / 3 (Melson, Sanetrik & Atkins, NASA CP-3224, 1993).
+  const Real tc = f.time_coef;
   for_each_cell("rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real c = alpha * dt(b, j, i) / vol(b, j, i);
+    const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
     for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
   });
 }

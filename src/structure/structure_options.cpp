@@ -86,9 +86,14 @@ void declare_flutter_options(Schema& s) {
   s.section("flutter",
             "Flutter-boundary search over V_F (SPEC §9): a sweep brackets every sign change of "
             "the growth rate, each bracket is refined.");
-  s.choice("flutter.aero", {"analytic"},
-           "aerodynamic model (the CFD model arrives with the unsteady flow solver)")
+  s.choice("flutter.aero", {"analytic", "cfd"},
+           "aerodynamic model: analytic thin-airfoil theory, or cfd (a coupled `osprey run` of "
+           "flutter.case per evaluation, docs/unsteady.md)")
       .def("analytic");
+  s.add("flutter.case", OptType::File,
+        "aero = cfd: the aeroelastic case file (grid, numerics, [unsteady], [motion]) run at each "
+        "(Mach, V_F); its [structure] is replaced by this file's")
+      .optional();
   s.add("flutter.mach", OptType::RealList,
         "Mach numbers of the boundary (the analytic model is incompressible and ignores it)")
       .def(std::vector<double>{0.0})

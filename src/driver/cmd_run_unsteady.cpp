@@ -1,0 +1,212 @@
+// `osprey run` for case.type = forced | aeroelastic (unsteady_run.hpp): the
+// steady start (or a restart), the real-time loop with progress, checkpoints
+// every unsteady.checkpoint_interval steps, and the outputs: response.csv
+// (tau,h_over_b,alpha_deg,eta1,eta2,cl,cm,cd; cm about the elastic axis),
+// steps.csv (inner cycles, residual drop and convergence of every real step),
+// summary.json (the structure library's analysis: growth_rate,
+// frequency_ratio, ...; forced runs: the periodicity of the last cycles),
+// checkpoint.bin, surface.csv of the final state and plots.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "driver/case_options.hpp"
+#include "driver/environment.hpp"
+#include "driver/plotting.hpp"
+#include "driver/run_outputs.hpp"
+#include "driver/unsteady_run.hpp"
+#include "mesh/grid_options.hpp"
+#include "structure/structure_options.hpp"
+
+namespace osprey::driver {
+namespace {
+
+using nlohmann::json;
+namespace st = osprey::structure;
+
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+// Largest difference of C_l and C_m between the last two periods of a forced
+// run (0 when fewer than two periods were run): how periodic the loops are.
+void periodicity(const st::ResponseSeries& r, long steps_per_period, double& dcl, double& dcm) {
+  dcl = dcm = std::numeric_limits<double>::quiet_NaN();
+  const long n = static_cast<long>(r.size());
+  if (!r.has_loads || n < 2 * steps_per_period + 1) return;
+  dcl = dcm = 0;
+  for (long k = n - steps_per_period; k < n; ++k) {
+    dcl = std::max(dcl, std::abs(r.cl[k] - r.cl[k - steps_per_period]));
+    dcm = std::max(dcm, std::abs(r.cm[k] - r.cm[k - steps_per_period]));
+  }
+}
+
+}  // namespace
+
+int run_unsteady_case(const Config& cfg, const std::string& case_file, const std::string& out,
+                      bool quiet) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const bool root = Environment::root();
+  const bool tty = !quiet && isatty(fileno(stdout));
+  auto say = [&](const std::string& m) {
+    if (root && !quiet) std::cout << m << std::endl;
+  };
+  const std::string type = cfg.string("case.type");
+  const UnsteadySettings u = unsteady_settings(cfg);
+  const RunControl rc = run_control(cfg);
+  const st::TypicalSection section(st::section_from_config(cfg));
+  const st::MotionSpec motion = st::motion_from_config(cfg);
+  const mesh::Grid grid = mesh::build_grid(cfg);
+  FlowSolver solver(grid, solver_options(cfg));
+  UnsteadyRun run(solver, section, motion, st::start_from_config(cfg), u);
+  say("osprey run " + case_file + " (" + type + "): " + std::to_string(solver.cells()) +
+      " cells, " + std::to_string(solver.levels()) + " level(s), M " +
+      std::to_string(solver.options().bc.far.fs.mach) + ", dtau " + std::to_string(run.dtau()) +
+      " (" + std::to_string(run.total_steps()) + " real steps), reference omega/omega_alpha " +
+      std::to_string(run.reference_omega()));
+  if (root) write_file_atomic(out + "/case.toml", cfg.dump());
+
+  json steady;
+  if (!u.restart.empty()) {
+    run.read_checkpoint(u.restart);
+    say("restarted from " + u.restart + " at real step " + std::to_string(run.steps_done()));
+  } else {
+    solver.full_multigrid_start();
+    const SteadyResult sr = run.start(rc.max_iterations, rc.target_drop);
+    steady = {{"iterations", sr.iterations}, {"residual_drop", sr.drop},
+              {"converged", sr.converged},   {"cl", run.loads().cl},
+              {"cm_ea", run.loads().cm_ea},  {"cd", run.loads().cd}};
+    say("steady start: " + std::to_string(sr.iterations) + " cycles, drop " +
+        std::to_string(sr.drop) + ", cl " + std::to_string(run.loads().cl));
+  }
+  const std::string ckpt = out + "/checkpoint.bin";
+  const auto t_loop = clock::now();
+  const long first = run.steps_done();
+  auto last_print = clock::now();
+  while (run.steps_done() < run.total_steps()) {
+    const StepReport r = run.step();
+    if (u.checkpoint_interval > 0 && r.step % u.checkpoint_interval == 0 && root)
+      run.write_checkpoint(ckpt);
+    const auto now = clock::now();
+    const bool print =
+        tty ? std::chrono::duration<double>(now - last_print).count() > 0.5 : (r.step % 50 == 0);
+    if (print && root && !quiet) {
+      const double el = std::chrono::duration<double>(now - t_loop).count();
+      const double per = el / std::max<long>(1, r.step - first);
+      std::ostringstream l;
+      const auto& rs = run.response();
+      l << "step " << r.step << "/" << run.total_steps() << "  tau " << r.tau << "  cycles "
+        << r.cycles << "  drop " << r.drop << "  h/b " << rs.h_over_b.back() << "  alpha "
+        << rs.alpha_deg.back() << "  cl " << rs.cl.back() << "  " << per << " s/step, left "
+        << per * (run.total_steps() - r.step) << " s";
+      if (tty)
+        std::cout << "\r" << l.str() << "   " << std::flush;
+      else
+        std::cout << l.str() << "\n";
+      last_print = now;
+    }
+  }
+  if (tty && root) std::cout << "\n";
+  const double loop_s = std::chrono::duration<double>(clock::now() - t_loop).count();
+  if (!root) return 0;
+  run.write_checkpoint(ckpt);
+  st::write_response_csv(out + "/response.csv", run.response());
+  write_file_atomic(out + "/steps.csv", run.steps_csv());
+  write_surface_csv(solver, out + "/surface.csv");
+
+  json j;
+  j["case"] = cfg.string("case.name").empty() ? std::filesystem::path(case_file).stem().string()
+                                              : cfg.string("case.name");
+  j["type"] = type;
+  j["cells"] = solver.cells();
+  j["multigrid_levels"] = solver.levels();
+  j["mach"] = solver.options().bc.far.fs.mach;
+  j["vf"] = section.params().vf;
+  j["mu"] = section.params().mu;
+  j["elastic_axis_a"] = section.params().a;
+  j["dtau"] = run.dtau();
+  j["dt_flow"] = run.dt_flow();
+  j["real_steps"] = run.steps_done();
+  j["reference_omega"] = run.reference_omega();
+  j["inner_cycles_total"] = run.total_cycles();
+  j["inner_cycles_mean"] =
+      run.steps_done() > 0 ? static_cast<double>(run.total_cycles()) / run.steps_done() : 0.0;
+  j["unconverged_steps"] = run.unconverged_steps();
+  j["inner_drop_target"] = u.inner_drop;
+  j["inner_max"] = u.inner_max;
+  j["first_step"] = u.first_step_bdf2 ? "bdf2" : "backward_euler";
+  if (!steady.is_null()) j["steady_start"] = steady;
+  j["free_from"] = num(run.free_from());
+  if (type == "aeroelastic") {
+    st::ResponseSummary s;
+    try {
+      s = run.analyze();
+    } catch (const InputError& e) {  // e.g. a record that ends before the release
+      s.notes.push_back(e.what());
+      s.classification = "undetermined";
+    }
+    j["growth_rate"] = num(s.growth_rate);
+    j["frequency_ratio"] = num(s.frequency_ratio);
+    j["frequency_ratio_spectrum"] = num(s.frequency_ratio_spectrum);
+    j["kappa"] = num(s.kappa);
+    j["classification"] = s.classification;
+    j["stable"] = s.stable;
+    j["mean_h_over_b"] = num(s.mean_h_over_b);
+    j["mean_alpha_deg"] = num(s.mean_alpha_deg);
+    j["mean_cl"] = num(s.mean_cl);
+    j["mean_cm"] = num(s.mean_cm);
+    j["lco"] = s.lco;
+    j["lco_h_over_b"] = num(s.lco_h_over_b);
+    j["lco_alpha_deg"] = num(s.lco_alpha_deg);
+    j["time_to_lco"] = num(s.time_to_lco);
+    j["tau0"] = num(s.fit.tau0);
+    j["h0"] = num(s.fit.h0);
+    j["fit_prefactor"] = num(s.fit.prefactor);
+    j["r_squared"] = num(s.fit.r_squared);
+    j["n_peaks"] = s.fit.n_peaks;
+    j["notes"] = s.notes;
+    std::ostringstream pk;
+    pk.precision(12);
+    pk << "tau,h_over_b_peak,in_fit\n";
+    for (auto& p : s.peaks)
+      pk << p.tau << "," << p.value + s.reference_h_over_b << "," << (p.tau >= s.fit.tau0 ? 1 : 0)
+         << "\n";
+    write_file_atomic(out + "/peaks.csv", pk.str());
+  } else {
+    double dcl, dcm;
+    const long spp = std::lround(2.0 * M_PI / run.reference_omega() / run.dtau());
+    periodicity(run.response(), spp, dcl, dcm);
+    j["steps_per_period"] = spp;
+    j["periodicity_dcl"] = num(dcl);
+    j["periodicity_dcm"] = num(dcm);
+    j["reduced_frequency"] = motion.sinusoid.reduced_frequency;
+  }
+  j["loop_seconds"] = loop_s;
+  j["seconds_per_step"] = run.steps_done() > first ? loop_s / (run.steps_done() - first) : 0.0;
+  j["wall_seconds"] = std::chrono::duration<double>(clock::now() - t0).count();
+  j["threads"] = compat::concurrency<ExecSpace>();
+  write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
+  if (cfg.boolean("output.plots")) {
+    if (type == "aeroelastic")
+      run_plot_script("plot_response.py",
+                      {out + "/response.csv", out + "/summary.json", out + "/peaks.csv", out},
+                      quiet);
+    else
+      run_plot_script("plot_loops.py", {out + "/response.csv", out}, quiet);
+  }
+  say("done: " + std::to_string(run.steps_done()) + " real steps, " +
+      std::to_string(run.total_cycles()) + " cycles, " + std::to_string(loop_s) +
+      " s; outputs in " + out);
+  return 0;
+}
+
+}  // namespace osprey::driver

@@ -1,0 +1,368 @@
+#include "driver/unsteady_run.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "structure/state_io.hpp"
+
+namespace osprey::driver {
+namespace st = osprey::structure;
+
+namespace {
+
+Field4 like(const Field4& v, const std::string& label) {
+  return Field4(label, {v.begin(0), v.end(0) - 1}, {v.begin(1), v.end(1) - 1},
+                {v.begin(2), v.end(2) - 1}, {v.begin(3), v.end(3) - 1});
+}
+
+RigidMotion to_kernel(const st::RigidGridMotion& m) {
+  RigidMotion k;
+  k.px = m.pivot_x;
+  k.py = m.pivot_y;
+  k.theta = m.theta;
+  k.theta_dot = m.theta_dot;
+  k.dx = m.dx;
+  k.dy = m.dy;
+  k.vx = m.vx;
+  k.vy = m.vy;
+  return k;
+}
+
+std::string hexf(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
+
+}  // namespace
+
+// --- DualTimeFlow -----------------------------------------------------------
+
+DualTimeFlow::DualTimeFlow(FlowSolver& s, double pivot_x, double pivot_y) : s_(s) {
+  for (int l = 0; l < s.levels(); ++l) {
+    const Geometry* finer = l > 0 ? &s.geometry(l - 1) : nullptr;
+    const ReferenceGeometry* fref = l > 0 ? &ref_[l - 1] : nullptr;
+    ref_.push_back(capture_reference(s.geometry(l), pivot_x, pivot_y, finer, fref));
+  }
+  wn_ = like(s.fields(0).w, "w_n");
+  wnm1_ = like(s.fields(0).w, "w_nm1");
+  motion_.pivot_x = pivot_x;
+  motion_.pivot_y = pivot_y;
+}
+
+void DualTimeFlow::move(const st::RigidGridMotion& m) {
+  motion_ = m;
+  for (int l = 0; l < s_.levels(); ++l)
+    apply_rigid_motion(s_.geometry(l), s_.fields(l), ref_[l], to_kernel(m));
+}
+
+void DualTimeFlow::reset_history() {
+  Kokkos::deep_copy(wn_.view(), s_.fields(0).w.view());
+  Kokkos::deep_copy(wnm1_.view(), s_.fields(0).w.view());
+}
+
+void DualTimeFlow::begin_step(double dt, bool bdf2) {
+  const Real tc = bdf2 ? 1.5 / dt : 1.0 / dt;
+  for (int l = 0; l < s_.levels(); ++l) s_.fields(l).time_coef = tc;
+  // Coarse levels keep tsrc = 0: the source reaches them through the FAS forcing.
+  bdf_source(s_.geometry(0), s_.fields(0).tsrc, wn_, wnm1_, dt, bdf2);
+  Kokkos::fence();
+}
+
+void DualTimeFlow::end_step() {
+  Kokkos::deep_copy(wnm1_.view(), wn_.view());
+  Kokkos::deep_copy(wn_.view(), s_.fields(0).w.view());
+}
+
+void DualTimeFlow::stop() {
+  for (int l = 0; l < s_.levels(); ++l) s_.fields(l).time_coef = 0.0;
+}
+
+// --- UnsteadyRun ------------------------------------------------------------
+
+UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
+                         const st::MotionSpec& motion, st::StartMethod start,
+                         const UnsteadySettings& u)
+    : s_(s),
+      section_(section),
+      motion_spec_(motion),
+      u_(u),
+      geo_{s.options().chord, u.x_le, u.y_le, section.params().a},
+      units_{s.options().bc.far.fs.mach, section.params().vf, section.params().mu},
+      flow_(s, geo_.x_ea(), geo_.y_ea()) {
+  const double vf = section.params().vf;
+  switch (motion.kind) {
+    case st::MotionKind::Sinusoidal:
+      omega_ref_ = motion.sinusoid.reduced_frequency * section.ustar(vf);
+      break;
+    case st::MotionKind::Release:
+      omega_ref_ = motion.release.frequency > 0
+                       ? motion.release.frequency
+                       : section.omega()(std::clamp(motion.release.mode, 1, 2) - 1);
+      break;
+    case st::MotionKind::Free:
+      omega_ref_ = section.omega()(0);
+      break;
+  }
+  const double period = 2.0 * M_PI / omega_ref_;
+  dtau_ = u.dtau > 0 ? u.dtau : period / u.steps_per_period;
+  total_steps_ = static_cast<long>(std::ceil(u.periods * period / dtau_ - 1e-9));
+  dt_flow_ = units_.tflow_from_tau(dtau_);
+  model_ = st::make_structural_model(section, vf, motion, dtau_, start);
+  steps_csv_ = "step,tau,t_flow,cycles,drop,res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
+}
+
+double UnsteadyRun::free_from() const {
+  return st::free_response_start(section_, motion_spec_);
+}
+
+st::RigidGridMotion UnsteadyRun::rigid(const st::SectionMotion& m) const {
+  return st::rigid_grid_motion(m, geo_, units_);
+}
+
+st::AeroLoads UnsteadyRun::current_loads() {
+  // Moments about the current (translated) elastic axis.
+  const st::RigidGridMotion& g = flow_.motion();
+  s_.options().xref = g.pivot_x + g.dx;
+  s_.options().yref = g.pivot_y + g.dy;
+  const Coefficients c = s_.coefficients();
+  return {c.cl, c.cm, c.cd};
+}
+
+SteadyResult UnsteadyRun::start(long max_iterations, double target_drop) {
+  st::SectionMotion m0 = model_->motion();
+  st::RigidGridMotion g = rigid(m0);
+  g.theta_dot = g.vx = g.vy = 0.0;  // the steady state is at rest in the initial position
+  flow_.move(g);
+  flow_.stop();
+  SteadyResult r = converge(s_, max_iterations, target_drop);
+  flow_.reset_history();
+  loads_ = current_loads();
+  response_.clear();
+  response_.append(m0, loads_);
+  step_ = 0;
+  return r;
+}
+
+StepReport UnsteadyRun::step() {
+  StepReport r;
+  r.step = step_ + 1;
+  st::SectionMotion m = model_->begin_step();
+  const bool bdf2 = step_ > 0 || u_.first_step_bdf2;
+  flow_.begin_step(dt_flow_, bdf2);
+  flow_.move(rigid(m));
+  const bool coupled = model_->responds_to_loads();
+  double r0 = 0;
+  for (int k = 1; k <= u_.inner_max; ++k) {
+    const ResidualNorms n = s_.iterate();
+    r.cycles = k;
+    if (!std::isfinite(n.rms[0]))
+      throw DivergenceError("real step " + std::to_string(r.step) + ", cycle " + std::to_string(k) +
+                            ": the residual is not finite");
+    if (k == 1) r0 = n.rms[0];
+    r.residual = n.rms[0];
+    r.drop = r0 > 0 && n.rms[0] > 0 ? std::log10(r0 / n.rms[0]) : 0.0;
+    if (coupled && k % u_.structure_interval == 0) {
+      m = model_->update(current_loads());
+      flow_.move(rigid(m));
+    }
+    if (k >= u_.inner_min && r.drop >= u_.inner_drop) {
+      r.converged = true;
+      break;
+    }
+  }
+  const BadCell bad = s_.check_state();
+  if (bad.found) {
+    std::ostringstream e;
+    e << "real step " << r.step << ": non-physical state in block " << bad.block
+      << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
+      << bad.p;
+    throw DivergenceError(e.str());
+  }
+  loads_ = current_loads();
+  model_->update(loads_);
+  model_->accept();
+  flow_.end_step();
+  ++step_;
+  total_cycles_ += r.cycles;
+  if (!r.converged) ++unconverged_;
+  if (s_.options().bc.far.vortex)  // far-field circulation follows the lift, once per step
+    s_.set_circulation(0.5 * s_.options().bc.far.fs.mach * s_.options().chord * loads_.cl);
+  r.tau = model_->tau();
+  response_.append(model_->motion(), loads_);
+  record(r);
+  return r;
+}
+
+void UnsteadyRun::record(const StepReport& r) {
+  const st::SectionMotion m = model_->motion();
+  std::ostringstream o;
+  o.precision(10);
+  o << r.step << "," << r.tau << "," << units_.tflow_from_tau(r.tau) << "," << r.cycles << ","
+    << r.drop << "," << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
+    << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd
+    << "\n";
+  steps_csv_ += o.str();
+}
+
+st::ResponseSummary UnsteadyRun::analyze() const {
+  st::ResponseAnalysisOptions a;
+  a.tau0 = u_.fit_tau0;
+  a.h0 = u_.fit_h0;
+  a.free_from = std::isfinite(free_from()) ? free_from() : 0.0;
+  a.skip_cycles = u_.skip_cycles;
+  a.vf = section_.params().vf;
+  a.mu = section_.params().mu;
+  return st::analyze_response(response_, a);
+}
+
+// --- checkpoints ----------------------------------------------------------
+// A sequence of records: name length, name, data length, data (64-bit
+// little-endian lengths). Doubles of the flow fields are raw bytes of the
+// whole views (ghosts included); everything else is exact hex-float text.
+
+namespace {
+
+const char* kMagic = "OSPREY-UNSTEADY-CHECKPOINT-1\n";
+
+void put_record(std::string& out, const std::string& name, const std::string& data) {
+  const uint64_t n = name.size(), d = data.size();
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out += name;
+  out.append(reinterpret_cast<const char*>(&d), sizeof d);
+  out += data;
+}
+
+std::string field_bytes(const Field4& f) {
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), f.view());
+  return std::string(reinterpret_cast<const char*>(h.data()), h.span() * sizeof(Real));
+}
+
+void set_field(const Field4& f, const std::string& bytes, const std::string& what) {
+  auto h = Kokkos::create_mirror_view(f.view());
+  if (bytes.size() != h.span() * sizeof(Real))
+    throw InputError(what + ": its flow fields do not match this grid (" +
+                     std::to_string(bytes.size() / sizeof(Real)) + " values, expected " +
+                     std::to_string(h.span()) + ")");
+  std::memcpy(h.data(), bytes.data(), bytes.size());
+  Kokkos::deep_copy(f.view(), h);
+}
+
+void put_series(st::StateWriter& w, const std::string& key, const std::vector<double>& v) {
+  w.put(key + ".n", static_cast<long long>(v.size()));
+  for (double x : v) w.put(key, x);
+}
+std::vector<double> get_series(st::StateReader& r, const std::string& key) {
+  const long long n = r.integer(key + ".n");
+  std::vector<double> v(static_cast<size_t>(n));
+  for (auto& x : v) x = r.real(key);
+  return v;
+}
+
+}  // namespace
+
+void UnsteadyRun::write_checkpoint(const std::string& path) const {
+  st::StateWriter meta;
+  meta.put("step", static_cast<long long>(step_));
+  meta.put("total_cycles", static_cast<long long>(total_cycles_));
+  meta.put("unconverged", static_cast<long long>(unconverged_));
+  meta.put("dtau", dtau_);
+  meta.put("circulation", s_.options().bc.far.circulation);
+  meta.put("loads.cl", loads_.cl);
+  meta.put("loads.cm_ea", loads_.cm_ea);
+  meta.put("loads.cd", loads_.cd);
+  const st::RigidGridMotion& g = flow_.motion();
+  for (double v : {g.theta, g.theta_dot, g.dx, g.dy, g.vx, g.vy}) meta.put("grid", v);
+  st::StateWriter resp;
+  resp.put("has_eta", static_cast<long long>(response_.has_eta));
+  resp.put("has_loads", static_cast<long long>(response_.has_loads));
+  put_series(resp, "tau", response_.tau);
+  put_series(resp, "h_over_b", response_.h_over_b);
+  put_series(resp, "alpha_deg", response_.alpha_deg);
+  put_series(resp, "eta1", response_.eta1);
+  put_series(resp, "eta2", response_.eta2);
+  put_series(resp, "cl", response_.cl);
+  put_series(resp, "cm", response_.cm);
+  put_series(resp, "cd", response_.cd);
+  std::string out = kMagic;
+  put_record(out, "meta", meta.str());
+  put_record(out, "structure", model_->checkpoint());
+  put_record(out, "response", resp.str());
+  put_record(out, "steps_csv", steps_csv_);
+  put_record(out, "w", field_bytes(s_.fields(0).w));
+  put_record(out, "w_n", field_bytes(flow_.wn()));
+  put_record(out, "w_nm1", field_bytes(flow_.wnm1()));
+  write_file_atomic(path, out);
+}
+
+void UnsteadyRun::read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open the checkpoint");
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string magic = kMagic;
+  if (all.compare(0, magic.size(), magic) != 0)
+    throw InputError(path + ": not an unsteady checkpoint of osprey (wrong header)");
+  std::map<std::string, std::string> rec;
+  size_t p = magic.size();
+  auto take = [&](size_t n) {
+    if (p + n > all.size()) throw InputError(path + ": truncated checkpoint");
+    std::string s = all.substr(p, n);
+    p += n;
+    return s;
+  };
+  while (p < all.size()) {
+    uint64_t n, d;
+    std::memcpy(&n, take(sizeof n).data(), sizeof n);
+    const std::string name = take(n);
+    std::memcpy(&d, take(sizeof d).data(), sizeof d);
+    rec[name] = take(d);
+  }
+  for (const char* k : {"meta", "structure", "response", "steps_csv", "w", "w_n", "w_nm1"})
+    if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
+  st::StateReader meta(rec["meta"], path);
+  step_ = static_cast<long>(meta.integer("step"));
+  total_cycles_ = static_cast<long>(meta.integer("total_cycles"));
+  unconverged_ = static_cast<long>(meta.integer("unconverged"));
+  const double dt = meta.real("dtau");
+  if (dt != dtau_)
+    throw InputError(path + ": written with dtau " + hexf(dt) + ", this case has " + hexf(dtau_) +
+                     " (unsteady.dtau / steps_per_period must match)");
+  s_.set_circulation(meta.real("circulation"));
+  loads_.cl = meta.real("loads.cl");
+  loads_.cm_ea = meta.real("loads.cm_ea");
+  loads_.cd = meta.real("loads.cd");
+  st::RigidGridMotion g = flow_.motion();
+  g.theta = meta.real("grid");
+  g.theta_dot = meta.real("grid");
+  g.dx = meta.real("grid");
+  g.dy = meta.real("grid");
+  g.vx = meta.real("grid");
+  g.vy = meta.real("grid");
+  flow_.move(g);
+  model_->restore(rec["structure"]);
+  st::StateReader resp(rec["response"], path);
+  response_.has_eta = resp.integer("has_eta") != 0;
+  response_.has_loads = resp.integer("has_loads") != 0;
+  response_.tau = get_series(resp, "tau");
+  response_.h_over_b = get_series(resp, "h_over_b");
+  response_.alpha_deg = get_series(resp, "alpha_deg");
+  response_.eta1 = get_series(resp, "eta1");
+  response_.eta2 = get_series(resp, "eta2");
+  response_.cl = get_series(resp, "cl");
+  response_.cm = get_series(resp, "cm");
+  response_.cd = get_series(resp, "cd");
+  steps_csv_ = rec["steps_csv"];
+  set_field(s_.fields(0).w, rec["w"], path);
+  set_field(flow_.wn(), rec["w_n"], path);
+  set_field(flow_.wnm1(), rec["w_nm1"], path);
+  Kokkos::fence();
+}
+
+}  // namespace osprey::driver

@@ -1,0 +1,125 @@
+// Unsteady runs (SPEC §7-9): BDF2 dual time stepping of the flow on a rigidly
+// moving grid (DualTimeFlow), and the real-time loop that couples it to a
+// structural model of the structure library (UnsteadyRun): a prescribed
+// sinusoidal pitch/heave, the seed's release procedure, or the free section,
+// strongly coupled inside the pseudo-time iterations of every real step.
+//
+// One real step n -> n+1 (tau -> tau + dtau, flow time dt = dtau / (dtau/dt_flow)):
+//   motion = structure.begin_step()             predicted section state at n+1
+//   set the BDF source on the finest level and 3/(2 dt) on all levels
+//   repeat multigrid cycles (FAS; the BDF term is restricted like a residual):
+//     every structure_interval cycles: loads (C_m about the moving elastic
+//     axis) -> structure.update(loads) -> move the grid of every level
+//   until the density residual of R* dropped inner_drop orders (or inner_max cycles)
+//   structure.update(final loads), accept; W^(n-1) = W^n, W^n = W
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "driver/flow_solver.hpp"
+#include "driver/steady_run.hpp"
+#include "driver/unsteady_options.hpp"
+#include "kernels/grid_motion.hpp"
+#include "structure/response.hpp"
+#include "structure/response_analysis.hpp"
+#include "structure/structural_model.hpp"
+
+namespace osprey {
+class Config;
+}
+
+namespace osprey::driver {
+
+// Dual time stepping of a FlowSolver on a grid in rigid motion about (pivot_x, pivot_y).
+class DualTimeFlow {
+ public:
+  DualTimeFlow(FlowSolver& s, double pivot_x, double pivot_y);
+  // Moves every level to `m` (pivot as given at construction) with its grid velocities.
+  void move(const structure::RigidGridMotion& m);
+  // Starts the history at the current state: W^n = W^(n-1) = W (a steady state).
+  void reset_history();
+  // Opens a real step of `dt` flow time units: BDF2 or backward Euler weights.
+  void begin_step(double dt, bool bdf2);
+  // Closes it: W^(n-1) = W^n, W^n = W.
+  void end_step();
+  // Back to steady pseudo-time iterations (no time terms).
+  void stop();
+  FlowSolver& solver() { return s_; }
+  const Field4& wn() const { return wn_; }
+  const Field4& wnm1() const { return wnm1_; }
+  const structure::RigidGridMotion& motion() const { return motion_; }
+
+ private:
+  FlowSolver& s_;
+  std::vector<ReferenceGeometry> ref_;
+  Field4 wn_, wnm1_;
+  structure::RigidGridMotion motion_;
+};
+
+struct StepReport {
+  long step = 0;
+  double tau = 0;
+  int cycles = 0;
+  double drop = 0;      // orders of the density residual of R* below the step's first cycle
+  double residual = 0;  // last measured density residual (RMS of R*/vol)
+  bool converged = false;
+};
+
+class UnsteadyRun {
+ public:
+  UnsteadyRun(FlowSolver& s, const structure::TypicalSection& section,
+              const structure::MotionSpec& motion, structure::StartMethod start,
+              const UnsteadySettings& u);
+
+  double dtau() const { return dtau_; }
+  double dt_flow() const { return dt_flow_; }
+  long total_steps() const { return total_steps_; }
+  double reference_omega() const { return omega_ref_; }  // omega / omega_alpha
+  long steps_done() const { return step_; }
+  double free_from() const;  // end of the forced phase (0 free, infinity forced)
+
+  // Converges the steady state at the initial position of the motion (grid at
+  // rest) and starts the real-time history there.
+  SteadyResult start(long max_iterations, double target_drop);
+  StepReport step();  // throws DivergenceError with the step, cycle and cell
+
+  const structure::ResponseSeries& response() const { return response_; }
+  std::string steps_csv() const { return steps_csv_; }
+  structure::StructuralModel& structure() { return *model_; }
+  const structure::AeroLoads& loads() const { return loads_; }
+  long total_cycles() const { return total_cycles_; }
+  long unconverged_steps() const { return unconverged_; }
+  structure::ResponseSummary analyze() const;
+
+  // Whole state (flow W, W^n, W^(n-1), structure, response, step log) to a
+  // binary file; reading it back continues the run bit-identically.
+  void write_checkpoint(const std::string& path) const;
+  void read_checkpoint(const std::string& path);
+
+ private:
+  structure::AeroLoads current_loads();
+  structure::RigidGridMotion rigid(const structure::SectionMotion& m) const;
+  void record(const StepReport& r);
+
+  FlowSolver& s_;
+  structure::TypicalSection section_;
+  structure::MotionSpec motion_spec_;
+  UnsteadySettings u_;
+  structure::SectionGeometry geo_;
+  structure::FlowUnits units_;
+  std::unique_ptr<structure::StructuralModel> model_;
+  DualTimeFlow flow_;
+  double omega_ref_ = 1, dtau_ = 0, dt_flow_ = 0;
+  long total_steps_ = 0, step_ = 0, total_cycles_ = 0, unconverged_ = 0;
+  structure::AeroLoads loads_;
+  structure::ResponseSeries response_;
+  std::string steps_csv_;
+};
+
+// `osprey run` of a case with case.type = forced | aeroelastic: writes
+// response.csv, steps.csv, summary.json, checkpoint.bin, surface.csv and plots in `out`.
+int run_unsteady_case(const Config& cfg, const std::string& case_file, const std::string& out,
+                      bool quiet);
+
+}  // namespace osprey::driver
