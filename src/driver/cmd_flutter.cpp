@@ -1,6 +1,7 @@
 // `osprey flutter-boundary BOUNDARY.toml [-o DIR] [--set k=v ...]`: the flutter
 // speed index over Mach for the typical section with a pluggable aerodynamic
-// model (SPEC §9). Writes DIR/sweep.csv (every evaluation), DIR/flutter_points.csv,
+// model (SPEC §9). Writes DIR/sweep.csv (every evaluation), DIR/flutter_points.csv
+// (= DIR/boundary.csv: mach, V_F, omega/omega_alpha, kappa of every flutter point),
 // DIR/summary.json, DIR/case.toml (the effective options) and DIR/flutter_sweep.png.
 // For the analytic time-domain model the eigenvalue analysis of the same linear
 // system is run alongside and reported as the reference.
@@ -180,11 +181,15 @@ void run_flutter(const FlutterCliOptions& o) {
 
   write_file_atomic(out + "/sweep.csv", sweep.str());
   write_file_atomic(out + "/flutter_points.csv", pts.str());
+  // The boundary over Mach (issue 8): the same points, one row per flutter point.
+  write_file_atomic(out + "/boundary.csv", pts.str());
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   if (Environment::root()) std::cout << "wrote " << out << "/summary.json\n";
   if (cfg.boolean("flutter.plots"))
     run_plot_script("plot_flutter_sweep.py",
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
+  if (cfg.boolean("flutter.plots") && cfd)
+    run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
 }
 
 }  // namespace
