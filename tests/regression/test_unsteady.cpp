@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "core/config.hpp"
+#include "core/error.hpp"
 #include "driver/case_options.hpp"
 #include "driver/unsteady_run.hpp"
 #include "mesh/grid_options.hpp"
@@ -130,4 +131,23 @@ TEST(Unsteady, ReleaseAndBitIdenticalRestart) {
   }
   EXPECT_EQ(a->run->steps_csv(), b->run->steps_csv());
   std::filesystem::remove(ck);
+}
+
+// Inconsistent unsteady input is refused with the key named.
+TEST(Unsteady, InconsistentMotionIsRejectedWithTheKey) {
+  Schema schema;
+  driver::declare_case_options(schema);
+  auto message = [&](const std::vector<std::string>& sets) -> std::string {
+    const Config c = Config::load(schema, input("naca0012_ct5_euler.toml"), sets);
+    try {
+      driver::unsteady_settings(c);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message({"motion.kind=\"release\""}).find("motion.kind"), std::string::npos);
+  EXPECT_NE(message({"case.type=\"aeroelastic\""}).find("motion.kind"), std::string::npos);
+  EXPECT_NE(message({"unsteady.inner_min=60"}).find("unsteady.inner_min"), std::string::npos);
+  EXPECT_EQ(message({}), "");
 }
