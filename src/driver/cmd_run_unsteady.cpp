@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -96,6 +97,11 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
     const StepReport r = run.step();
     if (u.checkpoint_interval > 0 && r.step % u.checkpoint_interval == 0 && root)
       run.write_checkpoint(ckpt);
+    if (u.surface_interval > 0 && r.step % u.surface_interval == 0 && root) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/surface_%06ld.csv", r.step);
+      write_surface_csv(solver, out + name);  // the wall C_p of the moving section
+    }
     const auto now = clock::now();
     const bool print =
         tty ? std::chrono::duration<double>(now - last_print).count() > 0.5 : (r.step % 50 == 0);

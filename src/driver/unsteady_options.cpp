@@ -46,6 +46,10 @@ void declare_unsteady_options(Schema& s) {
         "real steps between checkpoints (0: at the end only)")
       .def(0)
       .range(0, 100000000);
+  s.add("unsteady.surface_interval", OptType::Int,
+        "real steps between surface snapshots surface_<step>.csv (0: only the final surface.csv)")
+      .def(0)
+      .range(0, 100000000);
   s.add("unsteady.restart", OptType::File, "unsteady checkpoint (checkpoint.bin) to continue from")
       .optional();
   s.add("unsteady.leading_edge_x", OptType::Real,
@@ -77,6 +81,7 @@ UnsteadySettings unsteady_settings(const Config& c) {
   u.structure_interval = static_cast<int>(c.integer("unsteady.structure_interval"));
   u.first_step_bdf2 = c.string("unsteady.first_step") == "bdf2";
   u.checkpoint_interval = c.integer("unsteady.checkpoint_interval");
+  u.surface_interval = c.integer("unsteady.surface_interval");
   if (c.has("unsteady.restart")) u.restart = c.file("unsteady.restart");
   u.x_le = c.real("unsteady.leading_edge_x");
   u.y_le = c.real("unsteady.leading_edge_y");

@@ -25,6 +25,7 @@ struct UnsteadySettings {
   int structure_interval = 1;     // cycles between structure updates (strong coupling)
   bool first_step_bdf2 = false;   // false: backward Euler on the first step
   long checkpoint_interval = 0;   // real steps (0: at the end only)
+  long surface_interval = 0;      // real steps between surface_<step>.csv snapshots (0: none)
   std::string restart;            // unsteady checkpoint to continue from
   double x_le = 0.0, y_le = 0.0;  // leading edge of the undeflected airfoil in the grid
   double fit_tau0 = std::numeric_limits<double>::quiet_NaN();  // NaN: automatic
