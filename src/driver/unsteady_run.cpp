@@ -1,5 +1,6 @@
 #include "driver/unsteady_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
