@@ -24,15 +24,17 @@ std::string exact(double v) {
 }  // namespace
 
 CfdAeroModel::CfdAeroModel(std::string case_file, const st::SectionParams& section,
-                           std::string out_dir, bool quiet)
+                           std::string out_dir, bool quiet, std::vector<std::string> extra_sets)
     : case_file_(std::move(case_file)),
       section_(section),
       out_dir_(std::move(out_dir)),
-      quiet_(quiet) {}
+      quiet_(quiet),
+      extra_(std::move(extra_sets)) {}
 
 st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> sets = {
+  std::vector<std::string> sets = extra_;
+  const std::vector<std::string> own = {
       "case.type=aeroelastic",
       "flow.mach=" + exact(mach),
       "structure.vf=" + exact(vf),
@@ -42,6 +44,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
       "structure.omega_ratio=" + exact(section_.omega_ratio),
       "structure.mu=" + exact(section_.mu),
       "structure.damping=[" + exact(section_.damping[0]) + "," + exact(section_.damping[1]) + "]"};
+  sets.insert(sets.end(), own.begin(), own.end());
   Schema schema;
   declare_case_options(schema);
   const Config cfg = Config::load(schema, case_file_, sets);

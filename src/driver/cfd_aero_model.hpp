@@ -16,8 +16,9 @@ class CfdAeroModel : public structure::AeroModel {
  public:
   // `case_file`: an aeroelastic case; `section`: replaces its [structure] values;
   // `out_dir`: each run writes response.csv and steps.csv to out_dir/m<M>_vf<V>/ (empty: none).
+  // `extra_sets`: further `--set`-style overrides of the case (applied first).
   CfdAeroModel(std::string case_file, const structure::SectionParams& section, std::string out_dir,
-               bool quiet);
+               bool quiet, std::vector<std::string> extra_sets = {});
   std::string name() const override { return "cfd:" + case_file_; }
   structure::StabilityEvaluation evaluate(double mach, double vf) override;
 
@@ -26,6 +27,7 @@ class CfdAeroModel : public structure::AeroModel {
   structure::SectionParams section_;
   std::string out_dir_;
   bool quiet_;
+  std::vector<std::string> extra_;
 };
 
 }  // namespace osprey::driver

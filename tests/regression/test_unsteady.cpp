@@ -12,6 +12,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "driver/case_options.hpp"
+#include "driver/cfd_aero_model.hpp"
 #include "driver/unsteady_run.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
@@ -150,4 +151,24 @@ TEST(Unsteady, InconsistentMotionIsRejectedWithTheKey) {
   EXPECT_NE(message({"case.type=\"aeroelastic\""}).find("motion.kind"), std::string::npos);
   EXPECT_NE(message({"unsteady.inner_min=60"}).find("unsteady.inner_min"), std::string::npos);
   EXPECT_EQ(message({}), "");
+}
+
+// The CFD plug-in of the flutter search: one (Mach, V_F) evaluation is a coupled
+// run with that Mach number and speed index, returning the whole response and
+// the end of the release, which the search's assessment turns into a growth rate.
+TEST(Unsteady, CfdAeroModelEvaluatesOneSpeedIndex) {
+  st::SectionParams p = st::isogai_case_a();
+  driver::CfdAeroModel m(input("isogai_euler_m0825_vf060.toml"), p, "", true,
+                         coarse({"unsteady.steps_per_period=16", "unsteady.periods=5",
+                                 "unsteady.inner_max=8", "unsteady.inner_drop=2"}));
+  const st::StabilityEvaluation e = m.evaluate(0.6, 0.55);
+  ASSERT_TRUE(e.has_response);
+  EXPECT_EQ(e.mach, 0.6);
+  EXPECT_EQ(e.vf, 0.55);
+  EXPECT_EQ(static_cast<long>(e.response.size()), 5 * 16 + 1);
+  EXPECT_NEAR(e.free_from, 3.0 * 2.0 * M_PI / st::TypicalSection(p).omega()(0), 1e-12);
+  const st::StabilitySample s = st::assess_stability(e, p.mu);
+  EXPECT_TRUE(std::isfinite(s.frequency_ratio));
+  std::printf("coarse M 0.6, V_F 0.55: growth rate %.5f, omega/omega_alpha %.4f\n", s.growth_rate,
+              s.frequency_ratio);
 }
