@@ -1,6 +1,7 @@
 // `osprey flutter-boundary BOUNDARY.toml [-o DIR] [--set k=v ...]`: the flutter
 // speed index over Mach for the typical section with a pluggable aerodynamic
-// model (SPEC §9). Writes DIR/sweep.csv (every evaluation), DIR/flutter_points.csv,
+// model (SPEC §9). Writes DIR/sweep.csv (every evaluation), DIR/flutter_points.csv
+// (= DIR/boundary.csv: mach, V_F, omega/omega_alpha, kappa of every flutter point),
 // DIR/summary.json, DIR/case.toml (the effective options) and DIR/flutter_sweep.png.
 // For the analytic time-domain model the eigenvalue analysis of the same linear
 // system is run alongside and reported as the reference.
@@ -16,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "driver/cfd_aero_model.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
@@ -52,8 +54,16 @@ class RecordingModel : public st::AeroModel {
   std::string dir_;
 };
 
-std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method) {
-  // flutter.aero selects the plug-in; only the analytic model exists so far.
+std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method,
+                                          const std::string& out = "") {
+  // flutter.aero selects the plug-in: coupled CFD runs of a case file, or analytic.
+  if (cfg.string("flutter.aero") == "cfd") {
+    if (!cfg.has("flutter.case"))
+      throw InputError(cfg.source() + ": key 'flutter.case': aero = \"cfd\" needs the "
+                       "aeroelastic case file to run");
+    return std::make_unique<CfdAeroModel>(cfg.file("flutter.case"), st::section_from_config(cfg),
+                                          out.empty() ? "" : out + "/runs", false);
+  }
   return std::make_unique<st::AnalyticAeroModel>(
       st::section_from_config(cfg), st::thin_airfoil_from_config(cfg), method,
       st::time_domain_from_config(cfg), st::motion_from_config(cfg));
@@ -81,7 +91,6 @@ void run_flutter(const FlutterCliOptions& o) {
   Config cfg = Config::load(schema, o.file, o.sets);
   st::FlutterSearchOptions search = st::flutter_search_from_config(cfg);
   auto method = st::analytic_method_from_config(cfg);
-  auto model = make_model(cfg, method);
   std::vector<double> machs = cfg.reals("flutter.mach");
   if (machs.empty())
     throw InputError(o.file + ": key 'flutter.mach': give at least one Mach number");
@@ -90,6 +99,8 @@ void run_flutter(const FlutterCliOptions& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
+  auto model = make_model(cfg, method, out);
+  const bool cfd = cfg.string("flutter.aero") == "cfd";
   write_file_atomic(out + "/case.toml", cfg.dump());
 
   std::unique_ptr<RecordingModel> recorder;
@@ -103,7 +114,7 @@ void run_flutter(const FlutterCliOptions& o) {
 
   // The eigenvalue analysis of the same linear system, as a reference for the time domain.
   std::unique_ptr<st::AeroModel> reference;
-  if (method == st::AnalyticAeroModel::Method::TimeDomain)
+  if (method == st::AnalyticAeroModel::Method::TimeDomain && !cfd)
     reference = make_model(cfg, st::AnalyticAeroModel::Method::Eigenvalues);
 
   std::ostringstream sweep, pts;
@@ -170,11 +181,15 @@ void run_flutter(const FlutterCliOptions& o) {
 
   write_file_atomic(out + "/sweep.csv", sweep.str());
   write_file_atomic(out + "/flutter_points.csv", pts.str());
+  // The boundary over Mach (issue 8): the same points, one row per flutter point.
+  write_file_atomic(out + "/boundary.csv", pts.str());
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   if (Environment::root()) std::cout << "wrote " << out << "/summary.json\n";
   if (cfg.boolean("flutter.plots"))
     run_plot_script("plot_flutter_sweep.py",
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
+  if (cfg.boolean("flutter.plots") && cfd)
+    run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
 }
 
 }  // namespace

@@ -3,3 +3,4 @@
 include_directories(${PROJECT_SOURCE_DIR}/tests)
 osprey_add_test(NAME regression_euler_airfoil SOURCES test_euler_airfoil.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 900)
+osprey_add_test(NAME regression_unsteady SOURCES test_unsteady.cpp LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
