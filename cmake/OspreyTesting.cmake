@@ -16,6 +16,13 @@ function(osprey_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  set(T_ENV "OMP_PROC_BIND=false;OSPREY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(OSPREY_ENABLE_SANITIZERS)
+    # Leaks of Open MPI / hwloc at MPI_Init are suppressed (tests/lsan.supp); full
+    # unwinding so the suppressions see the library frames.
+    list(APPEND T_ENV "OMPI_MCA_mca_base_component_disable_dlclose=1"
+         "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:fast_unwind_on_malloc=0:print_suppressions=0")
+  endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-                       ENVIRONMENT "OMP_PROC_BIND=false;OSPREY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       ENVIRONMENT "${T_ENV}")
 endfunction()
