@@ -27,9 +27,17 @@ void declare_viscous_options(Schema& s) {
       .def(4.0)
       .range(0.0, 100.0);
 
-  s.choice("numerics.dissipation_type", {"scalar", "matrix"},
+  s.choice("numerics.dissipation_type", {"auto", "scalar", "matrix"},
            "Artificial dissipation: scalar JST (spectral-radius scaling) or matrix (Swanson & "
-           "Turkel 1992, |A| with limited eigenvalues; finest level only, conserved variables)")
+           "Turkel 1992, |A| with limited eigenvalues; conserved variables; coarse levels: "
+           "multigrid.coarse_dissipation); `auto`: scalar for Euler, matrix for laminar and "
+           "RANS (the scalar scheme's acoustic-speed dissipation thickens boundary layers, "
+           "docs/viscous.md)")
+      .def("auto");
+  s.choice("multigrid.coarse_dissipation", {"scalar", "matrix"},
+           "Dissipation of the coarse multigrid levels with numerics.dissipation_type = "
+           "\"matrix\": first-order scalar or first-order matrix (both with the constant "
+           "multigrid.coarse_eps2)")
       .def("scalar");
   s.add("numerics.matrix_vn", OptType::Real,
         "Matrix dissipation: lower limit of the acoustic eigenvalues over |V_n| + c")
@@ -73,9 +81,11 @@ void declare_viscous_options(Schema& s) {
 }
 
 void matrix_dissipation_options(const Config& c, DissipationParams& d) {
-  d.matrix = c.string("numerics.dissipation_type") == "matrix";
+  const std::string t = c.string("numerics.dissipation_type");
+  d.matrix = t == "matrix" || (t == "auto" && c.string("flow.model") != "euler");
   d.vn = c.real("numerics.matrix_vn");
   d.vl = c.real("numerics.matrix_vl");
+  d.matrix_coarse = d.matrix && c.string("multigrid.coarse_dissipation") == "matrix";
 }
 
 ViscousOptions viscous_options(const Config& c, double mach, double gamma) {

@@ -53,6 +53,9 @@ struct DissipationParams {
   // from the acoustic-speed dissipation of the scalar scheme.
   bool matrix = false;
   Real vn = 0.25, vl = 0.025;
+  // Matrix dissipation on the coarse multigrid levels too (first order there,
+  // constant coarse_eps2); else the coarse levels use the scalar form.
+  bool matrix_coarse = false;
 };
 
 // Far-field options: free stream plus an optional point vortex (SPEC §5 option).
@@ -93,7 +96,8 @@ void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas);
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas);
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas);
-// The matrix variant (dissipation_fluxes calls it when dp.matrix and !dp.coarse).
+// The matrix variant (dissipation_fluxes calls it when dp.matrix, on coarse
+// levels only with dp.matrix_coarse).
 void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f,
                                const DissipationParams& dp, const Gas& gas);
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp);

@@ -21,13 +21,30 @@
 namespace osprey {
 namespace {
 
+// Anisotropy factor max(1, r^sigma), r = lambda_other / lambda, with
+// `dissipation_scaling = "martinelli"` (else 1): Martinelli's r^sigma growth
+// of the scalar scheme (residual.cpp) on the short faces of high-aspect-ratio
+// cells, where the local time step is set by the other direction and the
+// plain |A| damps the streamwise high frequencies too little per step (cf.
+// the anisotropic matrix dissipation of Swanson, Radespiel & Turkel, J.
+// Comput. Phys. 147, 1998). Square cells and the long faces of boundary-layer
+// cells (r <= 1) keep Swanson & Turkel's |A|, so the wall-normal dissipation
+// of the shear layer is not raised.
+KOKKOS_INLINE_FUNCTION Real anisotropy_factor(bool martinelli, Real sigma, Real lam, Real other) {
+  return martinelli ? kmath::fmax(1.0, kmath::pow(other / lam, sigma)) : 1.0;
+}
+
 struct MatrixDissipation {
   Field4 w, s, d;
-  Field3 p, vg;
+  Field3 p, vg, lam, other;  // spectral radii along and across the face normal index
   JstCoefficients jst;
   Gas gas;
   Real vn, vl;
+  bool martinelli;
+  Real sigma;
   bool idir;
+  bool coarse;  // coarse multigrid level: constant eps2, no 4th differences (SPEC §6)
+  Real coarse_eps2;
   MatrixDissipation(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                     const Gas& ga, bool i_faces)
       : w(f.w),
@@ -35,19 +52,27 @@ struct MatrixDissipation {
         d(i_faces ? f.di : f.dj),
         p(f.p),
         vg(i_faces ? f.vgi : f.vgj),
+        lam(i_faces ? f.lam_i : f.lam_j),
+        other(i_faces ? f.lam_j : f.lam_i),
         jst(dp.jst),
         gas(ga),
         vn(dp.vn),
         vl(dp.vl),
-        idir(i_faces) {}
+        martinelli(dp.martinelli),
+        sigma(dp.sigma),
+        idir(i_faces),
+        coarse(dp.coarse),
+        coarse_eps2(dp.coarse_eps2) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     // Cells m2 | m1 || c0 | p1 along the face normal index.
     const int di = idir ? 1 : 0, dj = idir ? 0 : 1;
     const int j0 = j - dj, i0 = i - di;  // left cell
-    const Real g0 = pressure_switch(p(b, j0 - dj, i0 - di), p(b, j0, i0), p(b, j, i));
-    const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
-    Real e2, e4;
-    jst.eps(g0, g1, e2, e4);
+    Real e2 = coarse_eps2, e4 = 0.0;
+    if (!coarse) {
+      const Real g0 = pressure_switch(p(b, j0 - dj, i0 - di), p(b, j0, i0), p(b, j, i));
+      const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
+      jst.eps(g0, g1, e2, e4);
+    }
     Real dd[4], m[4];
     for (int v = 0; v < NVAR; ++v) {
       dd[v] = jst_difference(e2, e4, w(b, v, j0 - dj, i0 - di), w(b, v, j0, i0), w(b, v, j, i),
@@ -72,10 +97,13 @@ struct MatrixDissipation {
     const Real rdv = nx * dd[1] + ny * dd[2] - vn_abs * dd[0];
     const Real d1 = a * dp / (c * c) + bb * rdv / c;
     const Real d2 = a * rdv + bb * dp / c;
-    d(b, 0, j, i) = len * (l3 * dd[0] + d1);
-    d(b, 1, j, i) = len * (l3 * dd[1] + d1 * q.u + d2 * nx);
-    d(b, 2, j, i) = len * (l3 * dd[2] + d1 * q.v + d2 * ny);
-    d(b, 3, j, i) = len * (l3 * dd[3] + d1 * h + d2 * vn_abs);
+    const Real sc = len * 0.5 *
+                    (anisotropy_factor(martinelli, sigma, lam(b, j0, i0), other(b, j0, i0)) +
+                     anisotropy_factor(martinelli, sigma, lam(b, j, i), other(b, j, i)));
+    d(b, 0, j, i) = sc * (l3 * dd[0] + d1);
+    d(b, 1, j, i) = sc * (l3 * dd[1] + d1 * q.u + d2 * nx);
+    d(b, 2, j, i) = sc * (l3 * dd[2] + d1 * q.v + d2 * ny);
+    d(b, 3, j, i) = sc * (l3 * dd[3] + d1 * h + d2 * vn_abs);
   }
 };
 

@@ -55,7 +55,8 @@ void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas) {
 
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas) {
-  if (dp.matrix && !dp.coarse) return matrix_dissipation_fluxes(g, f, dp, gas);
+  if (dp.matrix && (!dp.coarse || dp.matrix_coarse))
+    return matrix_dissipation_fluxes(g, f, dp, gas);
   const Field4 w = f.w, di = f.di, dj = f.dj;
   const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
   const DissipationParams d = dp;
