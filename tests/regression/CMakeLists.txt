@@ -4,3 +4,5 @@ include_directories(${PROJECT_SOURCE_DIR}/tests)
 osprey_add_test(NAME regression_euler_airfoil SOURCES test_euler_airfoil.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 900)
 osprey_add_test(NAME regression_unsteady SOURCES test_unsteady.cpp LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
+osprey_add_test(NAME regression_flat_plate SOURCES test_flat_plate.cpp
+                LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
