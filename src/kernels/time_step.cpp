@@ -93,9 +93,22 @@ struct LineJThroughCut {
 
 }  // namespace
 
-void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
-  if (sp.mode == Smoothing::Off) return;
-  if (g.halo) return halo_smooth_residual(g, f, sp);  // lines split over pieces and ranks
+namespace {
+
+// Multiplies the residual by dt/V (forward) or V/dt (back): smoothing then acts
+// on the update (SmoothingParams::time_step_scaled).
+void scale_by_time_step(const Geometry& g, const FlowFields& f, bool forward) {
+  const Field4 res = f.res;
+  const Field3 dt = f.dt, vol = g.vol;
+  for_each_cell(
+      "residual_smoothing_scale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real c = forward ? dt(b, j, i) / vol(b, j, i) : vol(b, j, i) / dt(b, j, i);
+        for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
+      });
+}
+
+// The line solves of an undivided pack (every line whole on this rank).
+void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
   const Field4 res = f.res, dp = f.tmp;
   const Field3 cp = f.scratch, li = f.lam_i, lj = f.lam_j;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
@@ -103,13 +116,6 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
   const SmoothingParams s = sp;
   using P2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
-  const Field3 dt = f.dt, vol = g.vol;
-  if (sp.time_step_scaled)
-    for_each_cell(
-        "residual_smoothing_scale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-          const Real c = dt(b, j, i) / vol(b, j, i);
-          for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
-        });
   Kokkos::parallel_for(
       "residual_smoothing_i", P2({0, 0}, {nb, njmax}), KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
@@ -126,12 +132,18 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
           solve_line(s, res, dp, cp, lj, li, nj(d) + nj(b), LineJThroughCut{d, c, nj(d), b, i});
         }
       });
-  if (sp.time_step_scaled)
-    for_each_cell(
-        "residual_smoothing_unscale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-          const Real c = vol(b, j, i) / dt(b, j, i);
-          for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
-        });
+}
+
+}  // namespace
+
+void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
+  if (sp.mode == Smoothing::Off) return;
+  if (sp.time_step_scaled) scale_by_time_step(g, f, true);
+  if (g.halo)
+    halo_smooth_residual(g, f, sp);  // lines split over pieces and ranks
+  else
+    smooth_lines(g, f, sp);
+  if (sp.time_step_scaled) scale_by_time_step(g, f, false);
 }
 
 void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
