@@ -71,13 +71,19 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     const std::string k = argv[a];
     auto next = [&]() -> std::string { return a + 1 < argc ? argv[++a] : ""; };
-    if (k == "--ni") ni = std::stoi(next());
-    else if (k == "--nj") nj = std::stoi(next());
-    else if (k == "--steps") steps = std::stoi(next());
-    else if (k == "--case") case_file = next();
-    else if (k == "--json") json_file = next();
+    if (k == "--ni")
+      ni = std::stoi(next());
+    else if (k == "--nj")
+      nj = std::stoi(next());
+    else if (k == "--steps")
+      steps = std::stoi(next());
+    else if (k == "--case")
+      case_file = next();
+    else if (k == "--json")
+      json_file = next();
     else {
-      std::cerr << "usage: bench_kernels [--ni N --nj N | --case CASE.toml] [--steps N] [--json FILE]\n";
+      std::cerr
+          << "usage: bench_kernels [--ni N --nj N | --case CASE.toml] [--steps N] [--json FILE]\n";
       return 2;
     }
   }
@@ -131,9 +137,9 @@ int main(int argc, char** argv) {
   const double words_asm_d = 16 + 4 + 8, words_asm = 8 + 4, words_res = 12 + 4;
   const double words_smooth = opt.smoothing.mode == Smoothing::Off ? 0 : 2 * (4 + 2 + 5 + 5 + 4);
   const double words_upd = 4 + 4 + 2 + 4;
-  const double words_stage = words_aux + words_conv + words_res + words_smooth + words_upd +
-                             (diss_stages * (words_diss + words_asm_d) +
-                              (stages - diss_stages) * words_asm) / stages;
+  const double words_stage =
+      words_aux + words_conv + words_res + words_smooth + words_upd +
+      (diss_stages * (words_diss + words_asm_d) + (stages - diss_stages) * words_asm) / stages;
   // Floating-point operations per cell and call, counted from the point functions
   // (a division or square root counted as one): aux 40; central flux 31 per face;
   // dissipation per face: 2 switches x 12, eps 4, 4 variables x 9, radius 4;
@@ -143,8 +149,9 @@ int main(int argc, char** argv) {
   const double fl_asm_d = 12 + 24, fl_asm = 12, fl_res = 8;
   const double fl_smooth = opt.smoothing.mode == Smoothing::Off ? 0 : 4 * 5 * 2 + 10;
   const double fl_upd = 10;
-  const double flops_stage = fl_aux + fl_conv + fl_res + fl_smooth + fl_upd +
-                             (diss_stages * (fl_diss + fl_asm_d) + (stages - diss_stages) * fl_asm) / stages;
+  const double flops_stage =
+      fl_aux + fl_conv + fl_res + fl_smooth + fl_upd +
+      (diss_stages * (fl_diss + fl_asm_d) + (stages - diss_stages) * fl_asm) / stages;
 
   nlohmann::json j;
   j["benchmark"] = "rk_stage_kernels";
@@ -163,9 +170,9 @@ int main(int argc, char** argv) {
   j["arithmetic_intensity_flop_per_byte"] = flops_stage / (8.0 * words_stage);
   j["achieved_gbytes_per_second"] = updates * 8.0 * words_stage / 1e9;
   j["achieved_gflops_per_second"] = updates * flops_stage / 1e9;
-  j["kernel_seconds_per_call"] = {{"boundary_conditions", t_bc}, {"cell_aux", t_aux},
-                                  {"convective_fluxes", t_conv}, {"dissipation_fluxes", t_diss},
-                                  {"assemble_residual", t_asm},  {"stage_residual", t_res},
+  j["kernel_seconds_per_call"] = {{"boundary_conditions", t_bc},    {"cell_aux", t_aux},
+                                  {"convective_fluxes", t_conv},    {"dissipation_fluxes", t_diss},
+                                  {"assemble_residual", t_asm},     {"stage_residual", t_res},
                                   {"residual_smoothing", t_smooth}, {"rk_update", t_upd}};
   const std::string text = j.dump(2);
   std::cout << text << std::endl;

@@ -1,11 +1,11 @@
 #include "config.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "error.hpp"
 
@@ -14,14 +14,22 @@ namespace {
 
 const char* type_name(OptType t) {
   switch (t) {
-    case OptType::Bool: return "boolean";
-    case OptType::Int: return "integer";
-    case OptType::Real: return "number";
-    case OptType::String: return "string";
-    case OptType::Choice: return "choice";
-    case OptType::File: return "file";
-    case OptType::RealList: return "list of numbers";
-    case OptType::IntList: return "list of integers";
+    case OptType::Bool:
+      return "boolean";
+    case OptType::Int:
+      return "integer";
+    case OptType::Real:
+      return "number";
+    case OptType::String:
+      return "string";
+    case OptType::Choice:
+      return "choice";
+    case OptType::File:
+      return "file";
+    case OptType::RealList:
+      return "list of numbers";
+    case OptType::IntList:
+      return "list of integers";
   }
   return "?";
 }
@@ -229,8 +237,8 @@ std::string Schema::markdown(const std::string& title) const {
       std::string d = o.def ? "`" + value_text(*o.def) + "`"
                             : (o.optional_no_default ? "(unset)" : "**required**");
       std::string doc = o.doc + (o.unit.empty() ? "" : " [" + o.unit + "]");
-      md << "| `" << o.key.substr(o.key.find('.') + 1) << "` | " << type_name(o.type) << " | "
-         << d << " | " << allowed << " | " << doc << " |\n";
+      md << "| `" << o.key.substr(o.key.find('.') + 1) << "` | " << type_name(o.type) << " | " << d
+         << " | " << allowed << " | " << doc << " |\n";
     }
   }
   return md.str();
@@ -267,7 +275,8 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
     const OptionSpec* s = schema.find(key);
     if (!s) {
       std::string hint = schema.suggest(key);
-      fail(src, key, "unknown key" + (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
+      fail(src, key,
+           "unknown key" + (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
     }
     OptValue v = convert(src, *s, n);
     if (s->type == OptType::File) {
@@ -308,7 +317,9 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
   return c;
 }
 
-bool Config::has(const std::string& key) const { return given_.count(key) > 0; }
+bool Config::has(const std::string& key) const {
+  return given_.count(key) > 0;
+}
 
 const OptValue& Config::value(const std::string& key, OptType expect) const {
   const OptionSpec* s = schema_->find(key);
@@ -321,11 +332,15 @@ const OptValue& Config::value(const std::string& key, OptType expect) const {
   return *s->def;
 }
 
-bool Config::boolean(const std::string& k) const { return std::get<bool>(value(k, OptType::Bool)); }
+bool Config::boolean(const std::string& k) const {
+  return std::get<bool>(value(k, OptType::Bool));
+}
 long long Config::integer(const std::string& k) const {
   return std::get<long long>(value(k, OptType::Int));
 }
-double Config::real(const std::string& k) const { return std::get<double>(value(k, OptType::Real)); }
+double Config::real(const std::string& k) const {
+  return std::get<double>(value(k, OptType::Real));
+}
 std::string Config::string(const std::string& k) const {
   return std::get<std::string>(value(k, OptType::String));
 }

@@ -19,8 +19,8 @@ namespace osprey {
 
 enum class OptType { Bool, Int, Real, String, Choice, File, RealList, IntList };
 
-using OptValue = std::variant<bool, long long, double, std::string, std::vector<double>,
-                              std::vector<long long>>;
+using OptValue =
+    std::variant<bool, long long, double, std::string, std::vector<double>, std::vector<long long>>;
 
 struct OptionSpec {
   std::string key;  // dotted: "section.key"
@@ -40,25 +40,54 @@ struct OptionSpec {
 class OptionBuilder {
  public:
   explicit OptionBuilder(OptionSpec& s) : s_(s) {}
-  OptionBuilder& def(bool v) { s_.def = v; return *this; }
+  OptionBuilder& def(bool v) {
+    s_.def = v;
+    return *this;
+  }
   OptionBuilder& def(int v) { return def_num(static_cast<double>(v)); }
   OptionBuilder& def(long long v) { return def_num(static_cast<double>(v)); }
   OptionBuilder& def(double v) { return def_num(v); }
-  OptionBuilder& def(const char* v) { s_.def = std::string(v); return *this; }
-  OptionBuilder& def(const std::string& v) { s_.def = v; return *this; }
-  OptionBuilder& def(const std::vector<double>& v) { s_.def = v; return *this; }
-  OptionBuilder& def(const std::vector<long long>& v) { s_.def = v; return *this; }
+  OptionBuilder& def(const char* v) {
+    s_.def = std::string(v);
+    return *this;
+  }
+  OptionBuilder& def(const std::string& v) {
+    s_.def = v;
+    return *this;
+  }
+  OptionBuilder& def(const std::vector<double>& v) {
+    s_.def = v;
+    return *this;
+  }
+  OptionBuilder& def(const std::vector<long long>& v) {
+    s_.def = v;
+    return *this;
+  }
   // No default and not required: Config::has() tells whether it was given.
-  OptionBuilder& optional() { s_.optional_no_default = true; return *this; }
+  OptionBuilder& optional() {
+    s_.optional_no_default = true;
+    return *this;
+  }
   OptionBuilder& min(double v, bool exclusive = false) {
-    s_.min = v; s_.min_exclusive = exclusive; return *this;
+    s_.min = v;
+    s_.min_exclusive = exclusive;
+    return *this;
   }
   OptionBuilder& max(double v, bool exclusive = false) {
-    s_.max = v; s_.max_exclusive = exclusive; return *this;
+    s_.max = v;
+    s_.max_exclusive = exclusive;
+    return *this;
   }
-  OptionBuilder& range(double lo, double hi) { s_.min = lo; s_.max = hi; return *this; }
+  OptionBuilder& range(double lo, double hi) {
+    s_.min = lo;
+    s_.max = hi;
+    return *this;
+  }
   OptionBuilder& positive() { return min(0.0, true); }
-  OptionBuilder& unit(const std::string& u) { s_.unit = u; return *this; }
+  OptionBuilder& unit(const std::string& u) {
+    s_.unit = u;
+    return *this;
+  }
 
  private:
   OptionBuilder& def_num(double v);
@@ -93,7 +122,8 @@ class Config {
                      const std::vector<std::string>& overrides = {});
   // Same from TOML text (tests); `name` stands for the file in messages.
   static Config parse(const Schema& schema, const std::string& toml_text, const std::string& name,
-                      const std::vector<std::string>& overrides = {}, const std::string& base_dir = ".");
+                      const std::vector<std::string>& overrides = {},
+                      const std::string& base_dir = ".");
 
   bool has(const std::string& key) const;  // given in the file or an override
   bool boolean(const std::string& key) const;

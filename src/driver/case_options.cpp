@@ -31,7 +31,10 @@ void declare_case_options(Schema& s) {
   mesh::declare_grid_options(s);
 
   s.section("numerics", "Spatial scheme and pseudo-time stepping (SPEC §5, §6).");
-  s.add("numerics.cfl", OptType::Real, "CFL number of the local time step").def(6.0).min(0.0, true).max(50.0);
+  s.add("numerics.cfl", OptType::Real, "CFL number of the local time step")
+      .def(6.0)
+      .min(0.0, true)
+      .max(50.0);
   s.add("numerics.rk_alpha", OptType::RealList,
         "Runge-Kutta stage coefficients alpha_m (seed table 2.1, central scheme)")
       .def(std::vector<double>{0.25, 0.1667, 0.375, 0.5, 1.0})
@@ -42,8 +45,12 @@ void declare_case_options(Schema& s) {
       .range(0.0, 1.0);
   s.add("numerics.k2", OptType::Real, "Scale of the pressure switch in eps2").def(1.0).range(0, 10);
   s.add("numerics.alpha1", OptType::Real, "Upper bound of eps2 (seed (2.50))").def(0.5).range(0, 2);
-  s.add("numerics.beta1", OptType::Real, "4th-difference coefficient beta_1").def(1.0 / 32.0).range(0, 1);
-  s.add("numerics.beta2", OptType::Real, "Reduction of eps4 by eps2, beta_2").def(2.0).range(0, 100);
+  s.add("numerics.beta1", OptType::Real, "4th-difference coefficient beta_1")
+      .def(1.0 / 32.0)
+      .range(0, 1);
+  s.add("numerics.beta2", OptType::Real, "Reduction of eps4 by eps2, beta_2")
+      .def(2.0)
+      .range(0, 100);
   s.choice("numerics.dissipation_scaling", {"sum", "martinelli"},
            "Spectral-radius scaling of the dissipation: sum of both directions (SPEC §5) or "
            "Martinelli's anisotropic lambda (1 + r^sigma)")
@@ -52,12 +59,15 @@ void declare_case_options(Schema& s) {
       .def(2.0 / 3.0)
       .range(0.0, 1.0);
   s.add("numerics.dissipate_enthalpy", OptType::Bool,
-        "Dissipate rho H instead of rho E in the energy equation (keeps H constant in steady inviscid flow)")
+        "Dissipate rho H instead of rho E in the energy equation (keeps H constant in steady "
+        "inviscid flow)")
       .def(true);
   s.choice("numerics.smoothing", {"off", "constant", "variable"},
            "Implicit residual smoothing: off, constant or variable (Jameson) coefficients")
       .def("constant");
-  s.add("numerics.smoothing_eps", OptType::Real, "Constant smoothing coefficient").def(0.6).range(0, 10);
+  s.add("numerics.smoothing_eps", OptType::Real, "Constant smoothing coefficient")
+      .def(0.6)
+      .range(0, 10);
   s.add("numerics.smoothing_cfl_ratio", OptType::Real,
         "Variable smoothing: CFL over the unsmoothed stability limit")
       .def(2.5)
@@ -72,17 +82,24 @@ void declare_case_options(Schema& s) {
   s.section("multigrid", "FAS multigrid (SPEC §6).");
   s.add("multigrid.levels", OptType::Int, "Grid levels (1 = single grid)").def(1).range(1, 6);
   s.choice("multigrid.cycle", {"V", "W"}, "Cycle type").def("W");
-  s.add("multigrid.pre_smooth", OptType::Int, "RK steps on a level before restricting").def(1).range(1, 10);
-  s.add("multigrid.post_smooth", OptType::Int, "RK steps on a level after prolonging").def(0).range(0, 10);
+  s.add("multigrid.pre_smooth", OptType::Int, "RK steps on a level before restricting")
+      .def(1)
+      .range(1, 10);
+  s.add("multigrid.post_smooth", OptType::Int, "RK steps on a level after prolonging")
+      .def(0)
+      .range(0, 10);
   s.add("multigrid.coarsest_smooth", OptType::Int, "RK steps per visit of the coarsest level")
       .def(1)
       .range(1, 50);
-  s.add("multigrid.coarse_cfl", OptType::Real, "CFL on coarse levels (0: the fine CFL)").def(0.0).range(0, 50);
+  s.add("multigrid.coarse_cfl", OptType::Real, "CFL on coarse levels (0: the fine CFL)")
+      .def(0.0)
+      .range(0, 50);
   s.add("multigrid.coarse_eps2", OptType::Real,
         "Constant 2nd-difference dissipation coefficient on coarse levels")
       .def(0.0625)
       .range(0, 2);
-  s.add("multigrid.smooth_corrections", OptType::Bool, "Implicit smoothing of prolonged corrections")
+  s.add("multigrid.smooth_corrections", OptType::Bool,
+        "Implicit smoothing of prolonged corrections")
       .def(true);
   s.add("multigrid.correction_eps", OptType::Real, "Smoothing coefficient of prolonged corrections")
       .def(0.5)
@@ -100,7 +117,9 @@ void declare_case_options(Schema& s) {
         "Stop when the density residual has dropped by this many orders")
       .def(10.0)
       .range(0.1, 20);
-  s.add("run.history_interval", OptType::Int, "Iterations between rows of history.csv").def(1).range(1, 1000000);
+  s.add("run.history_interval", OptType::Int, "Iterations between rows of history.csv")
+      .def(1)
+      .range(1, 1000000);
   s.add("run.checkpoint_interval", OptType::Int,
         "Iterations between checkpoints (0: only at the end)")
       .def(0)
@@ -110,7 +129,8 @@ void declare_case_options(Schema& s) {
   s.section("output", "What is written where.");
   s.add("output.directory", OptType::String, "Output folder when -o is not given").def("");
   s.add("output.flow_file", OptType::Bool, "Write flow.h5 and flow.xdmf").def(true);
-  s.add("output.plots", OptType::Bool, "Write PNG plots of C_p and the convergence history").def(true);
+  s.add("output.plots", OptType::Bool, "Write PNG plots of C_p and the convergence history")
+      .def(true);
   s.add("output.moment_x", OptType::Real, "Moment reference point x/c").def(0.25);
   s.add("output.moment_y", OptType::Real, "Moment reference point y/c").def(0.0);
 
@@ -135,8 +155,8 @@ SolverOptions solver_options(const Config& c) {
   o.rk.beta = c.reals("numerics.rk_beta");
   if (o.rk.alpha.size() != o.rk.beta.size())
     throw InputError(c.source() + ": keys 'numerics.rk_alpha' and 'numerics.rk_beta' have " +
-                     std::to_string(o.rk.alpha.size()) + " and " + std::to_string(o.rk.beta.size()) +
-                     " entries; they must match");
+                     std::to_string(o.rk.alpha.size()) + " and " +
+                     std::to_string(o.rk.beta.size()) + " entries; they must match");
   if (o.rk.beta.empty() || o.rk.beta[0] != 1.0)
     throw InputError(c.source() + ": key 'numerics.rk_beta': the first entry must be 1");
   o.diss.jst.k2 = c.real("numerics.k2");
@@ -148,8 +168,8 @@ SolverOptions solver_options(const Config& c) {
   o.diss.sigma = c.real("numerics.martinelli_sigma");
   o.diss.coarse_eps2 = c.real("multigrid.coarse_eps2");
   const std::string sm = c.string("numerics.smoothing");
-  o.smoothing.mode = sm == "off" ? Smoothing::Off
-                                 : (sm == "variable" ? Smoothing::Variable : Smoothing::Constant);
+  o.smoothing.mode =
+      sm == "off" ? Smoothing::Off : (sm == "variable" ? Smoothing::Variable : Smoothing::Constant);
   o.smoothing.eps = c.real("numerics.smoothing_eps");
   o.smoothing.cfl_ratio = c.real("numerics.smoothing_cfl_ratio");
   o.mg.levels = static_cast<int>(c.integer("multigrid.levels"));

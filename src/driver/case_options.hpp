@@ -19,10 +19,10 @@ SolverOptions solver_options(const Config& c);
 struct RunControl {
   std::string name;
   long max_iterations = 0;
-  double target_drop = 0;     // orders of magnitude of the density residual
+  double target_drop = 0;  // orders of magnitude of the density residual
   long history_interval = 1;
   long checkpoint_interval = 0;
-  std::string restart_file;   // empty: start from the free stream
+  std::string restart_file;  // empty: start from the free stream
   double vortex_relaxation = 1.0;
 };
 RunControl run_control(const Config& c);

@@ -59,7 +59,8 @@ std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroMod
   // flutter.aero selects the plug-in: coupled CFD runs of a case file, or analytic.
   if (cfg.string("flutter.aero") == "cfd") {
     if (!cfg.has("flutter.case"))
-      throw InputError(cfg.source() + ": key 'flutter.case': aero = \"cfd\" needs the "
+      throw InputError(cfg.source() +
+                       ": key 'flutter.case': aero = \"cfd\" needs the "
                        "aeroelastic case file to run");
     return std::make_unique<CfdAeroModel>(cfg.file("flutter.case"), st::section_from_config(cfg),
                                           out.empty() ? "" : out + "/runs", false);

@@ -17,7 +17,8 @@ std::string options_reference() {
 }
 
 void add_options_command(CLI::App& app, CommandResult& result) {
-  auto* cmd = app.add_subcommand("options", "Print the reference of every case-file option (Markdown)");
+  auto* cmd =
+      app.add_subcommand("options", "Print the reference of every case-file option (Markdown)");
   cmd->add_flag("--markdown", "Markdown output (the default and only format)");
   cmd->callback([&result]() {
     std::cout << options_reference();

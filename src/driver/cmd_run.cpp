@@ -118,8 +118,9 @@ int run_case(const RunArgs& a) {
     if (bad.found || !std::isfinite(n.rms[0])) {
       std::ostringstream m;
       if (bad.found) {
-        m << "iteration " << it << ": non-physical state in block " << bad.block << " cell (i="
-          << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure " << bad.p;
+        m << "iteration " << it << ": non-physical state in block " << bad.block
+          << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
+          << bad.p;
       } else {
         m << "iteration " << it << ": the residual is not finite";
       }
@@ -153,9 +154,9 @@ int run_case(const RunArgs& a) {
     }
     const double wall = std::chrono::duration<double>(now - t0).count();
     if (hist_row) {
-      hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << ","
-           << n.rms[1] << "," << n.rms[2] << "," << n.rms[3] << "," << drop << "," << co.cl << ","
-           << co.cd << "," << co.cm;
+      hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << "," << n.rms[1]
+           << "," << n.rms[2] << "," << n.rms[3] << "," << drop << "," << co.cl << "," << co.cd
+           << "," << co.cm;
       if (solver.turbulent()) hist << "," << solver.turbulence_residual();
       hist << "\n";
     }
@@ -174,7 +175,8 @@ int run_case(const RunArgs& a) {
         std::cout << l.str() << "\n";
       last_print = now;
     }
-    if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0) write_checkpoint(it);
+    if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0)
+      write_checkpoint(it);
     if (drop >= rc.target_drop) break;
   }
   if (tty && root) std::cout << "\n";
@@ -218,8 +220,8 @@ int run_case(const RunArgs& a) {
   }
   bool plots = false;
   if (root && cfg.boolean("output.plots"))
-    plots = run_plot_script("plot_case.py", {out + "/surface.csv", out + "/history.csv", out},
-                            a.quiet);
+    plots =
+        run_plot_script("plot_case.py", {out + "/surface.csv", out + "/history.csv", out}, a.quiet);
   say("done: " + std::to_string(iters) + " iterations, residual drop " + fmt(drop, 3) +
       " orders, cl " + fmt(co.cl, 6) + ", cd " + fmt(co.cd, 6) + ", cm " + fmt(co.cm, 6) + ", " +
       fmt(wall, 3) + " s");
@@ -239,8 +241,11 @@ int run_case_file(const std::string& case_file, const std::string& out_dir,
 void add_run_command(CLI::App& app, CommandResult& result) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run a case file");
-  cmd->add_option("case", args->case_file, "Case file (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->out_dir, "Output folder (default: [output] directory or out/<case>)");
+  cmd->add_option("case", args->case_file, "Case file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->out_dir,
+                  "Output folder (default: [output] directory or out/<case>)");
   cmd->add_option("--set", args->sets, "Override a case key: section.key=value (repeatable)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args, &result]() { result.exit_code = run_case(*args); });

@@ -38,7 +38,7 @@ struct MultigridOptions {
   Real coarse_cfl = -1;     // < 0: same as the fine CFL
   bool smooth_corrections = true;
   Real correction_eps = 0.5;  // implicit smoothing of prolonged corrections
-  int fmg_cycles = 0;       // > 0: full-multigrid start with this many cycles per level
+  int fmg_cycles = 0;         // > 0: full-multigrid start with this many cycles per level
 };
 
 struct SolverOptions {

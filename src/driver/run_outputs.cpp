@@ -41,9 +41,9 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
         cp[idx] = (q.p - fs.p) / fs.q();
         c0[idx] = c.r, c1[idx] = c.ru, c2[idx] = c.rv, c3[idx] = c.rE;
       }
-    k.cell_fields = {{"density", rho},   {"velocity_x", u}, {"velocity_y", v}, {"pressure", p},
-                     {"mach", mach},     {"cp", cp},        {"rho", c0},       {"rhou", c1},
-                     {"rhov", c2},       {"rhoE", c3}};
+    k.cell_fields = {{"density", rho}, {"velocity_x", u}, {"velocity_y", v}, {"pressure", p},
+                     {"mach", mach},   {"cp", cp},        {"rho", c0},       {"rhou", c1},
+                     {"rhov", c2},     {"rhoE", c3}};
     // Viscous runs: viscosity, eddy viscosity, nu~ and the SA restart variable.
     for (auto& fv : viscous_cell_fields(s, b)) k.cell_fields.push_back(std::move(fv));
     if (with_nodes) {
@@ -82,9 +82,12 @@ void load_state(FlowSolver& s, const std::string& file) {
       const std::vector<double>* f = nullptr;
       for (auto& [n, vals] : k.cell_fields)
         if (n == names[v]) f = &vals;
-      if (!f) throw InputError(file + ": block " + std::to_string(b) + " has no field '" + names[v] + "'");
+      if (!f)
+        throw InputError(file + ": block " + std::to_string(b) + " has no field '" + names[v] +
+                         "'");
       for (int j = 0; j < k.nj; ++j)
-        for (int i = 0; i < k.ni; ++i) w(b, v, j + NG, i + NG) = (*f)[static_cast<size_t>(j) * k.ni + i];
+        for (int i = 0; i < k.ni; ++i)
+          w(b, v, j + NG, i + NG) = (*f)[static_cast<size_t>(j) * k.ni + i];
     }
   }
   Kokkos::deep_copy(s.fields().w.view(), w);

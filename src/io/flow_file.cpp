@@ -33,9 +33,9 @@ void write_dataset(hid_t grp, const std::string& file, const std::string& name, 
   check(v.size() == static_cast<size_t>(ni) * nj, file, "sizing dataset " + name);
   hsize_t dims[2] = {static_cast<hsize_t>(nj), static_cast<hsize_t>(ni)};
   H5Handle sp(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  H5Handle ds(H5Dcreate2(grp, name.c_str(), H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT,
-                         H5P_DEFAULT),
-              H5Dclose);
+  H5Handle ds(
+      H5Dcreate2(grp, name.c_str(), H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
   check(ds >= 0, file, "creating dataset " + name);
   check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0, file,
         "writing dataset " + name);
@@ -75,8 +75,8 @@ std::string xdmf_text(const std::string& h5name, const FileData& d) {
       return s.str();
     };
     x << "   <Grid Name=\"" << (k.name.empty() ? g : k.name) << "\" GridType=\"Uniform\">\n"
-      << "    <Topology TopologyType=\"2DSMesh\" NumberOfElements=\"" << k.nj + 1 << " "
-      << k.ni + 1 << "\"/>\n"
+      << "    <Topology TopologyType=\"2DSMesh\" NumberOfElements=\"" << k.nj + 1 << " " << k.ni + 1
+      << "\"/>\n"
       << "    <Geometry GeometryType=\"X_Y\">\n     " << item("x", k.nj + 1, k.ni + 1) << "\n     "
       << item("y", k.nj + 1, k.ni + 1) << "\n    </Geometry>\n";
     bool vx = false, vy = false;

@@ -38,8 +38,7 @@ void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const F
         w(b, 1, gj, gi) = r * ug_;
         w(b, 2, gj, gi) = r * vg_;
         // Same pressure and density: kinetic energy changes with the velocity.
-        w(b, 3, gj, gi) =
-            w(b, 3, cj, ci) + 0.5 * r * ((ug_ * ug_ + vg_ * vg_) - (u * u + v * v));
+        w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ug_ * ug_ + vg_ * vg_) - (u * u + v * v));
       });
 }
 
@@ -72,7 +71,8 @@ void no_slip_state(const Geometry& g, const FaceList& f, const Field4& w, const 
 // subsonic the pressure is the free-stream (back) pressure, so that a
 // boundary layer may leave the domain without setting the pressure level
 // itself (the TMR flat plate's back-pressure outflow).
-void outflow_state(const Geometry& g, const FaceList& f, const Field4& w, const BoundaryParams& bp) {
+void outflow_state(const Geometry& g, const FaceList& f, const Field4& w,
+                   const BoundaryParams& bp) {
   if (f.n == 0) return;
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
@@ -116,7 +116,8 @@ KOKKOS_INLINE_FUNCTION void far_velocity(const FarFieldParams& fp, Real gamma, R
 
 // Characteristic far field (Riemann invariants normal to the face; entropy and
 // tangential velocity from the upwind side; supersonic in/outflow handled).
-void farfield_state(const Geometry& g, const FaceList& f, const Field4& w, const BoundaryParams& bp) {
+void farfield_state(const Geometry& g, const FaceList& f, const Field4& w,
+                    const BoundaryParams& bp) {
   if (f.n == 0) return;
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
@@ -191,20 +192,21 @@ void apply_connections(const Geometry& g, const Field4& w, int nvar) {
 void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   // Linear extrapolation along i within each side-ghost row (seed 2.2.5.1).
-  for_each_cell("bc_corners", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
-    const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);
-    if (!(io && jo)) return;
-    const int i0 = i < 0 ? 0 : ni(b) - 1;
-    const int i1 = i < 0 ? 1 : ni(b) - 2;
-    const Real k = i < 0 ? Real(-i) : Real(i - i0);
-    bool ok = true;
-    Real out[8];
-    for (int v = 0; v < nvar && v < 8; ++v) {
-      out[v] = w(b, v, j, i0) + k * (w(b, v, j, i0) - w(b, v, j, i1));
-    }
-    if (nvar >= 1 && !(out[0] > 0.0)) ok = false;
-    for (int v = 0; v < nvar && v < 8; ++v) w(b, v, j, i) = ok ? out[v] : w(b, v, j, i0);
-  });
+  for_each_cell(
+      "bc_corners", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
+        const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);
+        if (!(io && jo)) return;
+        const int i0 = i < 0 ? 0 : ni(b) - 1;
+        const int i1 = i < 0 ? 1 : ni(b) - 2;
+        const Real k = i < 0 ? Real(-i) : Real(i - i0);
+        bool ok = true;
+        Real out[8];
+        for (int v = 0; v < nvar && v < 8; ++v) {
+          out[v] = w(b, v, j, i0) + k * (w(b, v, j, i0) - w(b, v, j, i1));
+        }
+        if (nvar >= 1 && !(out[0] > 0.0)) ok = false;
+        for (int v = 0; v < nvar && v < 8; ++v) w(b, v, j, i) = ok ? out[v] : w(b, v, j, i0);
+      });
 }
 
 void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {

@@ -116,8 +116,8 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
                         const Gas& gas);
 // The matrix variant (dissipation_fluxes calls it when dp.matrix, on coarse
 // levels only with dp.matrix_coarse).
-void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f,
-                               const DissipationParams& dp, const Gas& gas);
+void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                               const Gas& gas);
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp);
 // R_c = sum of convective fluxes; when `with_dissipation`, R_d = beta sum(D) + (1 - beta) R_d.
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta);

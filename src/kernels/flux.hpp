@@ -34,10 +34,10 @@ KOKKOS_INLINE_FUNCTION Real pressure_switch(Real pm, Real p, Real pp) {
 
 // Dissipation coefficients of a face (SPEC §5, seed (2.50)).
 struct JstCoefficients {
-  Real k2 = 1.0;             // scales the switch
-  Real alpha1 = 0.5;         // cap of eps2
-  Real beta1 = 1.0 / 32.0;   // 4th-difference coefficient
-  Real beta2 = 2.0;          // reduction of eps4 where eps2 is large
+  Real k2 = 1.0;            // scales the switch
+  Real alpha1 = 0.5;        // cap of eps2
+  Real beta1 = 1.0 / 32.0;  // 4th-difference coefficient
+  Real beta2 = 2.0;         // reduction of eps4 where eps2 is large
   KOKKOS_INLINE_FUNCTION void eps(Real g0, Real g1, Real& e2, Real& e4) const {
     e2 = kmath::fmin(alpha1, k2 * kmath::fmax(g0, g1));
     e4 = kmath::fmax(0.0, beta1 - beta2 * e2);

@@ -26,8 +26,7 @@ struct Gas {
     return {c.r, u, v, gm1() * (c.rE - 0.5 * c.r * (u * u + v * v))};
   }
   KOKKOS_INLINE_FUNCTION Cons cons(const Prim& q) const {
-    return {q.rho, q.rho * q.u, q.rho * q.v,
-            q.p / gm1() + 0.5 * q.rho * (q.u * q.u + q.v * q.v)};
+    return {q.rho, q.rho * q.u, q.rho * q.v, q.p / gm1() + 0.5 * q.rho * (q.u * q.u + q.v * q.v)};
   }
   KOKKOS_INLINE_FUNCTION Real sound_speed(const Prim& q) const {
     return kmath::sqrt(gamma * q.p / q.rho);

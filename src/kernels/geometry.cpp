@@ -11,7 +11,9 @@ namespace {
 
 using HostInt = Kokkos::View<int*, Layout, HostSpace>;
 
-KOKKOS_INLINE_FUNCTION Real len(Real x, Real y) { return kmath::sqrt(x * x + y * y); }
+KOKKOS_INLINE_FUNCTION Real len(Real x, Real y) {
+  return kmath::sqrt(x * x + y * y);
+}
 
 IntView1 to_device(const std::string& label, const std::vector<int>& v) {
   IntView1 d(label, v.size());
@@ -123,7 +125,7 @@ void check_volumes(const Geometry& g) {
   Kokkos::parallel_reduce(
       "check_volumes",
       Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>({0, 0, 0},
-                                                                             {e.nb, nj, ni}),
+                                                                                {e.nb, nj, ni}),
       KOKKOS_LAMBDA(int b, int j, int i, typename MinLoc::value_type& v) {
         if (i >= nib(b) || j >= njb(b)) return;
         const Real x = vol(b, j, i);
@@ -209,11 +211,16 @@ void donor_ghosts(const Geometry& g, const FaceList& f) {
 
 const FaceList& Boundaries::of(mesh::BcType t) const {
   switch (t) {
-    case mesh::BcType::Wall: return wall;
-    case mesh::BcType::FarField: return farfield;
-    case mesh::BcType::Symmetry: return symmetry;
-    case mesh::BcType::Outflow: return outflow;
-    case mesh::BcType::Connection: return connection;
+    case mesh::BcType::Wall:
+      return wall;
+    case mesh::BcType::FarField:
+      return farfield;
+    case mesh::BcType::Symmetry:
+      return symmetry;
+    case mesh::BcType::Outflow:
+      return outflow;
+    case mesh::BcType::Connection:
+      return connection;
   }
   return wall;
 }
@@ -228,18 +235,18 @@ void fill_ghost_geometry(Geometry& g) {
   const Field3 vol = g.vol;
   const Field4 sic = g.sic, sjc = g.sjc, xc = g.xc;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  for_each_cell("ghost_geometry_corners", g.ext, Region::CellsGhosts,
-                KOKKOS_LAMBDA(int b, int j, int i) {
-                  const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);
-                  if (!(io && jo)) return;
-                  const int ic = i < 0 ? 0 : ni(b) - 1, jc = j < 0 ? 0 : nj(b) - 1;
-                  vol(b, j, i) = vol(b, jc, i);
-                  for (int c = 0; c < 2; ++c) {
-                    xc(b, c, j, i) = xc(b, c, jc, i) + xc(b, c, j, ic) - xc(b, c, jc, ic);
-                    sic(b, c, j, i) = sic(b, c, jc, i);
-                    sjc(b, c, j, i) = sjc(b, c, jc, i);
-                  }
-                });
+  for_each_cell(
+      "ghost_geometry_corners", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
+        const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);
+        if (!(io && jo)) return;
+        const int ic = i < 0 ? 0 : ni(b) - 1, jc = j < 0 ? 0 : nj(b) - 1;
+        vol(b, j, i) = vol(b, jc, i);
+        for (int c = 0; c < 2; ++c) {
+          xc(b, c, j, i) = xc(b, c, jc, i) + xc(b, c, j, ic) - xc(b, c, jc, ic);
+          sic(b, c, j, i) = sic(b, c, jc, i);
+          sjc(b, c, j, i) = sjc(b, c, jc, i);
+        }
+      });
   Kokkos::fence();
 }
 
@@ -268,49 +275,53 @@ Geometry build_geometry(const mesh::Grid& grid) {
   }
   Kokkos::deep_copy(g.xn.view(), xn_h);
 
-  const Field4 xn = g.xn, si = g.si, sj = g.sj, fci = g.fci, fcj = g.fcj, sic = g.sic,
-               sjc = g.sjc, xc = g.xc;
+  const Field4 xn = g.xn, si = g.si, sj = g.sj, fci = g.fci, fcj = g.fcj, sic = g.sic, sjc = g.sjc,
+               xc = g.xc;
   const Field3 vol = g.vol;
   // Face vectors: the edge from node a to node b turned clockwise, so i-faces
   // point to +i and j-faces to +j on a right-handed block.
-  for_each_cell("metrics_ifaces", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real dx = xn(b, 0, j + 1, i) - xn(b, 0, j, i);
-    const Real dy = xn(b, 1, j + 1, i) - xn(b, 1, j, i);
-    si(b, 0, j, i) = dy;
-    si(b, 1, j, i) = -dx;
-    fci(b, 0, j, i) = 0.5 * (xn(b, 0, j + 1, i) + xn(b, 0, j, i));
-    fci(b, 1, j, i) = 0.5 * (xn(b, 1, j + 1, i) + xn(b, 1, j, i));
-  });
-  for_each_cell("metrics_jfaces", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real dx = xn(b, 0, j, i + 1) - xn(b, 0, j, i);
-    const Real dy = xn(b, 1, j, i + 1) - xn(b, 1, j, i);
-    sj(b, 0, j, i) = -dy;
-    sj(b, 1, j, i) = dx;
-    fcj(b, 0, j, i) = 0.5 * (xn(b, 0, j, i + 1) + xn(b, 0, j, i));
-    fcj(b, 1, j, i) = 0.5 * (xn(b, 1, j, i + 1) + xn(b, 1, j, i));
-  });
-  for_each_cell("metrics_cells", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    // Corners 1..4 counter-clockwise; area from the cross product of the diagonals,
-    // centroid as the area-weighted mean of triangles (1,2,3) and (1,3,4).
-    const Real x1 = xn(b, 0, j, i), y1 = xn(b, 1, j, i);
-    const Real x2 = xn(b, 0, j, i + 1), y2 = xn(b, 1, j, i + 1);
-    const Real x3 = xn(b, 0, j + 1, i + 1), y3 = xn(b, 1, j + 1, i + 1);
-    const Real x4 = xn(b, 0, j + 1, i), y4 = xn(b, 1, j + 1, i);
-    const Real area = 0.5 * ((x3 - x1) * (y4 - y2) - (x4 - x2) * (y3 - y1));
-    const Real a1 = 0.5 * ((x2 - x1) * (y3 - y1) - (x3 - x1) * (y2 - y1));
-    const Real a2 = area - a1;
-    vol(b, j, i) = area;
-    xc(b, 0, j, i) = (a1 * (x1 + x2 + x3) + a2 * (x1 + x3 + x4)) / (3.0 * area);
-    xc(b, 1, j, i) = (a1 * (y1 + y2 + y3) + a2 * (y1 + y3 + y4)) / (3.0 * area);
-  });
+  for_each_cell(
+      "metrics_ifaces", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real dx = xn(b, 0, j + 1, i) - xn(b, 0, j, i);
+        const Real dy = xn(b, 1, j + 1, i) - xn(b, 1, j, i);
+        si(b, 0, j, i) = dy;
+        si(b, 1, j, i) = -dx;
+        fci(b, 0, j, i) = 0.5 * (xn(b, 0, j + 1, i) + xn(b, 0, j, i));
+        fci(b, 1, j, i) = 0.5 * (xn(b, 1, j + 1, i) + xn(b, 1, j, i));
+      });
+  for_each_cell(
+      "metrics_jfaces", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real dx = xn(b, 0, j, i + 1) - xn(b, 0, j, i);
+        const Real dy = xn(b, 1, j, i + 1) - xn(b, 1, j, i);
+        sj(b, 0, j, i) = -dy;
+        sj(b, 1, j, i) = dx;
+        fcj(b, 0, j, i) = 0.5 * (xn(b, 0, j, i + 1) + xn(b, 0, j, i));
+        fcj(b, 1, j, i) = 0.5 * (xn(b, 1, j, i + 1) + xn(b, 1, j, i));
+      });
+  for_each_cell(
+      "metrics_cells", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        // Corners 1..4 counter-clockwise; area from the cross product of the diagonals,
+        // centroid as the area-weighted mean of triangles (1,2,3) and (1,3,4).
+        const Real x1 = xn(b, 0, j, i), y1 = xn(b, 1, j, i);
+        const Real x2 = xn(b, 0, j, i + 1), y2 = xn(b, 1, j, i + 1);
+        const Real x3 = xn(b, 0, j + 1, i + 1), y3 = xn(b, 1, j + 1, i + 1);
+        const Real x4 = xn(b, 0, j + 1, i), y4 = xn(b, 1, j + 1, i);
+        const Real area = 0.5 * ((x3 - x1) * (y4 - y2) - (x4 - x2) * (y3 - y1));
+        const Real a1 = 0.5 * ((x2 - x1) * (y3 - y1) - (x3 - x1) * (y2 - y1));
+        const Real a2 = area - a1;
+        vol(b, j, i) = area;
+        xc(b, 0, j, i) = (a1 * (x1 + x2 + x3) + a2 * (x1 + x3 + x4)) / (3.0 * area);
+        xc(b, 1, j, i) = (a1 * (y1 + y2 + y3) + a2 * (y1 + y3 + y4)) / (3.0 * area);
+      });
   Kokkos::fence();
   check_volumes(g);
-  for_each_cell("metrics_directions", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    for (int c = 0; c < 2; ++c) {
-      sic(b, c, j, i) = 0.5 * (si(b, c, j, i) + si(b, c, j, i + 1));
-      sjc(b, c, j, i) = 0.5 * (sj(b, c, j, i) + sj(b, c, j + 1, i));
-    }
-  });
+  for_each_cell(
+      "metrics_directions", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        for (int c = 0; c < 2; ++c) {
+          sic(b, c, j, i) = 0.5 * (si(b, c, j, i) + si(b, c, j, i + 1));
+          sjc(b, c, j, i) = 0.5 * (sj(b, c, j, i) + sj(b, c, j + 1, i));
+        }
+      });
   g.bc = make_boundaries(segs);
   fill_ghost_geometry(g);
   return g;
@@ -328,8 +339,8 @@ bool can_coarsen(const Geometry& g, std::string* why) {
                  " cells do not halve into at least 2 x 2");
     for (auto& s : g.bc.segments[b])
       if (s.begin % 2 || s.end % 2 || (s.type == mesh::BcType::Connection && s.donor_begin % 2))
-        return bad(std::string("segment '") + s.name + "' on " + mesh::side_name(s.side) +
-                   " [" + std::to_string(s.begin) + ", " + std::to_string(s.end) +
+        return bad(std::string("segment '") + s.name + "' on " + mesh::side_name(s.side) + " [" +
+                   std::to_string(s.begin) + ", " + std::to_string(s.end) +
                    ") does not start and end on even cells");
   }
   return true;
@@ -355,44 +366,48 @@ Geometry coarsen_geometry(const Geometry& f) {
   const Field3 fvol = f.vol;
   const Field4 si = g.si, sj = g.sj, fci = g.fci, fcj = g.fcj, xc = g.xc, sic = g.sic, sjc = g.sjc;
   const Field3 vol = g.vol;
-  for_each_cell("coarsen_ifaces", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const int fi = 2 * i, fj = 2 * j;
-    const Real l0 = len(fsi(b, 0, fj, fi), fsi(b, 1, fj, fi));
-    const Real l1 = len(fsi(b, 0, fj + 1, fi), fsi(b, 1, fj + 1, fi));
-    for (int c = 0; c < 2; ++c) {
-      si(b, c, j, i) = fsi(b, c, fj, fi) + fsi(b, c, fj + 1, fi);
-      fci(b, c, j, i) = (l0 * ffci(b, c, fj, fi) + l1 * ffci(b, c, fj + 1, fi)) / (l0 + l1);
-    }
-  });
-  for_each_cell("coarsen_jfaces", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const int fi = 2 * i, fj = 2 * j;
-    const Real l0 = len(fsj(b, 0, fj, fi), fsj(b, 1, fj, fi));
-    const Real l1 = len(fsj(b, 0, fj, fi + 1), fsj(b, 1, fj, fi + 1));
-    for (int c = 0; c < 2; ++c) {
-      sj(b, c, j, i) = fsj(b, c, fj, fi) + fsj(b, c, fj, fi + 1);
-      fcj(b, c, j, i) = (l0 * ffcj(b, c, fj, fi) + l1 * ffcj(b, c, fj, fi + 1)) / (l0 + l1);
-    }
-  });
-  for_each_cell("coarsen_cells", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    const int fi = 2 * i, fj = 2 * j;
-    Real v = 0, mx = 0, my = 0;
-    for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di) {
-        const Real w = fvol(b, fj + dj, fi + di);
-        v += w;
-        mx += w * fxc(b, 0, fj + dj, fi + di);
-        my += w * fxc(b, 1, fj + dj, fi + di);
-      }
-    vol(b, j, i) = v;
-    xc(b, 0, j, i) = mx / v;
-    xc(b, 1, j, i) = my / v;
-  });
-  for_each_cell("coarsen_directions", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    for (int c = 0; c < 2; ++c) {
-      sic(b, c, j, i) = 0.5 * (si(b, c, j, i) + si(b, c, j, i + 1));
-      sjc(b, c, j, i) = 0.5 * (sj(b, c, j, i) + sj(b, c, j + 1, i));
-    }
-  });
+  for_each_cell(
+      "coarsen_ifaces", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const int fi = 2 * i, fj = 2 * j;
+        const Real l0 = len(fsi(b, 0, fj, fi), fsi(b, 1, fj, fi));
+        const Real l1 = len(fsi(b, 0, fj + 1, fi), fsi(b, 1, fj + 1, fi));
+        for (int c = 0; c < 2; ++c) {
+          si(b, c, j, i) = fsi(b, c, fj, fi) + fsi(b, c, fj + 1, fi);
+          fci(b, c, j, i) = (l0 * ffci(b, c, fj, fi) + l1 * ffci(b, c, fj + 1, fi)) / (l0 + l1);
+        }
+      });
+  for_each_cell(
+      "coarsen_jfaces", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const int fi = 2 * i, fj = 2 * j;
+        const Real l0 = len(fsj(b, 0, fj, fi), fsj(b, 1, fj, fi));
+        const Real l1 = len(fsj(b, 0, fj, fi + 1), fsj(b, 1, fj, fi + 1));
+        for (int c = 0; c < 2; ++c) {
+          sj(b, c, j, i) = fsj(b, c, fj, fi) + fsj(b, c, fj, fi + 1);
+          fcj(b, c, j, i) = (l0 * ffcj(b, c, fj, fi) + l1 * ffcj(b, c, fj, fi + 1)) / (l0 + l1);
+        }
+      });
+  for_each_cell(
+      "coarsen_cells", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const int fi = 2 * i, fj = 2 * j;
+        Real v = 0, mx = 0, my = 0;
+        for (int dj = 0; dj < 2; ++dj)
+          for (int di = 0; di < 2; ++di) {
+            const Real w = fvol(b, fj + dj, fi + di);
+            v += w;
+            mx += w * fxc(b, 0, fj + dj, fi + di);
+            my += w * fxc(b, 1, fj + dj, fi + di);
+          }
+        vol(b, j, i) = v;
+        xc(b, 0, j, i) = mx / v;
+        xc(b, 1, j, i) = my / v;
+      });
+  for_each_cell(
+      "coarsen_directions", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        for (int c = 0; c < 2; ++c) {
+          sic(b, c, j, i) = 0.5 * (si(b, c, j, i) + si(b, c, j, i + 1));
+          sjc(b, c, j, i) = 0.5 * (sj(b, c, j, i) + sj(b, c, j + 1, i));
+        }
+      });
   g.bc = make_boundaries(segs);
   fill_ghost_geometry(g);
   return g;

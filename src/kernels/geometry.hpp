@@ -48,12 +48,12 @@ struct HaloPlan;  // decomposed levels only (halo.hpp)
 
 struct Geometry {
   PackExtents ext;
-  Field3 vol;        // cell volume (area in 2-D)
-  Field4 si, sj;     // i- and j-face area vectors (b, 2, j, i), pointing to +i / +j
-  Field4 fci, fcj;   // face centres (b, 2, j, i)
-  Field4 sic, sjc;   // cell i- and j-direction vectors: mean of the cell's two faces
-  Field4 xc;         // cell centroid (b, 2, j, i)
-  Field4 xn;         // node coordinates (b, 2, j, i), finest level only
+  Field3 vol;       // cell volume (area in 2-D)
+  Field4 si, sj;    // i- and j-face area vectors (b, 2, j, i), pointing to +i / +j
+  Field4 fci, fcj;  // face centres (b, 2, j, i)
+  Field4 sic, sjc;  // cell i- and j-direction vectors: mean of the cell's two faces
+  Field4 xc;        // cell centroid (b, 2, j, i)
+  Field4 xn;        // node coordinates (b, 2, j, i), finest level only
   Boundaries bc;
   int level = 0;
   std::vector<std::string> block_names;
@@ -63,37 +63,76 @@ struct Geometry {
   FaceGeometry faces() const { return {si, sj, fci, fcj}; }
 };
 
-
 // Maps (side, tangential cell t, layer l) to the ghost cell (l = 0 nearest the
 // face) and to the interior cell at depth l, for a block with ni x nj cells.
 KOKKOS_INLINE_FUNCTION void ghost_cell(int side, int t, int l, int ni, int nj, int& j, int& i) {
   switch (side) {
-    case 0: i = -1 - l; j = t; break;   // IMin
-    case 1: i = ni + l; j = t; break;   // IMax
-    case 2: i = t; j = -1 - l; break;   // JMin
-    default: i = t; j = nj + l; break;  // JMax
+    case 0:
+      i = -1 - l;
+      j = t;
+      break;  // IMin
+    case 1:
+      i = ni + l;
+      j = t;
+      break;  // IMax
+    case 2:
+      i = t;
+      j = -1 - l;
+      break;  // JMin
+    default:
+      i = t;
+      j = nj + l;
+      break;  // JMax
   }
 }
 KOKKOS_INLINE_FUNCTION void interior_cell(int side, int t, int l, int ni, int nj, int& j, int& i) {
   switch (side) {
-    case 0: i = l; j = t; break;
-    case 1: i = ni - 1 - l; j = t; break;
-    case 2: i = t; j = l; break;
-    default: i = t; j = nj - 1 - l; break;
+    case 0:
+      i = l;
+      j = t;
+      break;
+    case 1:
+      i = ni - 1 - l;
+      j = t;
+      break;
+    case 2:
+      i = t;
+      j = l;
+      break;
+    default:
+      i = t;
+      j = nj - 1 - l;
+      break;
   }
 }
 // Index of the boundary face of (side, t): for I sides an i-face, for J sides a j-face.
 KOKKOS_INLINE_FUNCTION void boundary_face(int side, int t, int ni, int nj, int& j, int& i) {
   switch (side) {
-    case 0: i = 0; j = t; break;
-    case 1: i = ni; j = t; break;
-    case 2: i = t; j = 0; break;
-    default: i = t; j = nj; break;
+    case 0:
+      i = 0;
+      j = t;
+      break;
+    case 1:
+      i = ni;
+      j = t;
+      break;
+    case 2:
+      i = t;
+      j = 0;
+      break;
+    default:
+      i = t;
+      j = nj;
+      break;
   }
 }
 // +1 when the stored face vector of a boundary face points out of the block.
-KOKKOS_INLINE_FUNCTION Real outward_sign(int side) { return (side == 1 || side == 3) ? 1.0 : -1.0; }
-KOKKOS_INLINE_FUNCTION bool is_i_side(int side) { return side < 2; }
+KOKKOS_INLINE_FUNCTION Real outward_sign(int side) {
+  return (side == 1 || side == 3) ? 1.0 : -1.0;
+}
+KOKKOS_INLINE_FUNCTION bool is_i_side(int side) {
+  return side < 2;
+}
 
 // Unit normal of a boundary face pointing out of the block, and the face centre.
 KOKKOS_INLINE_FUNCTION void face_frame(const FaceGeometry& g, int b, int side, int t, int ni,

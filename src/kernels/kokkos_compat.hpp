@@ -26,7 +26,9 @@ using OSPREY_KOKKOS_MATH_NS::sin;
 using OSPREY_KOKKOS_MATH_NS::sqrt;
 using OSPREY_KOKKOS_MATH_NS::tanh;
 
-KOKKOS_INLINE_FUNCTION bool isfinite(double x) { return OSPREY_KOKKOS_MATH_NS::isfinite(x); }
+KOKKOS_INLINE_FUNCTION bool isfinite(double x) {
+  return OSPREY_KOKKOS_MATH_NS::isfinite(x);
+}
 }  // namespace osprey::kmath
 
 namespace osprey::compat {

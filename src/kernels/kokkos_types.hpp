@@ -57,18 +57,18 @@ using RealView1 = Kokkos::View<Real*, Layout, MemSpace>;
 
 // Per-block extents of a pack (device copies for kernels, host copies for set-up).
 struct PackExtents {
-  int nb = 0;              // blocks in the pack
+  int nb = 0;  // blocks in the pack
   int ni_max = 0, nj_max = 0;
-  IntView1 ni, nj;         // cells of each block
+  IntView1 ni, nj;  // cells of each block
   Kokkos::View<int*, Layout, HostSpace> ni_h, nj_h;
 };
 
 // Which index set a kernel runs over (half-open, logical indices).
 enum class Region {
-  Cells,         // interior cells
-  CellsGhosts,   // interior + all ghost cells (corners included)
-  IFaces,        // i-faces of interior rows: i in [0, ni], j in [0, nj)
-  JFaces,        // j-faces of interior columns: i in [0, ni), j in [0, nj]
+  Cells,        // interior cells
+  CellsGhosts,  // interior + all ghost cells (corners included)
+  IFaces,       // i-faces of interior rows: i in [0, ni], j in [0, nj)
+  JFaces,       // j-faces of interior columns: i in [0, ni), j in [0, nj]
 };
 
 struct RegionBounds {
@@ -77,10 +77,14 @@ struct RegionBounds {
 
 KOKKOS_INLINE_FUNCTION constexpr RegionBounds bounds(Region r) {
   switch (r) {
-    case Region::Cells: return {0, 0, 0, 0};
-    case Region::CellsGhosts: return {-NG, NG, -NG, NG};
-    case Region::IFaces: return {0, 1, 0, 0};
-    case Region::JFaces: return {0, 0, 0, 1};
+    case Region::Cells:
+      return {0, 0, 0, 0};
+    case Region::CellsGhosts:
+      return {-NG, NG, -NG, NG};
+    case Region::IFaces:
+      return {0, 1, 0, 0};
+    case Region::JFaces:
+      return {0, 0, 0, 1};
   }
   return {0, 0, 0, 0};
 }
@@ -107,7 +111,8 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
 #else
   Kokkos::parallel_for(
       name,
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>({0, rb.jlo, rb.ilo}, {e.nb, jmax, imax}),
+      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>({0, rb.jlo, rb.ilo},
+                                                                                {e.nb, jmax, imax}),
       KOKKOS_LAMBDA(int b, int j, int i) {
         if (i < ni(b) + rb.ihi_off && j < nj(b) + rb.jhi_off) f(b, j, i);
       });

@@ -8,8 +8,8 @@ namespace {
 
 // Energy variable of the dissipation: rho H (constant total enthalpy is then
 // preserved exactly in steady inviscid flow) or rho E.
-KOKKOS_INLINE_FUNCTION Real diss_var(const Field4& w, const Field3& p, bool enthalpy, int v,
-                                     int b, int j, int i) {
+KOKKOS_INLINE_FUNCTION Real diss_var(const Field4& w, const Field3& p, bool enthalpy, int v, int b,
+                                     int j, int i) {
   return (v == 3 && enthalpy) ? w(b, 3, j, i) + p(b, j, i) : w(b, v, j, i);
 }
 
@@ -25,32 +25,35 @@ KOKKOS_INLINE_FUNCTION Real diss_scale(bool martinelli, Real sigma, Real lam, Re
 void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas) {
   const Field4 w = f.w, sic = g.sic, sjc = g.sjc, ug = f.ug;
   const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
-  for_each_cell("cell_pressure_spectral_radii", g.ext, Region::CellsGhosts,
-                KOKKOS_LAMBDA(int b, int j, int i) {
-                  const Prim q = gas.prim(load(w, b, j, i));
-                  const Real a = gas.sound_speed(q);
-                  const Real ux = ug(b, 0, j, i), uy = ug(b, 1, j, i);
-                  const Real six = sic(b, 0, j, i), siy = sic(b, 1, j, i);
-                  const Real sjx = sjc(b, 0, j, i), sjy = sjc(b, 1, j, i);
-                  p(b, j, i) = q.p;
-                  li(b, j, i) = spectral_radius(q, a, six, siy, ux * six + uy * siy);
-                  lj(b, j, i) = spectral_radius(q, a, sjx, sjy, ux * sjx + uy * sjy);
-                });
+  for_each_cell(
+      "cell_pressure_spectral_radii", g.ext, Region::CellsGhosts,
+      KOKKOS_LAMBDA(int b, int j, int i) {
+        const Prim q = gas.prim(load(w, b, j, i));
+        const Real a = gas.sound_speed(q);
+        const Real ux = ug(b, 0, j, i), uy = ug(b, 1, j, i);
+        const Real six = sic(b, 0, j, i), siy = sic(b, 1, j, i);
+        const Real sjx = sjc(b, 0, j, i), sjy = sjc(b, 1, j, i);
+        p(b, j, i) = q.p;
+        li(b, j, i) = spectral_radius(q, a, six, siy, ux * six + uy * siy);
+        lj(b, j, i) = spectral_radius(q, a, sjx, sjy, ux * sjx + uy * sjy);
+      });
 }
 
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas) {
   const Field4 w = f.w, si = g.si, sj = g.sj, fi = f.fi, fj = f.fj;
   const Field3 vgi = f.vgi, vgj = f.vgj;
-  for_each_cell("convective_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Cons F = central_flux(gas, load(w, b, j, i - 1), load(w, b, j, i), si(b, 0, j, i),
-                                si(b, 1, j, i), vgi(b, j, i));
-    store(fi, b, j, i, F);
-  });
-  for_each_cell("convective_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Cons F = central_flux(gas, load(w, b, j - 1, i), load(w, b, j, i), sj(b, 0, j, i),
-                                sj(b, 1, j, i), vgj(b, j, i));
-    store(fj, b, j, i, F);
-  });
+  for_each_cell(
+      "convective_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Cons F = central_flux(gas, load(w, b, j, i - 1), load(w, b, j, i), si(b, 0, j, i),
+                                    si(b, 1, j, i), vgi(b, j, i));
+        store(fi, b, j, i, F);
+      });
+  for_each_cell(
+      "convective_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Cons F = central_flux(gas, load(w, b, j - 1, i), load(w, b, j, i), sj(b, 0, j, i),
+                                    sj(b, 1, j, i), vgj(b, j, i));
+        store(fj, b, j, i, F);
+      });
 }
 
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
@@ -61,40 +64,44 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
   const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
   const DissipationParams d = dp;
   // Face i of a row: cells m2 = i-2, m1 = i-1 | c0 = i, p1 = i+1 (likewise j).
-  for_each_cell("dissipation_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real lam = 0.5 * (diss_scale(d.martinelli, d.sigma, li(b, j, i - 1), lj(b, j, i - 1)) +
-                            diss_scale(d.martinelli, d.sigma, li(b, j, i), lj(b, j, i)));
-    Real e2 = d.coarse_eps2, e4 = 0.0;
-    if (!d.coarse) {
-      const Real g0 = pressure_switch(p(b, j, i - 2), p(b, j, i - 1), p(b, j, i));
-      const Real g1 = pressure_switch(p(b, j, i - 1), p(b, j, i), p(b, j, i + 1));
-      d.jst.eps(g0, g1, e2, e4);
-    }
-    for (int v = 0; v < NVAR; ++v) {
-      const Real wm = diss_var(w, p, d.enthalpy, v, b, j, i - 2);
-      const Real w0 = diss_var(w, p, d.enthalpy, v, b, j, i - 1);
-      const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
-      const Real w2 = diss_var(w, p, d.enthalpy, v, b, j, i + 1);
-      di(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
-    }
-  });
-  for_each_cell("dissipation_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real lam = 0.5 * (diss_scale(d.martinelli, d.sigma, lj(b, j - 1, i), li(b, j - 1, i)) +
-                            diss_scale(d.martinelli, d.sigma, lj(b, j, i), li(b, j, i)));
-    Real e2 = d.coarse_eps2, e4 = 0.0;
-    if (!d.coarse) {
-      const Real g0 = pressure_switch(p(b, j - 2, i), p(b, j - 1, i), p(b, j, i));
-      const Real g1 = pressure_switch(p(b, j - 1, i), p(b, j, i), p(b, j + 1, i));
-      d.jst.eps(g0, g1, e2, e4);
-    }
-    for (int v = 0; v < NVAR; ++v) {
-      const Real wm = diss_var(w, p, d.enthalpy, v, b, j - 2, i);
-      const Real w0 = diss_var(w, p, d.enthalpy, v, b, j - 1, i);
-      const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
-      const Real w2 = diss_var(w, p, d.enthalpy, v, b, j + 1, i);
-      dj(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
-    }
-  });
+  for_each_cell(
+      "dissipation_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real lam =
+            0.5 * (diss_scale(d.martinelli, d.sigma, li(b, j, i - 1), lj(b, j, i - 1)) +
+                   diss_scale(d.martinelli, d.sigma, li(b, j, i), lj(b, j, i)));
+        Real e2 = d.coarse_eps2, e4 = 0.0;
+        if (!d.coarse) {
+          const Real g0 = pressure_switch(p(b, j, i - 2), p(b, j, i - 1), p(b, j, i));
+          const Real g1 = pressure_switch(p(b, j, i - 1), p(b, j, i), p(b, j, i + 1));
+          d.jst.eps(g0, g1, e2, e4);
+        }
+        for (int v = 0; v < NVAR; ++v) {
+          const Real wm = diss_var(w, p, d.enthalpy, v, b, j, i - 2);
+          const Real w0 = diss_var(w, p, d.enthalpy, v, b, j, i - 1);
+          const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
+          const Real w2 = diss_var(w, p, d.enthalpy, v, b, j, i + 1);
+          di(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
+        }
+      });
+  for_each_cell(
+      "dissipation_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real lam =
+            0.5 * (diss_scale(d.martinelli, d.sigma, lj(b, j - 1, i), li(b, j - 1, i)) +
+                   diss_scale(d.martinelli, d.sigma, lj(b, j, i), li(b, j, i)));
+        Real e2 = d.coarse_eps2, e4 = 0.0;
+        if (!d.coarse) {
+          const Real g0 = pressure_switch(p(b, j - 2, i), p(b, j - 1, i), p(b, j, i));
+          const Real g1 = pressure_switch(p(b, j - 1, i), p(b, j, i), p(b, j + 1, i));
+          d.jst.eps(g0, g1, e2, e4);
+        }
+        for (int v = 0; v < NVAR; ++v) {
+          const Real wm = diss_var(w, p, d.enthalpy, v, b, j - 2, i);
+          const Real w0 = diss_var(w, p, d.enthalpy, v, b, j - 1, i);
+          const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
+          const Real w2 = diss_var(w, p, d.enthalpy, v, b, j + 1, i);
+          dj(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
+        }
+      });
 }
 
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {
@@ -134,16 +141,18 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
 
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta) {
   const Field4 fi = f.fi, fj = f.fj, di = f.di, dj = f.dj, rc = f.rc, rd = f.rd;
-  for_each_cell("assemble_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    for (int v = 0; v < NVAR; ++v) {
-      rc(b, v, j, i) = fi(b, v, j, i + 1) - fi(b, v, j, i) + fj(b, v, j + 1, i) - fj(b, v, j, i);
-      if (with_dissipation) {
-        const Real d =
-            di(b, v, j, i + 1) - di(b, v, j, i) + dj(b, v, j + 1, i) - dj(b, v, j, i);
-        rd(b, v, j, i) = beta * d + (1.0 - beta) * rd(b, v, j, i);
-      }
-    }
-  });
+  for_each_cell(
+      "assemble_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        for (int v = 0; v < NVAR; ++v) {
+          rc(b, v, j, i) =
+              fi(b, v, j, i + 1) - fi(b, v, j, i) + fj(b, v, j + 1, i) - fj(b, v, j, i);
+          if (with_dissipation) {
+            const Real d =
+                di(b, v, j, i + 1) - di(b, v, j, i) + dj(b, v, j + 1, i) - dj(b, v, j, i);
+            rd(b, v, j, i) = beta * d + (1.0 - beta) * rd(b, v, j, i);
+          }
+        }
+      });
 }
 
 }  // namespace osprey

@@ -154,10 +154,11 @@ void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
   // 1 + alpha dt* time_coef and keeps the explicit stages stable when dt*
   // exceeds 2 dt / 3 (Melson, Sanetrik & Atkins, NASA CP-3224, 1993).
   const Real tc = f.time_coef;
-  for_each_cell("rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-    const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
-    for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
-  });
+  for_each_cell(
+      "rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
+        for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
+      });
 }
 
 }  // namespace osprey

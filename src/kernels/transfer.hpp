@@ -28,12 +28,12 @@ void forcing_function(const Geometry& coarse, const Field4& rsum, const Field4& 
 Field4 prolongation_weights(const Geometry& fine, const Geometry& coarse, Real max_ar = 4.0);
 
 // wf += sum_k weight_k dwc(k) over fine interior cells (dwc has its ghosts filled).
-void prolong_add(const Geometry& fine, const Field4& weights, const Field4& dwc,
-                 const Field4& wf, int nvar);
+void prolong_add(const Geometry& fine, const Field4& weights, const Field4& dwc, const Field4& wf,
+                 int nvar);
 
 // wf = bilinear interpolation of wc (full-multigrid start: the solution, not a correction).
-void prolong_copy(const Geometry& fine, const Field4& weights, const Field4& wc,
-                  const Field4& wf, int nvar);
+void prolong_copy(const Geometry& fine, const Field4& weights, const Field4& wc, const Field4& wf,
+                  int nvar);
 
 // d = a - b over the interior cells (the coarse-grid correction W_H - I W_h).
 void difference(const Geometry& g, const Field4& a, const Field4& b, const Field4& d, int nvar);

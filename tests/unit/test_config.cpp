@@ -13,7 +13,9 @@ Schema schema() {
   s.add("flow.alpha_deg", OptType::Real, "alpha").def(0.0).range(-90, 90);
   s.add("run.max_iterations", OptType::Int, "its").def(100).range(1, 1e9);
   s.choice("numerics.smoothing", {"off", "constant"}, "smoothing").def("constant");
-  s.add("numerics.rk_alpha", OptType::RealList, "alphas").def(std::vector<double>{0.5, 1.0}).range(0, 1);
+  s.add("numerics.rk_alpha", OptType::RealList, "alphas")
+      .def(std::vector<double>{0.5, 1.0})
+      .range(0, 1);
   s.add("grid.file", OptType::File, "grid").optional();
   s.add("output.plots", OptType::Bool, "plots").def(true);
   return s;
@@ -56,14 +58,17 @@ TEST(Config, WrongTypeOutOfRangeMissingAndBadChoice) {
   EXPECT_NE(error_of("[flow]\nmach = 0.0\n").find("(0, 5]"), std::string::npos);
   EXPECT_NE(error_of("[flow]\nalpha_deg = 1.0\n").find("'flow.mach': required key is missing"),
             std::string::npos);
-  EXPECT_NE(error_of("[flow]\nmach = 0.5\n[numerics]\nsmoothing = \"lots\"\n").find("not one of: off, constant"),
+  EXPECT_NE(error_of("[flow]\nmach = 0.5\n[numerics]\nsmoothing = \"lots\"\n")
+                .find("not one of: off, constant"),
             std::string::npos);
-  EXPECT_NE(error_of("[flow]\nmach = 0.5\n[run]\nmax_iterations = 2.5\n").find("expected a integer"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("[flow]\nmach = 0.5\n[run]\nmax_iterations = 2.5\n").find("expected a integer"),
+      std::string::npos);
   EXPECT_NE(error_of("[flow]\nmach = 0.5\n[numerics]\nrk_alpha = [0.5, 2.0]\n").find("outside"),
             std::string::npos);
-  EXPECT_NE(error_of("[flow]\nmach = 0.5\n[grid]\nfile = \"/no/such/grid.x\"\n").find("file not found"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("[flow]\nmach = 0.5\n[grid]\nfile = \"/no/such/grid.x\"\n").find("file not found"),
+      std::string::npos);
 }
 
 TEST(Config, SyntaxErrorsGiveLineAndColumn) {

@@ -22,7 +22,8 @@ double max_closure(const Geometry& g) {
     for (int j = 0; j < g.ext.nj_h(b); ++j)
       for (int i = 0; i < g.ext.ni_h(b); ++i) {
         for (int c = 0; c < 2; ++c) {
-          const double s = si(b, c, j, i + 1) - si(b, c, j, i) + sj(b, c, j + 1, i) - sj(b, c, j, i);
+          const double s =
+              si(b, c, j, i + 1) - si(b, c, j, i) + sj(b, c, j + 1, i) - sj(b, c, j, i);
           worst = std::max(worst, std::fabs(s));
         }
       }

@@ -29,8 +29,9 @@ struct FlowCase {
   void set_uniform(const Prim& q) {
     const Cons c = gas.cons(q);
     const Field4 w = f.w;
-    for_each_cell("t_uniform", g.ext, Region::CellsGhosts,
-                  KOKKOS_LAMBDA(int b, int j, int i) { store(w, b, j, i, c); });
+    for_each_cell(
+        "t_uniform", g.ext, Region::CellsGhosts,
+        KOKKOS_LAMBDA(int b, int j, int i) { store(w, b, j, i, c); });
   }
   // Full residual R_c - R_d (dissipation at every face, beta = 1).
   void residual(bool bcs = true) {
@@ -97,7 +98,8 @@ TEST(Residual, PressureSwitchMatchesHandComputation) {
   EXPECT_DOUBLE_EQ(e2, 0.5);  // capped by alpha_1
   EXPECT_DOUBLE_EQ(e4, 0.0);
   // D = eps2 (w1 - w0) - eps4 (w2 - 3 w1 + 3 w0 - wm) for w = 0, 1, 4, 9.
-  EXPECT_DOUBLE_EQ(jst_difference(0.1, 0.01, 0.0, 1.0, 4.0, 9.0), 0.1 * 3.0 - 0.01 * (9 - 12 + 3 - 0));
+  EXPECT_DOUBLE_EQ(jst_difference(0.1, 0.01, 0.0, 1.0, 4.0, 9.0),
+                   0.1 * 3.0 - 0.01 * (9 - 12 + 3 - 0));
 }
 
 TEST(Residual, ConvectiveFluxMatchesHandComputation) {
@@ -143,7 +145,8 @@ TEST(Residual, DissipationFluxMatchesStencilAtOneFace) {
   // Unit cells: lambda_I = |u| + a, lambda_J = a with a = 1 (p = rho / gamma).
   EXPECT_NEAR(li(0, j, 3), 0.2 + 1.0, 1e-14);
   EXPECT_NEAR(lj(0, j, 3), 1.0, 1e-14);
-  const double expect = lam * (e2 * (rho(4) - rho(3)) - e4 * (rho(5) - 3 * rho(4) + 3 * rho(3) - rho(2)));
+  const double expect =
+      lam * (e2 * (rho(4) - rho(3)) - e4 * (rho(5) - 3 * rho(4) + 3 * rho(3) - rho(2)));
   EXPECT_NEAR(di(0, 0, j, i), expect, 1e-14);
 }
 

@@ -29,9 +29,8 @@ TEST(Transfer, RestrictionConservesIntegralsExactly) {
   Geometry f = distorted(3), c = coarsen_geometry(f);
   Field4 wf = make_field4("wf", f.ext, NVAR), wc = make_field4("wc", c.ext, NVAR);
   Field4 rc = make_field4("rc", c.ext, NVAR);
-  osprey::testing::set_field4(wf, NVAR, [](int, int v, int j, int i) {
-    return std::sin(0.3 * i + v) + 0.1 * j * j + 2.0;
-  });
+  osprey::testing::set_field4(
+      wf, NVAR, [](int, int v, int j, int i) { return std::sin(0.3 * i + v) + 0.1 * j * j + 2.0; });
   restrict_volume_weighted(f, wf, c, wc, NVAR);
   restrict_sum(c, wf, rc, NVAR);
   Kokkos::fence();
