@@ -73,37 +73,52 @@ BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
   return bc;
 }
 
+namespace {
+
+// Pressure force (relative to p_inf) on the body through wall face k and its
+// moment about (xref, yref): the one per-face term both sums below use.
+struct PressureForceTerm {
+  Field3 p;
+  FaceGeometry fg;
+  IntView1 fb, fs, ft, ni, nj;
+  bool linear;
+  Real pinf, xref, yref;
+  KOKKOS_INLINE_FUNCTION void operator()(int k, Real& Fx, Real& Fy, Real& Mz) const {
+    const int b = fb(k), sd = fs(k), t = ft(k);
+    const Real pw = wall_pressure(p, linear, b, sd, t, ni(b), nj(b));
+    int fj, fi;
+    boundary_face(sd, t, ni(b), nj(b), fj, fi);
+    const bool is = is_i_side(sd);
+    // The stored face vector times outward_sign points out of the fluid,
+    // into the body: the pressure force on the body acts along it.
+    const Real sg = outward_sign(sd);
+    const Real sx = sg * (is ? fg.si(b, 0, fj, fi) : fg.sj(b, 0, fj, fi));
+    const Real sy = sg * (is ? fg.si(b, 1, fj, fi) : fg.sj(b, 1, fj, fi));
+    const Real x = is ? fg.fci(b, 0, fj, fi) : fg.fcj(b, 0, fj, fi);
+    const Real y = is ? fg.fci(b, 1, fj, fi) : fg.fcj(b, 1, fj, fi);
+    Fx = (pw - pinf) * sx;
+    Fy = (pw - pinf) * sy;
+    Mz = (x - xref) * Fy - (y - yref) * Fx;
+  }
+};
+
+}  // namespace
+
 WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const BoundaryParams& bp,
                                 Real xref, Real yref) {
   const FaceList& fl = g.bc.wall;
   WallForces out;
   // A rank of a decomposed level may hold no wall, but joins the global sum.
   if (fl.n == 0 && !g.halo) return out;
-  const Field3 p = f.p;
-  const FaceGeometry fg = g.faces();
-  const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
-  const bool linear = bp.linear_wall_pressure;
-  const Real pinf = bp.far.fs.p;
+  const PressureForceTerm term{f.p,         g.faces(), fl.block, fl.side,
+                               fl.t,        g.ext.ni,  g.ext.nj, bp.linear_wall_pressure,
+                               bp.far.fs.p, xref,      yref};
   if (g.halo) {
     // Decomposed: the same per-face terms, summed in the serial face order.
     Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
     Kokkos::parallel_for(
-        "wall_pressure_force_terms", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
-          const int b = fb(k), sd = fs(k), t = ft(k);
-          const Real pw = wall_pressure(p, linear, b, sd, t, ni(b), nj(b));
-          int fj, fi;
-          boundary_face(sd, t, ni(b), nj(b), fj, fi);
-          const bool is = is_i_side(sd);
-          const Real sg = outward_sign(sd);
-          const Real sx = sg * (is ? fg.si(b, 0, fj, fi) : fg.sj(b, 0, fj, fi));
-          const Real sy = sg * (is ? fg.si(b, 1, fj, fi) : fg.sj(b, 1, fj, fi));
-          const Real x = is ? fg.fci(b, 0, fj, fi) : fg.fcj(b, 0, fj, fi);
-          const Real y = is ? fg.fci(b, 1, fj, fi) : fg.fcj(b, 1, fj, fi);
-          const Real Fx = (pw - pinf) * sx, Fy = (pw - pinf) * sy;
-          terms(k, 0) = Fx;
-          terms(k, 1) = Fy;
-          terms(k, 2) = (x - xref) * Fy - (y - yref) * Fx;
-        });
+        "wall_pressure_force_terms", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
+        KOKKOS_LAMBDA(int k) { term(k, terms(k, 0), terms(k, 1), terms(k, 2)); });
     Real tot[3];
     halo_ordered_wall_sum(g, terms, tot);
     out.fx = tot[0];
@@ -115,22 +130,11 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
   Kokkos::parallel_reduce(
       "wall_pressure_forces", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
       KOKKOS_LAMBDA(int k, Sum4& acc) {
-        const int b = fb(k), sd = fs(k), t = ft(k);
-        const Real pw = wall_pressure(p, linear, b, sd, t, ni(b), nj(b));
-        int fj, fi;
-        boundary_face(sd, t, ni(b), nj(b), fj, fi);
-        const bool is = is_i_side(sd);
-        // The stored face vector times outward_sign points out of the fluid,
-        // into the body: the pressure force on the body acts along it.
-        const Real sg = outward_sign(sd);
-        const Real sx = sg * (is ? fg.si(b, 0, fj, fi) : fg.sj(b, 0, fj, fi));
-        const Real sy = sg * (is ? fg.si(b, 1, fj, fi) : fg.sj(b, 1, fj, fi));
-        const Real x = is ? fg.fci(b, 0, fj, fi) : fg.fcj(b, 0, fj, fi);
-        const Real y = is ? fg.fci(b, 1, fj, fi) : fg.fcj(b, 1, fj, fi);
-        const Real Fx = (pw - pinf) * sx, Fy = (pw - pinf) * sy;
+        Real Fx, Fy, Mz;
+        term(k, Fx, Fy, Mz);
         acc.v[0] += Fx;
         acc.v[1] += Fy;
-        acc.v[2] += (x - xref) * Fy - (y - yref) * Fx;
+        acc.v[2] += Mz;
       },
       s);
   out.fx = s.v[0];
