@@ -16,6 +16,7 @@
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
+#include "driver/response_json.hpp"
 #include "structure/response_analysis.hpp"
 
 namespace osprey::driver {
@@ -71,42 +72,17 @@ void run_analyze(const AnalyzeOptions& o) {
 
   json j;
   j["source"] = o.file;
-  j["growth_rate"] = num(s.growth_rate);
-  j["frequency_ratio"] = num(s.frequency_ratio);
-  j["kappa"] = num(s.kappa);
-  j["classification"] = s.classification;
-  j["stable"] = s.stable;
+  add_response_summary(j, s);
   j["equilibrium"] = s.new_equilibrium ? "new" : "original";
-  j["mean_h_over_b"] = num(s.mean_h_over_b);
-  j["mean_alpha_deg"] = num(s.mean_alpha_deg);
-  j["mean_cl"] = num(s.mean_cl);
-  j["mean_cm"] = num(s.mean_cm);
   j["mean_window_start"] = num(s.mean_window_start);
-  j["lco"] = s.lco;
-  j["lco_h_over_b"] = num(s.lco_h_over_b);
-  j["lco_alpha_deg"] = num(s.lco_alpha_deg);
-  j["time_to_lco"] = num(s.time_to_lco);
-  j["tau0"] = num(s.fit.tau0);
-  j["h0"] = num(s.fit.h0);
-  j["fit_prefactor"] = num(s.fit.prefactor);
-  j["r_squared"] = num(s.fit.r_squared);
-  j["n_peaks"] = s.fit.n_peaks;
-  j["frequency_ratio_spectrum"] = num(s.frequency_ratio_spectrum);
   j["reference_h_over_b"] = num(s.reference_h_over_b);
   j["free_from"] = num(a.free_from);
   j["vf"] = num(o.vf);
   j["mu"] = num(o.mu);
   j["modes"] = {{"eta1", modes_json(s.modes_eta1)}, {"eta2", modes_json(s.modes_eta2)}};
-  j["notes"] = s.notes;
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
 
-  std::ostringstream pk;
-  pk.precision(12);
-  pk << "tau,h_over_b_peak,in_fit\n";
-  for (auto& p : s.peaks)
-    pk << p.tau << "," << p.value + s.reference_h_over_b << "," << (p.tau >= s.fit.tau0 ? 1 : 0)
-       << "\n";
-  write_file_atomic(out + "/peaks.csv", pk.str());
+  write_file_atomic(out + "/peaks.csv", response_peaks_csv(s));
   // The analysed series in the fixed response.csv columns (absent ones as nan).
   st::write_response_csv(out + "/response.csv", r);
 

@@ -23,6 +23,7 @@
 #include "driver/case_options.hpp"
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
+#include "driver/response_json.hpp"
 #include "driver/run_outputs.hpp"
 #include "driver/unsteady_run.hpp"
 #include "mesh/grid_options.hpp"
@@ -161,33 +162,8 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
       s.notes.push_back(e.what());
       s.classification = "undetermined";
     }
-    j["growth_rate"] = num(s.growth_rate);
-    j["frequency_ratio"] = num(s.frequency_ratio);
-    j["frequency_ratio_spectrum"] = num(s.frequency_ratio_spectrum);
-    j["kappa"] = num(s.kappa);
-    j["classification"] = s.classification;
-    j["stable"] = s.stable;
-    j["mean_h_over_b"] = num(s.mean_h_over_b);
-    j["mean_alpha_deg"] = num(s.mean_alpha_deg);
-    j["mean_cl"] = num(s.mean_cl);
-    j["mean_cm"] = num(s.mean_cm);
-    j["lco"] = s.lco;
-    j["lco_h_over_b"] = num(s.lco_h_over_b);
-    j["lco_alpha_deg"] = num(s.lco_alpha_deg);
-    j["time_to_lco"] = num(s.time_to_lco);
-    j["tau0"] = num(s.fit.tau0);
-    j["h0"] = num(s.fit.h0);
-    j["fit_prefactor"] = num(s.fit.prefactor);
-    j["r_squared"] = num(s.fit.r_squared);
-    j["n_peaks"] = s.fit.n_peaks;
-    j["notes"] = s.notes;
-    std::ostringstream pk;
-    pk.precision(12);
-    pk << "tau,h_over_b_peak,in_fit\n";
-    for (auto& p : s.peaks)
-      pk << p.tau << "," << p.value + s.reference_h_over_b << "," << (p.tau >= s.fit.tau0 ? 1 : 0)
-         << "\n";
-    write_file_atomic(out + "/peaks.csv", pk.str());
+    add_response_summary(j, s);
+    write_file_atomic(out + "/peaks.csv", response_peaks_csv(s));
   } else {
     double dcl, dcm;
     const long spp = std::lround(2.0 * M_PI / run.reference_omega() / run.dtau());
