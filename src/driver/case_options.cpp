@@ -85,19 +85,22 @@ void declare_case_options(Schema& s) {
   s.add("multigrid.pre_smooth", OptType::Int, "RK steps on a level before restricting")
       .def(1)
       .range(1, 10);
-  s.add("multigrid.post_smooth", OptType::Int, "RK steps on a level after prolonging")
-      .def(0)
-      .range(0, 10);
-  s.add("multigrid.coarsest_smooth", OptType::Int, "RK steps per visit of the coarsest level")
-      .def(1)
-      .range(1, 50);
+  s.add("multigrid.post_smooth", OptType::Int,
+        "RK steps on a level after prolonging (-1: auto, 1 for Euler, 0 for laminar and RANS)")
+      .def(-1)
+      .range(-1, 10);
+  s.add("multigrid.coarsest_smooth", OptType::Int,
+        "RK steps per visit of the coarsest level (-1: auto, 4 for Euler, 1 for laminar and RANS)")
+      .def(-1)
+      .range(-1, 50);
   s.add("multigrid.coarse_cfl", OptType::Real, "CFL on coarse levels (0: the fine CFL)")
       .def(0.0)
       .range(0, 50);
   s.add("multigrid.coarse_eps2", OptType::Real,
-        "Constant 2nd-difference dissipation coefficient on coarse levels")
-      .def(0.0625)
-      .range(0, 2);
+        "Constant 2nd-difference dissipation coefficient on coarse levels (-1: auto, 0.03 for "
+        "Euler, 0.0625 for laminar and RANS; docs/multigrid.md)")
+      .def(-1.0)
+      .range(-1, 2);
   s.add("multigrid.smooth_corrections", OptType::Bool,
         "Implicit smoothing of prolonged corrections")
       .def(true);
@@ -166,7 +169,6 @@ SolverOptions solver_options(const Config& c) {
   o.diss.enthalpy = c.boolean("numerics.dissipate_enthalpy");
   o.diss.martinelli = c.string("numerics.dissipation_scaling") == "martinelli";
   o.diss.sigma = c.real("numerics.martinelli_sigma");
-  o.diss.coarse_eps2 = c.real("multigrid.coarse_eps2");
   const std::string sm = c.string("numerics.smoothing");
   o.smoothing.mode =
       sm == "off" ? Smoothing::Off : (sm == "variable" ? Smoothing::Variable : Smoothing::Constant);
@@ -175,14 +177,29 @@ SolverOptions solver_options(const Config& c) {
   o.mg.levels = static_cast<int>(c.integer("multigrid.levels"));
   o.mg.gamma = c.string("multigrid.cycle") == "W" ? 2 : 1;
   o.mg.pre_smooth = static_cast<int>(c.integer("multigrid.pre_smooth"));
-  o.mg.post_smooth = static_cast<int>(c.integer("multigrid.post_smooth"));
-  o.mg.coarsest_smooth = static_cast<int>(c.integer("multigrid.coarsest_smooth"));
   const double ccfl = c.real("multigrid.coarse_cfl");
   o.mg.coarse_cfl = ccfl > 0 ? ccfl : -1.0;
   o.mg.smooth_corrections = c.boolean("multigrid.smooth_corrections");
   o.mg.correction_eps = c.real("multigrid.correction_eps");
   o.mg.fmg_cycles = static_cast<int>(c.integer("multigrid.fmg_cycles"));
   o.viscous = viscous_options(c, fs.mach, o.gas.gamma);
+  // Auto multigrid settings (docs/multigrid.md): for Euler a W(1,1) cycle
+  // with light coarse-level dissipation and 4 steps per coarsest visit halves
+  // the cycles to 10 orders and the work, and makes 2-level and V cycles
+  // converge (with 1 coarsest step they stall); for laminar flow these
+  // settings cost more work than the sawtooth W(1,0) cycle (flat plate:
+  // 22700 and 20300 against 16400 work units), so viscous flow keeps it.
+  const bool euler = !o.viscous.viscous();
+  const long post = c.integer("multigrid.post_smooth");
+  o.mg.post_smooth = post >= 0 ? static_cast<int>(post) : (euler ? 1 : 0);
+  const long coarsest = c.integer("multigrid.coarsest_smooth");
+  if (coarsest == 0)
+    throw InputError(c.source() +
+                     ": key 'multigrid.coarsest_smooth': 0 steps on the coarsest level; "
+                     "at least 1 (or -1 for auto)");
+  o.mg.coarsest_smooth = coarsest >= 0 ? static_cast<int>(coarsest) : (euler ? 4 : 1);
+  const double ce2 = c.real("multigrid.coarse_eps2");
+  o.diss.coarse_eps2 = ce2 >= 0 ? ce2 : (euler ? 0.03 : 0.0625);
   matrix_dissipation_options(c, o.diss);
   o.bc.no_slip_walls = o.viscous.viscous();
   o.xref = c.real("output.moment_x");
