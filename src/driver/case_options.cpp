@@ -86,13 +86,13 @@ void declare_case_options(Schema& s) {
       .def(1)
       .range(1, 10);
   s.add("multigrid.post_smooth", OptType::Int,
-        "RK steps on a level after prolonging (-1: auto, 1 for Euler, 0 for laminar and RANS)")
-      .def(-1)
-      .range(-1, 10);
+        "RK steps on a level after prolonging (0: the sawtooth cycle; docs/multigrid.md)")
+      .def(1)
+      .range(0, 10);
   s.add("multigrid.coarsest_smooth", OptType::Int,
-        "RK steps per visit of the coarsest level (-1: auto, 4 for Euler, 1 for laminar and RANS)")
-      .def(-1)
-      .range(-1, 50);
+        "RK steps per visit of the coarsest level (docs/multigrid.md)")
+      .def(4)
+      .range(1, 50);
   s.add("multigrid.coarse_cfl", OptType::Real, "CFL on coarse levels (0: the fine CFL)")
       .def(0.0)
       .range(0, 50);
@@ -183,21 +183,12 @@ SolverOptions solver_options(const Config& c) {
   o.mg.correction_eps = c.real("multigrid.correction_eps");
   o.mg.fmg_cycles = static_cast<int>(c.integer("multigrid.fmg_cycles"));
   o.viscous = viscous_options(c, fs.mach, o.gas.gamma);
-  // Auto multigrid settings (docs/multigrid.md): for Euler a W(1,1) cycle
-  // with light coarse-level dissipation and 4 steps per coarsest visit halves
-  // the cycles to 10 orders and the work, and makes 2-level and V cycles
-  // converge (with 1 coarsest step they stall); for laminar flow these
-  // settings cost more work than the sawtooth W(1,0) cycle (flat plate:
-  // 22700 and 20300 against 16400 work units), so viscous flow keeps it.
+  // Coarse-level dissipation (docs/multigrid.md): 0.03 halves the cycles of
+  // Euler cases with the W(1,1) cycle; viscous cases keep 1/16, with which
+  // the RANS RAE 2822 case 9 converges to a steady state (docs/viscous.md).
   const bool euler = !o.viscous.viscous();
-  const long post = c.integer("multigrid.post_smooth");
-  o.mg.post_smooth = post >= 0 ? static_cast<int>(post) : (euler ? 1 : 0);
-  const long coarsest = c.integer("multigrid.coarsest_smooth");
-  if (coarsest == 0)
-    throw InputError(c.source() +
-                     ": key 'multigrid.coarsest_smooth': 0 steps on the coarsest level; "
-                     "at least 1 (or -1 for auto)");
-  o.mg.coarsest_smooth = coarsest >= 0 ? static_cast<int>(coarsest) : (euler ? 4 : 1);
+  o.mg.post_smooth = static_cast<int>(c.integer("multigrid.post_smooth"));
+  o.mg.coarsest_smooth = static_cast<int>(c.integer("multigrid.coarsest_smooth"));
   const double ce2 = c.real("multigrid.coarse_eps2");
   o.diss.coarse_eps2 = ce2 >= 0 ? ce2 : (euler ? 0.03 : 0.0625);
   matrix_dissipation_options(c, o.diss);
