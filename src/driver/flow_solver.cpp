@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "kernels/halo.hpp"
 #include "kernels/parallel.hpp"
+#include "kernels/phase_timer.hpp"
 
 namespace osprey::driver {
 
@@ -106,30 +107,44 @@ void FlowSolver::evaluate_residual(int l) {
 void FlowSolver::rk_step(int l, ResidualNorms* norms) {
   Level& L = *levels_[l];
   const auto& rk = opt_.rk;
+  prof::Scope step("rk_step", l);
   Kokkos::deep_copy(L.f.w0.view(), L.f.w.view());
   for (size_t m = 0; m < rk.alpha.size(); ++m) {
-    fill_bcs(l);
-    compute_cell_aux(L.g, L.f, opt_.gas);
-    if (m == 0) {
-      if (viscous())
-        viscous_step_start(l);
-      else
-        local_time_step(L.g, L.f, L.cfl);
+    {
+      prof::Scope t("boundaries", l);
+      fill_bcs(l);
     }
-    const bool diss = rk.beta[m] > 0.0;
-    if (diss) dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
-    convective_fluxes(L.g, L.f, opt_.gas);
-    wall_fluxes(L.g, L.f, opt_.bc);
-    // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
-    if (diss && viscous()) viscous_fluxes(l);
-    assemble_residual(L.g, L.f, diss, rk.beta[m]);
-    stage_residual(L.g, L.f);
+    {
+      prof::Scope t("fluxes", l);
+      compute_cell_aux(L.g, L.f, opt_.gas);
+      if (m == 0) {
+        if (viscous())
+          viscous_step_start(l);
+        else
+          local_time_step(L.g, L.f, L.cfl);
+      }
+      const bool diss = rk.beta[m] > 0.0;
+      if (diss) dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
+      convective_fluxes(L.g, L.f, opt_.gas);
+      wall_fluxes(L.g, L.f, opt_.bc);
+      // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
+      if (diss && viscous()) viscous_fluxes(l);
+      assemble_residual(L.g, L.f, diss, rk.beta[m]);
+      stage_residual(L.g, L.f);
+    }
     // SA on the finest level of the hierarchy only, once per step, from the
     // first stage's fluxes (the state at the start of the step).
     if (m == 0 && l == 0 && turbulent())
       sa_residual_ = turbulence_step(L.g, L.f, L.visc, opt_.viscous);
-    if (m == 0 && norms) *norms = residual_norms(L.g, L.f.res);
-    smooth_residual(L.g, L.f, opt_.smoothing);
+    if (m == 0 && norms) {
+      prof::Scope t("residual_norms", l);
+      *norms = residual_norms(L.g, L.f.res);
+    }
+    {
+      prof::Scope t("smoothing", l);
+      smooth_residual(L.g, L.f, opt_.smoothing);
+    }
+    prof::Scope t("update", l);
     rk_update(L.g, L.f, rk.alpha[m]);
   }
   count_work(l, static_cast<int>(rk.alpha.size()));
@@ -145,6 +160,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
   Level& C = *levels_[l + 1];
   for (int k = 0; k < opt_.mg.pre_smooth; ++k) rk_step(l, k == 0 ? norms : nullptr);
   // Restrict: W_H = I W_h, and the fine residual of the smoothed state.
+  prof::Scope restrict_scope("restrict", l);
   evaluate_residual(l);
   restrict_volume_weighted(F.g, F.f.w, C.g, C.f.w, NVAR);
   if (turbulent()) restrict_eddy_viscosity(F.g, F.visc, C.g, C.visc);  // frozen mu_T
@@ -154,9 +170,11 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
   evaluate_residual(l + 1);
   forcing_function(C.g, C.rsum, C.f.res, C.f.forcing);
   Kokkos::deep_copy(C.w_restricted.view(), C.f.w.view());
+  restrict_scope.stop();
   // Recurse: gamma visits of the coarser level (1 = V cycle, 2 = W cycle).
   for (int k = 0; k < opt_.mg.gamma; ++k) cycle(l + 1, nullptr);
   // Prolong the correction W_H - I W_h (ghosts by the correction boundary rule).
+  prof::Scope prolong_scope("prolong", l);
   const Field4 dw = C.f.tmp;
   difference(C.g, C.f.w, C.w_restricted, dw, NVAR);
   apply_correction_boundaries(C.g, dw, opt_.bc.no_slip_walls);
@@ -173,6 +191,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
     smooth_residual(F.g, F.f, sp);
   }
   add_correction(F.g, F.f.res, F.f.w, opt_.gas);
+  prolong_scope.stop();
   for (int k = 0; k < opt_.mg.post_smooth; ++k) rk_step(l, nullptr);
 }
 
@@ -182,6 +201,7 @@ ResidualNorms FlowSolver::iterate() {
     update_transition();
   ++iterations_;
   aux_current_ = false;
+  prof::Scope t("cycle");
   ResidualNorms n;
   if (levels() == 1)
     rk_step(0, &n);
@@ -228,6 +248,7 @@ void FlowSolver::update_auxiliary() {
 }
 
 Coefficients FlowSolver::coefficients() {
+  prof::Scope t("coefficients");
   update_auxiliary();
   const WallForces wf =
       wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, opt_.xref, opt_.yref);
@@ -252,6 +273,7 @@ Coefficients FlowSolver::coefficients() {
 }
 
 BadCell FlowSolver::check_state() const {
+  prof::Scope t("check_state");
   return find_bad_cell(levels_[0]->g, levels_[0]->f, opt_.gas);
 }
 

@@ -4,9 +4,11 @@
 #include <cstdlib>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "kernels/parallel.hpp"
+#include "kernels/phase_timer.hpp"
 
 namespace osprey {
 
@@ -41,30 +43,45 @@ struct Phase {
 };
 constexpr int kMaxVals = 7;  // the ghost geometry; cell fields have NVAR
 
-// The lines of one direction: this rank's segments, by stage (position along the line).
+// The lines of one direction, cut into parts (segments) by the pieces they
+// cross. Lines are grouped into batches (consecutive line numbers); a group is
+// this rank's segments of one batch at one stage (position along the line).
+// The solve runs as a pipeline of tasks over the groups: the forward sweep of
+// a group needs the carries of the previous stage of its batch, so while the
+// next stage's rank works on batch k this rank already sweeps batch k + 1.
 struct Lines {
   int stages = 0;
   bool jdir = false;
-  std::vector<int> stage_off;  // local segments of stage s: [stage_off[s], stage_off[s+1])
+  // Local segments ordered by batch, stage, line.
   IntView1 b, fixed, start, count, dir, first, last;
   int n = 0;
-  // Carries between stage s and s+1 of the same line: per stage, per peer, the
-  // local segments that send (stage s) and receive (stage s+1), in line order.
-  struct Hop {
-    std::vector<int> peers;
-    std::vector<std::vector<int>> send, recv;  // local segment indices per peer
+  // One unit of work: the forward sweep of a group (the whole solve of the
+  // segments that end their line), or the backward sweep of its other segments.
+  struct Task {
+    bool backward = false;
+    int seg0 = 0, seg1 = 0;    // local segments [seg0, seg1)
+    std::vector<int> in, out;  // carry messages received / sent (indices into msgs)
   };
-  std::vector<Hop> fwd;  // fwd[s]: stage s -> s+1 (size stages - 1)
-  std::vector<Hop> bwd;  // bwd[s]: stage s+1 -> s
-  // Carries (c', d'[NVAR]) per local segment, device and host.
+  // Carries (NVAR + 1 values per segment) from the segments of one task to
+  // those of another, matched in order; `peer` is the other rank (this rank for
+  // a copy between pieces of this rank).
+  struct Msg {
+    int peer = 0, tag = 0;
+    bool sends = false, receives = false;  // this rank's side(s)
+    std::vector<int> send_seg, recv_seg;   // local segments
+  };
+  std::vector<Task> tasks;  // in priority order (batch, forward stages, backward stages)
+  std::vector<Msg> msgs;
+  // Carries per local segment, device and host (a mirror: the same view on host).
   Kokkos::View<Real*, Layout, MemSpace> cin, cout;
-  Kokkos::View<Real*, Layout, HostSpace> cin_h, cout_h;
+  Kokkos::View<Real*, Layout, MemSpace>::HostMirror cin_h, cout_h;
 };
 
 }  // namespace
 
 struct HaloPlan {
   int rank = 0;
+  int level = 0;  // multigrid level (phase timers)
   Phase conn, icut, jcut;
   Lines ilines, jlines;
   // Position of each local wall face (face-list order) in the wall face list
@@ -151,65 +168,117 @@ struct Seg {
   int piece, fixed, start, count, dir;
 };
 
+// Batches of the lines of one direction: enough cells per part that a task
+// outweighs its launch and message, at most kMaxLineBatches (the same on every
+// rank: from the undivided lines).
+constexpr int kMaxLineBatches = 16;
+constexpr long kLineBatchCells = 1024;
+
+int line_batches(const std::vector<std::vector<Seg>>& lines) {
+  long cells = 0, parts = 0;
+  for (auto& l : lines)
+    for (auto& g : l) cells += g.count, ++parts;
+  if (lines.empty() || parts == 0) return 1;
+  const long per_part_line = cells / parts;  // average part length
+  long nb = static_cast<long>(lines.size()) * per_part_line / kLineBatchCells;
+  int cap = kMaxLineBatches;
+  if (const char* e = std::getenv("OSPREY_LINE_BATCHES")) cap = std::max(1, std::atoi(e));
+  nb = std::min<long>(std::min<long>(nb, cap), static_cast<long>(lines.size()));
+  return static_cast<int>(std::max<long>(nb, 1));
+}
+
 Lines make_lines(const std::vector<std::vector<Seg>>& lines, const mesh::Partition& p, int me,
                  bool jdir) {
   Lines L;
   L.jdir = jdir;
   for (auto& l : lines) L.stages = std::max(L.stages, static_cast<int>(l.size()));
-  // Local segments ordered by stage, then line.
-  std::vector<std::vector<std::pair<int, int>>> by_stage(L.stages);  // (line, pos)
-  for (size_t li = 0; li < lines.size(); ++li)
-    for (size_t s = 0; s < lines[li].size(); ++s)
-      if (p.pieces[lines[li][s].piece].rank == me)
-        by_stage[s].emplace_back(static_cast<int>(li), static_cast<int>(s));
-  std::map<std::pair<int, int>, int> local;  // (line, pos) -> local segment
+  const int nl = static_cast<int>(lines.size());
+  const int nbatch = line_batches(lines);
+  auto batch_of = [&](int li) { return static_cast<int>(static_cast<long>(li) * nbatch / nl); };
+  auto owner = [&](int li, int pos) { return p.pieces[lines[li][pos].piece].rank; };
+  // Local segments by (batch, stage, line); the groups and their tasks.
+  std::map<std::pair<int, int>, int> local;         // (line, pos) -> local segment
+  std::map<std::pair<int, int>, int> ftask, btask;  // (batch, stage) -> task
   std::vector<int> b, fx, st, ct, dr, fi, la;
-  L.stage_off.push_back(0);
-  for (int s = 0; s < L.stages; ++s) {
-    for (auto [li, pos] : by_stage[s]) {
-      const Seg& g = lines[li][pos];
-      local[{li, pos}] = static_cast<int>(b.size());
-      b.push_back(p.pieces[g.piece].local), fx.push_back(g.fixed), st.push_back(g.start);
-      ct.push_back(g.count), dr.push_back(g.dir), fi.push_back(pos == 0);
-      la.push_back(pos + 1 == static_cast<int>(lines[li].size()));
+  std::vector<int> lo(nbatch + 1, nl);
+  for (int li = nl - 1; li >= 0; --li) lo[batch_of(li)] = li;
+  for (int k = nbatch - 1; k >= 0; --k) lo[k] = std::min(lo[k], lo[k + 1]);
+  for (int k = 0; k < nbatch; ++k) {
+    std::vector<Lines::Task> back;  // backward tasks of this batch, stage descending
+    std::vector<int> back_stage;
+    for (int s = 0; s < L.stages; ++s) {
+      Lines::Task t;
+      t.seg0 = static_cast<int>(b.size());
+      bool any_inner = false;  // segments that do not end their line
+      for (int li = lo[k]; li < lo[k + 1]; ++li) {
+        const int len = static_cast<int>(lines[li].size());
+        if (s >= len || owner(li, s) != me) continue;
+        const Seg& g = lines[li][s];
+        local[{li, s}] = static_cast<int>(b.size());
+        b.push_back(p.pieces[g.piece].local), fx.push_back(g.fixed), st.push_back(g.start);
+        ct.push_back(g.count), dr.push_back(g.dir), fi.push_back(s == 0);
+        la.push_back(s + 1 == len);
+        any_inner = any_inner || s + 1 < len;
+      }
+      t.seg1 = static_cast<int>(b.size());
+      if (t.seg1 == t.seg0) continue;
+      ftask[{k, s}] = static_cast<int>(L.tasks.size());
+      L.tasks.push_back(t);
+      if (any_inner) {
+        Lines::Task bt = t;
+        bt.backward = true;
+        back.push_back(bt);
+        back_stage.push_back(s);
+      }
     }
-    L.stage_off.push_back(static_cast<int>(b.size()));
+    for (int q = static_cast<int>(back.size()) - 1; q >= 0; --q) {
+      btask[{k, back_stage[q]}] = static_cast<int>(L.tasks.size());
+      L.tasks.push_back(back[q]);
+    }
   }
   L.n = static_cast<int>(b.size());
   L.b = upload("line_b", b), L.fixed = upload("line_fixed", fx), L.start = upload("line_start", st);
   L.count = upload("line_count", ct), L.dir = upload("line_dir", dr),
   L.first = upload("line_first", fi);
   L.last = upload("line_last", la);
-  auto hop = [&](int s, bool forward) {
-    // forward: stage s sends to s+1; backward: stage s+1 sends to s.
-    std::map<int, std::vector<int>> snd, rcv;
-    for (size_t li = 0; li < lines.size(); ++li) {
-      if (static_cast<int>(lines[li].size()) <= s + 1) continue;
-      const int from = forward ? s : s + 1, to = forward ? s + 1 : s;
-      const int rf = p.pieces[lines[li][from].piece].rank, rt = p.pieces[lines[li][to].piece].rank;
-      if (rf == me) snd[rt].push_back(local.at({static_cast<int>(li), from}));
-      if (rt == me) rcv[rf].push_back(local.at({static_cast<int>(li), to}));
+  // Carry messages: one per (sending rank, receiving rank, batch, sending
+  // stage, kind), kind 0 forward (c', d'), 1 backward from a segment that ends
+  // its line (solved whole in its forward task), 2 backward from a backward task.
+  std::map<std::tuple<int, int, int, int, int>, int> msg_of;
+  auto add = [&](int li, int from, int to, int kind) {
+    const int rf = owner(li, from), rt = owner(li, to);
+    if (rf != me && rt != me) return;
+    const int k = batch_of(li);
+    const auto key = std::make_tuple(rf, rt, k, from, kind);
+    auto it = msg_of.find(key);
+    if (it == msg_of.end()) {
+      Lines::Msg m;
+      m.peer = rf == me ? rt : rf;
+      m.tag = 100 + 3 * (k * L.stages + from) + kind;
+      m.sends = rf == me;
+      m.receives = rt == me;
+      const int id = static_cast<int>(L.msgs.size());
+      L.msgs.push_back(m);
+      it = msg_of.emplace(key, id).first;
+      if (m.sends) L.tasks[kind == 2 ? btask.at({k, from}) : ftask.at({k, from})].out.push_back(id);
+      if (m.receives) L.tasks[kind == 0 ? ftask.at({k, to}) : btask.at({k, to})].in.push_back(id);
     }
-    Lines::Hop h;
-    for (auto& [r, v] : snd) h.peers.push_back(r);
-    for (auto& [r, v] : rcv)
-      if (!snd.count(r)) h.peers.push_back(r);
-    std::sort(h.peers.begin(), h.peers.end());
-    for (int r : h.peers) {
-      h.send.push_back(snd[r]);
-      h.recv.push_back(rcv[r]);
-    }
-    return h;
+    Lines::Msg& m = L.msgs[it->second];
+    if (m.sends) m.send_seg.push_back(local.at({li, from}));
+    if (m.receives) m.recv_seg.push_back(local.at({li, to}));
   };
-  for (int s = 0; s + 1 < L.stages; ++s) {
-    L.fwd.push_back(hop(s, true));
-    L.bwd.push_back(hop(s, false));
+  for (int li = 0; li < nl; ++li) {
+    const int len = static_cast<int>(lines[li].size());
+    for (int s = 0; s + 1 < len; ++s) {
+      add(li, s, s + 1, 0);
+      add(li, s + 1, s, s + 2 == len ? 1 : 2);
+    }
   }
   const size_t nc = static_cast<size_t>(std::max(1, L.n * (NVAR + 1)));
   L.cin = Kokkos::View<Real*, Layout, MemSpace>("line_cin", nc);
   L.cout = Kokkos::View<Real*, Layout, MemSpace>("line_cout", nc);
-  L.cin_h = Kokkos::View<Real*, Layout, HostSpace>("line_cin_h", nc);
-  L.cout_h = Kokkos::View<Real*, Layout, HostSpace>("line_cout_h", nc);
+  L.cin_h = Kokkos::create_mirror_view(L.cin);
+  L.cout_h = Kokkos::create_mirror_view(L.cout);
   return L;
 }
 
@@ -226,7 +295,8 @@ bool gpu_aware() {
 #endif
 
 // Moves the packed send buffer to the receive buffer through MPI (self: a copy).
-void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me) {
+void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me,
+                      int level) {
 #ifdef OSPREY_HAVE_MPI
   const bool direct = kHostAccessible || gpu_aware();
   HostReal hs, hr;
@@ -265,17 +335,20 @@ void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const Real
       MPI_Isend(s, ns, MPI_DOUBLE, r, 71, c, &req.back());
     }
   }
-  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  {
+    prof::Scope t("halo_wait", level);
+    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  }
   if (!direct) Kokkos::deep_copy(rbuf, hr);
 #else
-  (void)ph, (void)me;
+  (void)ph, (void)me, (void)level;
   Kokkos::deep_copy(rbuf, sbuf);
   (void)nval;
 #endif
 }
 
 // One phase for a cell field of nvar variables.
-void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
+void phase_field(const Phase& ph, const Field4& w, int nvar, int me, int level) {
   if (ph.peers.empty()) return;
   const RealBuf sbuf = ph.sbuf, rbuf = ph.rbuf;
   const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri;
@@ -284,7 +357,7 @@ void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
         for (int v = 0; v < nvar; ++v) sbuf(k * nvar + v) = w(sb(k), v, sj(k), si(k));
       });
   Kokkos::fence();
-  exchange_buffers(ph, nvar, sbuf, rbuf, me);
+  exchange_buffers(ph, nvar, sbuf, rbuf, me, level);
   Kokkos::parallel_for(
       "halo_unpack", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) w(rb(k), v, rj(k), ri(k)) = rbuf(k * nvar + v);
@@ -294,7 +367,7 @@ void phase_field(const Phase& ph, const Field4& w, int nvar, int me) {
 
 // One phase for the ghost geometry: volume, centroid and the two cell direction
 // vectors (swapped where an I side meets a J side, as donor_ghosts does).
-void phase_geometry(const Phase& ph, const Geometry& g, int me) {
+void phase_geometry(const Phase& ph, const Geometry& g, int me, int level) {
   if (ph.peers.empty()) return;
   constexpr int NV = kMaxVals;
   const RealBuf sbuf = ph.sbuf, rbuf = ph.rbuf;
@@ -314,7 +387,7 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me) {
         }
       });
   Kokkos::fence();
-  exchange_buffers(ph, NV, sbuf, rbuf, me);
+  exchange_buffers(ph, NV, sbuf, rbuf, me, level);
   Kokkos::parallel_for(
       "halo_unpack_geometry", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
         const int b = rb(k), j = rj(k), i = ri(k);
@@ -330,65 +403,33 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me) {
   Kokkos::fence();
 }
 
-// Carries of the line solves between stages (host side; nval values per segment).
-void exchange_carries(const Lines::Hop& h, int nval, const HostReal& out, const HostReal& in,
-                      int me) {
-#ifdef OSPREY_HAVE_MPI
-  std::vector<std::vector<Real>> sb(h.peers.size()), rb(h.peers.size());
-  std::vector<MPI_Request> req;
-  for (size_t k = 0; k < h.peers.size(); ++k) {
-    for (int s : h.send[k])
-      for (int v = 0; v < nval; ++v) sb[k].push_back(out(s * nval + v));
-    rb[k].resize(h.recv[k].size() * nval);
-    if (h.peers[k] == me) {
-      rb[k] = sb[k];
-      continue;
-    }
-    if (!rb[k].empty()) {
-      req.emplace_back();
-      MPI_Irecv(rb[k].data(), static_cast<int>(rb[k].size()), MPI_DOUBLE, h.peers[k], 72,
-                par::comm(), &req.back());
-    }
-    if (!sb[k].empty()) {
-      req.emplace_back();
-      MPI_Isend(sb[k].data(), static_cast<int>(sb[k].size()), MPI_DOUBLE, h.peers[k], 72,
-                par::comm(), &req.back());
-    }
-  }
-  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
-  for (size_t k = 0; k < h.peers.size(); ++k)
-    for (size_t n = 0; n < h.recv[k].size(); ++n)
-      for (int v = 0; v < nval; ++v) in(h.recv[k][n] * nval + v) = rb[k][n * nval + v];
-#else
-  (void)h, (void)nval, (void)out, (void)in, (void)me;
-#endif
-}
-
-// The cell of local segment s at step k.
-struct LineCells {
-  IntView1 b, fixed, start, dir;
-  bool jdir;
-  KOKKOS_INLINE_FUNCTION void at(int s, int k, int& bb, int& j, int& i) const {
-    bb = b(s);
-    const int r = start(s) + dir(s) * k;
-    if (jdir)
-      j = r, i = fixed(s);
+// One part of a line: cell k is (b, fixed, start + dir k) along j (JDir) or
+// (b, start + dir k, fixed) along i. Read once per part, so the sweeps below
+// run on loop-invariant scalars.
+struct LinePart {
+  int b, fixed, start, dir, n;
+  template <bool JDir>
+  KOKKOS_INLINE_FUNCTION void at(int k, int& j, int& i) const {
+    const int r = start + dir * k;
+    if (JDir)
+      j = r, i = fixed;
     else
-      j = fixed(s), i = r;
+      j = fixed, i = r;
   }
 };
 
 // Forward Thomas sweep over one part of a line, continuing from the carry
 // (cprev, dprev) of the part before: solve_line's recursion (time_step.cpp),
 // with the line's ends where the part holds them (`f`, `l`).
-KOKKOS_INLINE_FUNCTION void forward_part(const SmoothingParams& s, const LineCells& lc, int sg,
-                                         int n, bool f, bool l, const Field4& res,
-                                         const Field4& dprime, const Field3& cprime,
-                                         const Field3& lam_this, const Field3& lam_other,
-                                         Real& cprev, Real dprev[NVAR]) {
+template <bool JDir>
+KOKKOS_INLINE_FUNCTION void forward_part(const SmoothingParams& s, const LinePart& p, bool f,
+                                         bool l, const Field4& res, const Field4& dprime,
+                                         const Field3& cprime, const Field3& lam_this,
+                                         const Field3& lam_other, Real& cprev, Real dprev[NVAR]) {
+  const int b = p.b, n = p.n;
   for (int k = 0; k < n; ++k) {
-    int b, j, i;
-    lc.at(sg, k, b, j, i);
+    int j, i;
+    p.at<JDir>(k, j, i);
     const Real e = smooth_eps(s, lam_this(b, j, i), lam_other(b, j, i));
     const Real lo = (k > 0 || !f) ? -e : 0.0, up = (k < n - 1 || !l) ? -e : 0.0;
     const Real diag = 1.0 - lo - up;
@@ -405,68 +446,181 @@ KOKKOS_INLINE_FUNCTION void forward_part(const SmoothingParams& s, const LineCel
 }
 
 // Back substitution over one part, from the first value `next` of the part after.
-KOKKOS_INLINE_FUNCTION void backward_part(const LineCells& lc, int sg, int n, const Field4& res,
+template <bool JDir>
+KOKKOS_INLINE_FUNCTION void backward_part(const LinePart& p, const Field4& res,
                                           const Field4& dprime, const Field3& cprime,
                                           Real next[NVAR]) {
-  for (int k = n - 1; k >= 0; --k) {
-    int b, j, i;
-    lc.at(sg, k, b, j, i);
+  const int b = p.b;
+  for (int k = p.n - 1; k >= 0; --k) {
+    int j, i;
+    p.at<JDir>(k, j, i);
+    const Real c = cprime(b, j, i);
     for (int v = 0; v < NVAR; ++v) {
-      const Real x = dprime(b, v, j, i) - cprime(b, j, i) * next[v];
+      const Real x = dprime(b, v, j, i) - c * next[v];
       res(b, v, j, i) = x;
       next[v] = x;
     }
   }
 }
 
+// The local segments of a direction (device views, by local segment index).
+struct LineSegments {
+  IntView1 b, fixed, start, dir, count, first, last;
+  KOKKOS_INLINE_FUNCTION LinePart part(int sg) const {
+    return {b(sg), fixed(sg), start(sg), dir(sg), count(sg)};
+  }
+};
+
+// The forward sweep of a task's segments from their carries; a segment that
+// ends its line is then swept back at once (its carry out is its first value).
+template <bool JDir>
+struct LineForward {
+  SmoothingParams s;
+  LineSegments seg;
+  Field4 res, dprime;
+  Field3 cprime, lam_this, lam_other;
+  Kokkos::View<Real*, Layout, MemSpace> cin, cout;
+  static constexpr int NC = NVAR + 1;
+  KOKKOS_INLINE_FUNCTION void operator()(int sg) const {
+    const LinePart p = seg.part(sg);
+    const bool f = seg.first(sg) != 0, l = seg.last(sg) != 0;
+    Real cprev = f ? 0.0 : cin(sg * NC);
+    Real d[NVAR];
+    for (int v = 0; v < NVAR; ++v) d[v] = f ? 0.0 : cin(sg * NC + 1 + v);
+    forward_part<JDir>(s, p, f, l, res, dprime, cprime, lam_this, lam_other, cprev, d);
+    if (!l) {
+      cout(sg * NC) = cprev;
+      for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = d[v];
+      return;
+    }
+    for (int v = 0; v < NVAR; ++v) d[v] = 0.0;
+    backward_part<JDir>(p, res, dprime, cprime, d);
+    for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = d[v];
+  }
+};
+
+// Back substitution of a task's segments that do not end their line, from the
+// first value of the next part.
+template <bool JDir>
+struct LineBackward {
+  LineSegments seg;
+  Field4 res, dprime;
+  Field3 cprime;
+  Kokkos::View<Real*, Layout, MemSpace> cin, cout;
+  static constexpr int NC = NVAR + 1;
+  KOKKOS_INLINE_FUNCTION void operator()(int sg) const {
+    if (seg.last(sg) != 0) return;
+    Real next[NVAR];
+    for (int v = 0; v < NVAR; ++v) next[v] = cin(sg * NC + 1 + v);
+    backward_part<JDir>(seg.part(sg), res, dprime, cprime, next);
+    for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = next[v];
+  }
+};
+
+// Runs the tasks of L, each as soon as its carries are there (in priority
+// order among those ready), sending its own carries on at once.
 void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, const Field4& dprime,
-                 const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me) {
-  if (L.stages == 0) return;
+                 const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me,
+                 int level) {
+  if (L.tasks.empty()) return;
+  prof::Scope timer(L.jdir ? "lines_j" : "lines_i", level);
   constexpr int NC = NVAR + 1;
-  const auto cin = L.cin, cout = L.cout;
-  const HostReal cin_h = L.cin_h, cout_h = L.cout_h;
-  const LineCells lc{L.b, L.fixed, L.start, L.dir, L.jdir};
-  const IntView1 cnt = L.count, first = L.first, last = L.last;
-  const SmoothingParams s = sp;
-  // Forward sweep, stage by stage: the same recursion as solve_line (time_step.cpp).
-  for (int st = 0; st < L.stages; ++st) {
-    Kokkos::parallel_for(
-        "residual_smoothing_lines_forward",
-        Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
-        KOKKOS_LAMBDA(int sg) {
-          const bool f = first(sg) != 0, l = last(sg) != 0;
-          Real cprev = f ? 0.0 : cin(sg * NC);
-          Real dprev[NVAR];
-          for (int v = 0; v < NVAR; ++v) dprev[v] = f ? 0.0 : cin(sg * NC + 1 + v);
-          forward_part(s, lc, sg, cnt(sg), f, l, res, dprime, cprime, lam_this, lam_other, cprev,
-                       dprev);
-          cout(sg * NC) = cprev;
-          for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = dprev[v];
-        });
-    if (st + 1 < L.stages) {
-      Kokkos::deep_copy(cout_h, cout);
-      exchange_carries(L.fwd[st], NC, cout_h, cin_h, me);
-      Kokkos::deep_copy(cin, cin_h);
-    }
+  const LineSegments seg{L.b, L.fixed, L.start, L.dir, L.count, L.first, L.last};
+  const LineForward<true> fwd_j{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout};
+  const LineForward<false> fwd_i{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout};
+  const LineBackward<true> bwd_j{seg, res, dprime, cprime, L.cin, L.cout};
+  const LineBackward<false> bwd_i{seg, res, dprime, cprime, L.cin, L.cout};
+  const size_t nm = L.msgs.size();
+  std::vector<std::vector<Real>> buf(nm);
+  std::vector<char> arrived(nm, 0);
+#ifdef OSPREY_HAVE_MPI
+  std::vector<MPI_Request> recv(nm, MPI_REQUEST_NULL), sent;
+  for (size_t m = 0; m < nm; ++m) {
+    const Lines::Msg& g = L.msgs[m];
+    if (!g.receives || g.peer == me) continue;
+    buf[m].resize(g.recv_seg.size() * NC);
+    MPI_Irecv(buf[m].data(), static_cast<int>(buf[m].size()), MPI_DOUBLE, g.peer, g.tag,
+              par::comm(), &recv[m]);
   }
-  // Backward sweep, last stage first; the carry is the next part's first value.
-  for (int st = L.stages - 1; st >= 0; --st) {
-    Kokkos::parallel_for(
-        "residual_smoothing_lines_backward",
-        Kokkos::RangePolicy<ExecSpace>(L.stage_off[st], L.stage_off[st + 1]),
-        KOKKOS_LAMBDA(int sg) {
-          const bool l = last(sg) != 0;
-          Real next[NVAR];
-          for (int v = 0; v < NVAR; ++v) next[v] = l ? 0.0 : cin(sg * NC + 1 + v);
-          backward_part(lc, sg, cnt(sg), res, dprime, cprime, next);
-          for (int v = 0; v < NVAR; ++v) cout(sg * NC + 1 + v) = next[v];
-        });
-    if (st > 0) {
-      Kokkos::deep_copy(cout_h, cout);
-      exchange_carries(L.bwd[st - 1], NC, cout_h, cin_h, me);
-      Kokkos::deep_copy(cin, cin_h);
+  auto ready = [&](const Lines::Task& t) {
+    for (int m : t.in) {
+      if (arrived[m]) continue;
+      if (L.msgs[m].peer == me) return false;
+      int flag = 0;
+      MPI_Test(&recv[m], &flag, MPI_STATUS_IGNORE);
+      if (!flag) return false;
+      arrived[m] = 1;
     }
+    return true;
+  };
+#else
+  auto ready = [&](const Lines::Task& t) {
+    for (int m : t.in)
+      if (!arrived[m]) return false;
+    return true;
+  };
+#endif
+  auto run = [&](const Lines::Task& t) {
+    for (int m : t.in) {
+      const Lines::Msg& g = L.msgs[m];
+      for (size_t q = 0; q < g.recv_seg.size(); ++q)
+        for (int v = 0; v < NC; ++v) L.cin_h(g.recv_seg[q] * NC + v) = buf[m][q * NC + v];
+    }
+    if (!t.in.empty()) Kokkos::deep_copy(L.cin, L.cin_h);
+    const Kokkos::RangePolicy<ExecSpace> range(t.seg0, t.seg1);
+    prof::Scope tk(t.backward ? "line_kernel_b" : "line_kernel_f", level);
+    if (t.backward && L.jdir)
+      Kokkos::parallel_for("residual_smoothing_lines_backward_j", range, bwd_j);
+    else if (t.backward)
+      Kokkos::parallel_for("residual_smoothing_lines_backward_i", range, bwd_i);
+    else if (L.jdir)
+      Kokkos::parallel_for("residual_smoothing_lines_forward_j", range, fwd_j);
+    else
+      Kokkos::parallel_for("residual_smoothing_lines_forward_i", range, fwd_i);
+    tk.stop();
+    if (t.out.empty()) return;
+    Kokkos::deep_copy(L.cout_h, L.cout);  // fences
+    for (int m : t.out) {
+      const Lines::Msg& g = L.msgs[m];
+      buf[m].resize(g.send_seg.size() * NC);
+      for (size_t q = 0; q < g.send_seg.size(); ++q)
+        for (int v = 0; v < NC; ++v) buf[m][q * NC + v] = L.cout_h(g.send_seg[q] * NC + v);
+      if (g.peer == me) {
+        arrived[m] = 1;
+        continue;
+      }
+#ifdef OSPREY_HAVE_MPI
+      sent.emplace_back();
+      MPI_Isend(buf[m].data(), static_cast<int>(buf[m].size()), MPI_DOUBLE, g.peer, g.tag,
+                par::comm(), &sent.back());
+#endif
+    }
+  };
+  std::vector<char> done(L.tasks.size(), 0);
+  size_t left = L.tasks.size(), first_open = 0;
+  while (left > 0) {
+    while (done[first_open]) ++first_open;
+    bool ran = false;
+    for (size_t t = first_open; t < L.tasks.size() && !ran; ++t) {
+      if (done[t] || !ready(L.tasks[t])) continue;
+      run(L.tasks[t]);
+      done[t] = 1, --left, ran = true;
+    }
+    if (ran) continue;
+#ifdef OSPREY_HAVE_MPI
+    // Nothing ready: wait for any carry (the pipeline guarantees progress).
+    prof::Scope wait("line_carry_wait", level);
+    int idx = MPI_UNDEFINED;
+    MPI_Waitany(static_cast<int>(nm), recv.data(), &idx, MPI_STATUS_IGNORE);
+    if (idx == MPI_UNDEFINED) throw std::logic_error("solve_lines: no task can run");
+    arrived[idx] = 1;
+#else
+    throw std::logic_error("solve_lines: no task can run");
+#endif
   }
+#ifdef OSPREY_HAVE_MPI
+  MPI_Waitall(static_cast<int>(sent.size()), sent.data(), MPI_STATUSES_IGNORE);
+#endif
   Kokkos::fence();
 }
 
@@ -487,6 +641,7 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
   const auto pg = level_pieces(p, lev);
   auto plan = std::make_shared<HaloPlan>();
   plan->rank = me;
+  plan->level = lev;
   // Phase A: the original connections, cell by cell, as make_boundaries lists them.
   {
     std::vector<Pair> pairs;
@@ -637,25 +792,27 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
   g.halo = plan;
   // Ghost geometry across the halos: connections, then the local rules (mirror
   // images, corners) with complete inputs, then the cuts.
-  phase_geometry(plan->conn, g, me);
+  phase_geometry(plan->conn, g, me, lev);
   fill_ghost_geometry(g);
-  phase_geometry(plan->icut, g, me);
-  phase_geometry(plan->jcut, g, me);
+  phase_geometry(plan->icut, g, me, lev);
+  phase_geometry(plan->jcut, g, me, lev);
 }
 
 void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
   if (!g.halo) return;
   const HaloPlan& h = *g.halo;
+  prof::Scope t("halo_exchange", h.level);
   Kokkos::fence();
-  phase_field(h.conn, w, nvar, h.rank);
+  phase_field(h.conn, w, nvar, h.rank, h.level);
   fill_corner_ghosts(g, w, nvar);
-  phase_field(h.icut, w, nvar, h.rank);
-  phase_field(h.jcut, w, nvar, h.rank);
+  phase_field(h.icut, w, nvar, h.rank, h.level);
+  phase_field(h.jcut, w, nvar, h.rank, h.level);
 }
 
 void halo_ordered_wall_sum(const Geometry& g,
                            const Kokkos::View<Real* [3], Layout, MemSpace>& terms, Real out[3]) {
   const HaloPlan& h = *g.halo;
+  prof::Scope timer("wall_sum", h.level);
   auto t = Kokkos::create_mirror_view_and_copy(HostSpace(), terms);
   const int n = static_cast<int>(h.wall_key.size());
   if (static_cast<int>(t.extent(0)) != n)
@@ -697,8 +854,8 @@ int halo_wall_total(const Geometry& g) {
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
   const HaloPlan& h = *g.halo;
   Kokkos::fence();
-  solve_lines(h.ilines, sp, f.res, f.tmp, f.scratch, f.lam_i, f.lam_j, h.rank);
-  solve_lines(h.jlines, sp, f.res, f.tmp, f.scratch, f.lam_j, f.lam_i, h.rank);
+  solve_lines(h.ilines, sp, f.res, f.tmp, f.scratch, f.lam_i, f.lam_j, h.rank, h.level);
+  solve_lines(h.jlines, sp, f.res, f.tmp, f.scratch, f.lam_j, f.lam_i, h.rank, h.level);
 }
 
 }  // namespace osprey

@@ -3,6 +3,7 @@
 // Runge-Kutta stage update W^m = W^0 - alpha_m dt/vol R.
 #include "kernels/flow_fields.hpp"
 #include "kernels/halo.hpp"
+#include "kernels/phase_timer.hpp"
 
 namespace osprey {
 
@@ -116,11 +117,14 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const SmoothingParams s = sp;
   using P2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
+  prof::Scope ti("lines_i", g.level);
   Kokkos::parallel_for(
       "residual_smoothing_i", P2({0, 0}, {nb, njmax}), KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
         solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
       });
+  ti.stop();
+  prof::Scope tj("lines_j", g.level);
   Kokkos::parallel_for(
       "residual_smoothing_j", P2({0, 0}, {nb, nimax}), KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
