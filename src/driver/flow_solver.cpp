@@ -91,9 +91,9 @@ void FlowSolver::count_work(int l, int evaluations) {
   work_units_ += evaluations * n / fine_cells_;
 }
 
-void FlowSolver::evaluate_residual(int l) {
+void FlowSolver::evaluate_residual(int l, bool ghosts_current) {
   Level& L = *levels_[l];
-  fill_bcs(l);
+  if (!ghosts_current) fill_bcs(l);
   compute_cell_aux(L.g, L.f, opt_.gas);
   dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
   convective_fluxes(L.g, L.f, opt_.gas);
@@ -104,13 +104,13 @@ void FlowSolver::evaluate_residual(int l) {
   count_work(l, 1);
 }
 
-void FlowSolver::rk_step(int l, ResidualNorms* norms) {
+void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
   Level& L = *levels_[l];
   const auto& rk = opt_.rk;
   prof::Scope step("rk_step", l);
   Kokkos::deep_copy(L.f.w0.view(), L.f.w.view());
   for (size_t m = 0; m < rk.alpha.size(); ++m) {
-    {
+    if (m > 0 || !ghosts_current) {
       prof::Scope t("boundaries", l);
       fill_bcs(l);
     }
@@ -150,18 +150,20 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms) {
   count_work(l, static_cast<int>(rk.alpha.size()));
 }
 
-void FlowSolver::cycle(int l, ResidualNorms* norms) {
+void FlowSolver::cycle(int l, ResidualNorms* norms, bool ghosts_current) {
   const int last = levels() - 1;
   if (l == last) {
-    for (int k = 0; k < opt_.mg.coarsest_smooth; ++k) rk_step(l, k == 0 ? norms : nullptr);
+    for (int k = 0; k < opt_.mg.coarsest_smooth; ++k)
+      rk_step(l, k == 0 ? norms : nullptr, k == 0 && ghosts_current);
     return;
   }
   Level& F = *levels_[l];
   Level& C = *levels_[l + 1];
-  for (int k = 0; k < opt_.mg.pre_smooth; ++k) rk_step(l, k == 0 ? norms : nullptr);
+  for (int k = 0; k < opt_.mg.pre_smooth; ++k)
+    rk_step(l, k == 0 ? norms : nullptr, k == 0 && ghosts_current);
   // Restrict: W_H = I W_h, and the fine residual of the smoothed state.
   prof::Scope restrict_scope("restrict", l);
-  evaluate_residual(l);
+  evaluate_residual(l, ghosts_current && opt_.mg.pre_smooth == 0);
   restrict_volume_weighted(F.g, F.f.w, C.g, C.f.w, NVAR);
   if (turbulent()) restrict_eddy_viscosity(F.g, F.visc, C.g, C.visc);  // frozen mu_T
   restrict_sum(C.g, F.f.res, C.rsum, NVAR);
@@ -172,7 +174,9 @@ void FlowSolver::cycle(int l, ResidualNorms* norms) {
   Kokkos::deep_copy(C.w_restricted.view(), C.f.w.view());
   restrict_scope.stop();
   // Recurse: gamma visits of the coarser level (1 = V cycle, 2 = W cycle).
-  for (int k = 0; k < opt_.mg.gamma; ++k) cycle(l + 1, nullptr);
+  // The first visit starts from the state whose residual was just taken: its
+  // ghosts are filled.
+  for (int k = 0; k < opt_.mg.gamma; ++k) cycle(l + 1, nullptr, k == 0);
   // Prolong the correction W_H - I W_h (ghosts by the correction boundary rule).
   prof::Scope prolong_scope("prolong", l);
   const Field4 dw = C.f.tmp;

@@ -112,11 +112,14 @@ class FlowSolver {
   };
   // Residual R(W) + P (+ time source) of level l into f.res, dissipation fully
   // re-evaluated. Counts one residual evaluation.
-  void evaluate_residual(int l);
+  // `ghosts_current`: the ghosts already hold the boundary values of the
+  // present state (a coarse level entered right after its residual was taken),
+  // so the first boundary fill and halo exchange are skipped.
+  void evaluate_residual(int l, bool ghosts_current = false);
   // One hybrid multistage step on level l; the first stage's residual
   // norms are returned when `norms` is set.
-  void rk_step(int l, ResidualNorms* norms);
-  void cycle(int l, ResidualNorms* norms);
+  void rk_step(int l, ResidualNorms* norms, bool ghosts_current = false);
+  void cycle(int l, ResidualNorms* norms, bool ghosts_current = false);
   void fill_bcs(int l);
   void count_work(int l, int evaluations);
   // Viscous hooks (no-ops for Euler).

@@ -119,6 +119,17 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
 #endif
 }
 
+// Runs f(b, l) for the lines l in [0, n_max) of every block of a pack (line
+// solves: one work item per grid line; f skips l >= n(b)). A flat range, so
+// that host threads share the lines: an MDRange's default host tile spans its
+// whole last dimension, which would put all lines of a block on one thread.
+template <class F>
+void for_each_line(const std::string& name, int nb, int n_max, const F& f) {
+  Kokkos::parallel_for(
+      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, nb * n_max),
+      KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); });
+}
+
 // Allocation helpers: fields sized for a pack, ghosts and one extra face row
 // included: (j, i) in [-NG, n_max + NG] (zero-initialised).
 inline Field4 make_field4(const std::string& label, const PackExtents& e, int nvar) {

@@ -115,18 +115,17 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const int nb = g.ext.nb, nimax = g.ext.ni_max, njmax = g.ext.nj_max;
   const SmoothingParams s = sp;
-  using P2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
   prof::Scope ti("lines_i", g.level);
-  Kokkos::parallel_for(
-      "residual_smoothing_i", P2({0, 0}, {nb, njmax}), KOKKOS_LAMBDA(int b, int j) {
+  for_each_line(
+      "residual_smoothing_i", nb, njmax, KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
         solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
       });
   ti.stop();
   prof::Scope tj("lines_j", g.level);
-  Kokkos::parallel_for(
-      "residual_smoothing_j", P2({0, 0}, {nb, nimax}), KOKKOS_LAMBDA(int b, int i) {
+  for_each_line(
+      "residual_smoothing_j", nb, nimax, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
         const int d = pb(b, i), c = pc(b, i);
         if (d < 0) {

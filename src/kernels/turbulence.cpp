@@ -200,9 +200,8 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const Real ratio = sp.cfl_ratio;
   const bool neg = sp.negative;
-  Kokkos::parallel_for(
-      "sa_line_implicit_update", Policy2({0, 0}, {g.ext.nb, g.ext.ni_max}),
-      KOKKOS_LAMBDA(int b, int i) {
+  for_each_line(
+      "sa_line_implicit_update", g.ext.nb, g.ext.ni_max, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
         const int n = nj(b);
         // Thomas algorithm on a_j x_{j-1} + d_j x_j + c_j x_{j+1} = -R_j, ghost
