@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
@@ -83,6 +84,9 @@ struct HaloPlan {
   int rank = 0;
   int level = 0;  // multigrid level (phase timers)
   Phase conn, icut, jcut;
+  // The donors of the i-cuts (and j-cuts) are no ghosts that an earlier phase
+  // fills, so their messages go out with the connections', in one round.
+  bool one_round_icut = false, one_round_jcut = false;
   Lines ilines, jlines;
   // Position of each local wall face (face-list order) in the wall face list
   // of the undivided grid, and that list's length.
@@ -294,20 +298,27 @@ bool gpu_aware() {
 }
 #endif
 
-// Moves the packed send buffer to the receive buffer through MPI (self: a copy).
-void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me,
-                      int level) {
+// A started move of one phase's packed send buffer to its receive buffer.
+struct Transfer {
+#ifdef OSPREY_HAVE_MPI
+  std::vector<MPI_Request> req;
+#endif
+  HostReal hs, hr;  // host copies where device buffers do not go to MPI
+};
+
+// Posts the messages of one phase (tag: the phase) and copies the parts
+// between pieces of this rank.
+void post_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me,
+                  int tag, Transfer& t) {
 #ifdef OSPREY_HAVE_MPI
   const bool direct = kHostAccessible || gpu_aware();
-  HostReal hs, hr;
   Real* sp = sbuf.data();
   Real* rp = rbuf.data();
   if (!direct) {
-    hs = Kokkos::create_mirror_view_and_copy(HostSpace(), sbuf);
-    hr = Kokkos::create_mirror_view(rbuf);
-    sp = hs.data(), rp = hr.data();
+    t.hs = Kokkos::create_mirror_view_and_copy(HostSpace(), sbuf);
+    t.hr = Kokkos::create_mirror_view(rbuf);
+    sp = t.hs.data(), rp = t.hr.data();
   }
-  std::vector<MPI_Request> req;
   const MPI_Comm c = par::comm();
   for (size_t k = 0; k < ph.peers.size(); ++k) {
     const int r = ph.peers[k];
@@ -327,42 +338,67 @@ void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const Real
       continue;
     }
     if (nr > 0) {
-      req.emplace_back();
-      MPI_Irecv(d, nr, MPI_DOUBLE, r, 71, c, &req.back());
+      t.req.emplace_back();
+      MPI_Irecv(d, nr, MPI_DOUBLE, r, tag, c, &t.req.back());
     }
     if (ns > 0) {
-      req.emplace_back();
-      MPI_Isend(s, ns, MPI_DOUBLE, r, 71, c, &req.back());
+      t.req.emplace_back();
+      MPI_Isend(s, ns, MPI_DOUBLE, r, tag, c, &t.req.back());
     }
   }
-  {
-    prof::Scope t("halo_wait", level);
-    MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
-  }
-  if (!direct) Kokkos::deep_copy(rbuf, hr);
 #else
-  (void)ph, (void)me, (void)level;
+  (void)ph, (void)nval, (void)me, (void)tag, (void)t;
   Kokkos::deep_copy(rbuf, sbuf);
-  (void)nval;
 #endif
 }
 
-// One phase for a cell field of nvar variables.
-void phase_field(const Phase& ph, const Field4& w, int nvar, int me, int level) {
-  if (ph.peers.empty()) return;
-  const RealBuf sbuf = ph.sbuf, rbuf = ph.rbuf;
-  const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si, rb = ph.rb, rj = ph.rj, ri = ph.ri;
+// Waits for the messages of post_buffers; the receive buffer is then complete.
+void complete_buffers(const RealBuf& rbuf, Transfer& t, int level) {
+#ifdef OSPREY_HAVE_MPI
+  {
+    prof::Scope timer("halo_wait", level);
+    MPI_Waitall(static_cast<int>(t.req.size()), t.req.data(), MPI_STATUSES_IGNORE);
+  }
+  if (t.hr.data()) Kokkos::deep_copy(rbuf, t.hr);
+#else
+  (void)rbuf, (void)t, (void)level;
+#endif
+}
+
+// Moves the packed send buffer to the receive buffer through MPI (self: a copy).
+void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const RealBuf& rbuf, int me,
+                      int level) {
+  Transfer t;
+  post_buffers(ph, nval, sbuf, rbuf, me, 71, t);
+  complete_buffers(rbuf, t, level);
+}
+
+// Donor cells of a phase into its send buffer, and the receive buffer into the ghosts.
+void pack_field(const Phase& ph, const Field4& w, int nvar) {
+  const RealBuf sbuf = ph.sbuf;
+  const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si;
   Kokkos::parallel_for(
       "halo_pack", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) sbuf(k * nvar + v) = w(sb(k), v, sj(k), si(k));
       });
   Kokkos::fence();
-  exchange_buffers(ph, nvar, sbuf, rbuf, me, level);
+}
+void unpack_field(const Phase& ph, const Field4& w, int nvar) {
+  const RealBuf rbuf = ph.rbuf;
+  const IntView1 rb = ph.rb, rj = ph.rj, ri = ph.ri;
   Kokkos::parallel_for(
       "halo_unpack", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) w(rb(k), v, rj(k), ri(k)) = rbuf(k * nvar + v);
       });
   Kokkos::fence();
+}
+
+// One phase for a cell field of nvar variables.
+void phase_field(const Phase& ph, const Field4& w, int nvar, int me, int level) {
+  if (ph.peers.empty()) return;
+  pack_field(ph, w, nvar);
+  exchange_buffers(ph, nvar, ph.sbuf, ph.rbuf, me, level);
+  unpack_field(ph, w, nvar);
 }
 
 // One phase for the ghost geometry: volume, centroid and the two cell direction
@@ -643,6 +679,7 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
   plan->rank = me;
   plan->level = lev;
   // Phase A: the original connections, cell by cell, as make_boundaries lists them.
+  std::vector<Pair> conn_pairs;
   {
     std::vector<Pair> pairs;
     for (size_t b = 0; b < G.blocks.size(); ++b)
@@ -668,6 +705,7 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
         }
       }
     plan->conn = make_phase(pairs, p, me);
+    conn_pairs = std::move(pairs);
   }
   // Phases B1 / B2: the cuts inside each block.
   {
@@ -706,6 +744,20 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
     }
     plan->icut = make_phase(pi_pairs, p, me);
     plan->jcut = make_phase(pj_pairs, p, me);
+    // Dependencies between the phases, over all pieces (every rank decides alike).
+    std::set<std::tuple<int, int, int>> filled;
+    auto fill = [&](const std::vector<Pair>& v) {
+      for (auto& q : v) filled.insert({q.ghost.piece, q.ghost.j, q.ghost.i});
+    };
+    auto independent = [&](const std::vector<Pair>& v) {
+      for (auto& q : v)
+        if (filled.count({q.donor.piece, q.donor.j, q.donor.i})) return false;
+      return true;
+    };
+    fill(conn_pairs);
+    plan->one_round_icut = independent(pi_pairs);
+    fill(pi_pairs);
+    plan->one_round_jcut = plan->one_round_icut && independent(pj_pairs);
   }
   // Lines of the residual smoothing, as smooth_residual runs them on the whole grid.
   {
@@ -803,10 +855,34 @@ void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
   const HaloPlan& h = *g.halo;
   prof::Scope t("halo_exchange", h.level);
   Kokkos::fence();
-  phase_field(h.conn, w, nvar, h.rank, h.level);
+  if (!h.one_round_icut) {
+    phase_field(h.conn, w, nvar, h.rank, h.level);
+    fill_corner_ghosts(g, w, nvar);
+    phase_field(h.icut, w, nvar, h.rank, h.level);
+    phase_field(h.jcut, w, nvar, h.rank, h.level);
+    return;
+  }
+  // One round of messages; the ghosts are written in the order of the phases
+  // (the corner rule after the connections, the cuts over its corners).
+  const bool with_j = h.one_round_jcut;
+  Transfer ta, tb, tc;
+  pack_field(h.conn, w, nvar);
+  pack_field(h.icut, w, nvar);
+  if (with_j) pack_field(h.jcut, w, nvar);
+  post_buffers(h.conn, nvar, h.conn.sbuf, h.conn.rbuf, h.rank, 71, ta);
+  post_buffers(h.icut, nvar, h.icut.sbuf, h.icut.rbuf, h.rank, 73, tb);
+  if (with_j) post_buffers(h.jcut, nvar, h.jcut.sbuf, h.jcut.rbuf, h.rank, 74, tc);
+  complete_buffers(h.conn.rbuf, ta, h.level);
+  unpack_field(h.conn, w, nvar);
   fill_corner_ghosts(g, w, nvar);
-  phase_field(h.icut, w, nvar, h.rank, h.level);
-  phase_field(h.jcut, w, nvar, h.rank, h.level);
+  complete_buffers(h.icut.rbuf, tb, h.level);
+  unpack_field(h.icut, w, nvar);
+  if (with_j) {
+    complete_buffers(h.jcut.rbuf, tc, h.level);
+    unpack_field(h.jcut, w, nvar);
+  } else {
+    phase_field(h.jcut, w, nvar, h.rank, h.level);
+  }
 }
 
 void halo_ordered_wall_sum(const Geometry& g,
