@@ -191,18 +191,22 @@ void apply_connections(const Geometry& g, const Field4& w, int nvar) {
 
 void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  // Linear extrapolation along i within each side-ghost row (seed 2.2.5.1).
-  for_each_cell(
-      "bc_corners", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
-        const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);
-        if (!(io && jo)) return;
+  // Linear extrapolation along i within each side-ghost row (seed 2.2.5.1), over
+  // the NG x NG ghosts of the four corners of every block only.
+  constexpr int per_block = 4 * NG * NG;
+  Kokkos::parallel_for(
+      "bc_corners", Kokkos::RangePolicy<ExecSpace>(0, g.ext.nb * per_block), KOKKOS_LAMBDA(int k) {
+        const int b = k / per_block, c = k % per_block;
+        const int corner = c / (NG * NG), li = (c / NG) % NG, lj = c % NG;
+        const int i = (corner & 1) ? ni(b) + li : -1 - li;
+        const int j = (corner & 2) ? nj(b) + lj : -1 - lj;
         const int i0 = i < 0 ? 0 : ni(b) - 1;
         const int i1 = i < 0 ? 1 : ni(b) - 2;
-        const Real k = i < 0 ? Real(-i) : Real(i - i0);
+        const Real r = i < 0 ? Real(-i) : Real(i - i0);
         bool ok = true;
         Real out[8];
         for (int v = 0; v < nvar && v < 8; ++v) {
-          out[v] = w(b, v, j, i0) + k * (w(b, v, j, i0) - w(b, v, j, i1));
+          out[v] = w(b, v, j, i0) + r * (w(b, v, j, i0) - w(b, v, j, i1));
         }
         if (nvar >= 1 && !(out[0] > 0.0)) ok = false;
         for (int v = 0; v < nvar && v < 8; ++v) w(b, v, j, i) = ok ? out[v] : w(b, v, j, i0);
