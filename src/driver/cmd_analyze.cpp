@@ -25,17 +25,13 @@ namespace {
 using nlohmann::json;
 namespace st = osprey::structure;
 
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 json modes_json(const std::vector<st::PoleEstimate>& modes) {
   json a = json::array();
   for (auto& m : modes)
-    a.push_back({{"growth_rate", num(m.growth_rate)},
-                 {"frequency_ratio", num(m.frequency)},
-                 {"damping_ratio", num(m.damping_ratio)},
-                 {"amplitude", num(m.amplitude)}});
+    a.push_back({{"growth_rate", json_number(m.growth_rate)},
+                 {"frequency_ratio", json_number(m.frequency)},
+                 {"damping_ratio", json_number(m.damping_ratio)},
+                 {"amplitude", json_number(m.amplitude)}});
   return a;
 }
 
@@ -74,11 +70,11 @@ void run_analyze(const AnalyzeOptions& o) {
   j["source"] = o.file;
   add_response_summary(j, s);
   j["equilibrium"] = s.new_equilibrium ? "new" : "original";
-  j["mean_window_start"] = num(s.mean_window_start);
-  j["reference_h_over_b"] = num(s.reference_h_over_b);
-  j["free_from"] = num(a.free_from);
-  j["vf"] = num(o.vf);
-  j["mu"] = num(o.mu);
+  j["mean_window_start"] = json_number(s.mean_window_start);
+  j["reference_h_over_b"] = json_number(s.reference_h_over_b);
+  j["free_from"] = json_number(a.free_from);
+  j["vf"] = json_number(o.vf);
+  j["mu"] = json_number(o.mu);
   j["modes"] = {{"eta1", modes_json(s.modes_eta1)}, {"eta2", modes_json(s.modes_eta2)}};
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
 

@@ -21,6 +21,7 @@
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
 #include "driver/plotting.hpp"
+#include "driver/response_json.hpp"
 #include "structure/structure_options.hpp"
 
 namespace osprey::driver {
@@ -29,10 +30,6 @@ namespace {
 using nlohmann::json;
 namespace st = osprey::structure;
 namespace fs = std::filesystem;
-
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
 
 // Writes each time-domain response before handing the evaluation on.
 class RecordingModel : public st::AeroModel {
@@ -72,12 +69,12 @@ std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroMod
 
 json point_json(const st::FlutterPoint& p) {
   return {{"mach", p.mach},
-          {"vf", num(p.vf)},
-          {"frequency_ratio", num(p.frequency_ratio)},
-          {"kappa", num(p.kappa)},
+          {"vf", json_number(p.vf)},
+          {"frequency_ratio", json_number(p.frequency_ratio)},
+          {"kappa", json_number(p.kappa)},
           {"kind", p.onset ? "onset" : "recovery"},
-          {"vf_lo", num(p.vf_lo)},
-          {"vf_hi", num(p.vf_hi)},
+          {"vf_lo", json_number(p.vf_lo)},
+          {"vf_hi", json_number(p.vf_hi)},
           {"iterations", p.iterations}};
 }
 

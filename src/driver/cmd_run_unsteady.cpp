@@ -35,10 +35,6 @@ namespace {
 using nlohmann::json;
 namespace st = osprey::structure;
 
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 // Largest difference of C_l and C_m between the last two periods of a forced
 // run (0 when fewer than two periods were run): how periodic the loops are.
 void periodicity(const st::ResponseSeries& r, long steps_per_period, double& dcl, double& dcm) {
@@ -153,7 +149,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
   j["inner_max"] = u.inner_max;
   j["first_step"] = u.first_step_bdf2 ? "bdf2" : "backward_euler";
   if (!steady.is_null()) j["steady_start"] = steady;
-  j["free_from"] = num(run.free_from());
+  j["free_from"] = json_number(run.free_from());
   if (type == "aeroelastic") {
     st::ResponseSummary s;
     try {
@@ -169,8 +165,8 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
     const long spp = std::lround(2.0 * M_PI / run.reference_omega() / run.dtau());
     periodicity(run.response(), spp, dcl, dcm);
     j["steps_per_period"] = spp;
-    j["periodicity_dcl"] = num(dcl);
-    j["periodicity_dcm"] = num(dcm);
+    j["periodicity_dcl"] = json_number(dcl);
+    j["periodicity_dcm"] = json_number(dcm);
     j["reduced_frequency"] = motion.sinusoid.reduced_frequency;
   }
   j["loop_seconds"] = loop_s;
