@@ -35,6 +35,33 @@ void declare_case_options(Schema& s) {
       .def(6.0)
       .min(0.0, true)
       .max(50.0);
+  s.choice("numerics.smoother", {"rk", "lusgs"},
+           "Pseudo-time smoother of every grid level: the hybrid Runge-Kutta step (SPEC §6) or "
+           "LU-SGS (Yoon & Jameson 1988; Euler flow; for cells too thin for an explicit "
+           "scheme, docs/lusgs.md)")
+      .def("rk");
+  s.add("numerics.lusgs_cfl", OptType::Real, "LU-SGS: CFL number after the ramp")
+      .def(1.0e3)
+      .min(0.0, true)
+      .max(1.0e12);
+  s.add("numerics.lusgs_cfl_start", OptType::Real, "LU-SGS: CFL number of the first cycle")
+      .def(5.0)
+      .min(0.0, true)
+      .max(1.0e12);
+  s.add("numerics.lusgs_ramp", OptType::Int,
+        "LU-SGS: cycles over which the CFL number grows geometrically to numerics.lusgs_cfl")
+      .def(50)
+      .range(0, 1000000);
+  s.add("numerics.lusgs_omega", OptType::Real,
+        "LU-SGS: factor on the spectral radii of the split Jacobians (>= 1 keeps the "
+        "sweeps diagonally dominant)")
+      .def(1.0)
+      .range(1.0, 4.0);
+  s.add("numerics.lusgs_max_change", OptType::Real,
+        "LU-SGS: largest relative change of density and pressure of a cell in one step")
+      .def(0.2)
+      .min(0.0, true)
+      .max(10.0);
   s.add("numerics.rk_alpha", OptType::RealList,
         "Runge-Kutta stage coefficients alpha_m (seed table 2.1, central scheme)")
       .def(std::vector<double>{0.25, 0.1667, 0.375, 0.5, 1.0})
@@ -154,6 +181,12 @@ SolverOptions solver_options(const Config& c) {
     throw InputError(c.source() + ": key 'numerics.farfield_vortex': needs a subsonic free stream");
   o.bc.linear_wall_pressure = c.string("numerics.wall_pressure") == "linear";
   o.cfl = c.real("numerics.cfl");
+  o.lusgs.enabled = c.string("numerics.smoother") == "lusgs";
+  o.lusgs.cfl = c.real("numerics.lusgs_cfl");
+  o.lusgs.cfl_start = c.real("numerics.lusgs_cfl_start");
+  o.lusgs.ramp = static_cast<int>(c.integer("numerics.lusgs_ramp"));
+  o.lusgs.params.omega = c.real("numerics.lusgs_omega");
+  o.lusgs.params.max_change = c.real("numerics.lusgs_max_change");
   o.rk.alpha = c.reals("numerics.rk_alpha");
   o.rk.beta = c.reals("numerics.rk_beta");
   if (o.rk.alpha.size() != o.rk.beta.size())

@@ -16,6 +16,9 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.beta[0] != 1.0)
     throw InputError(
         "numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
+  if (opt_.lusgs.enabled && opt_.viscous.viscous())
+    throw InputError(
+        "numerics.smoother = \"lusgs\": Euler flow only (its Jacobian has no viscous part)");
   auto fine = std::make_unique<Level>();
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
@@ -104,7 +107,32 @@ void FlowSolver::evaluate_residual(int l, bool ghosts_current) {
   count_work(l, 1);
 }
 
+Real LusgsOptions::cfl_at(long iteration) const {
+  if (ramp <= 0 || iteration >= ramp || cfl_start >= cfl) return cfl;
+  return cfl_start * std::pow(cfl / cfl_start, static_cast<Real>(iteration) / ramp);
+}
+
+void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
+  Level& L = *levels_[l];
+  prof::Scope step("lusgs_step", l);
+  if (!ghosts_current) fill_bcs(l);
+  compute_cell_aux(L.g, L.f, opt_.gas);
+  dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
+  convective_fluxes(L.g, L.f, opt_.gas);
+  wall_fluxes(L.g, L.f, opt_.bc);
+  assemble_residual(L.g, L.f, true, 1.0);
+  stage_residual(L.g, L.f);
+  if (norms) *norms = residual_norms(L.g, L.f.res);
+  osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss,
+                     opt_.lusgs.cfl_at(iterations_ - 1));
+  count_work(l, 1);
+}
+
 void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
+  if (opt_.lusgs.enabled) {
+    lusgs_step(l, norms, ghosts_current);
+    return;
+  }
   Level& L = *levels_[l];
   const auto& rk = opt_.rk;
   prof::Scope step("rk_step", l);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "driver/viscous_model.hpp"
+#include "kernels/lusgs.hpp"
 #include "kernels/reductions.hpp"
 #include "kernels/transfer.hpp"
 #include "mesh/grid.hpp"
@@ -41,10 +42,23 @@ struct MultigridOptions {
   int fmg_cycles = 0;         // > 0: full-multigrid start with this many cycles per level
 };
 
+// Pseudo-time smoother of every level: the explicit hybrid Runge-Kutta step
+// (SPEC §6) or LU-SGS (kernels/lusgs.hpp, Euler flow), whose CFL number grows
+// geometrically from cfl_start to cfl over `ramp` cycles.
+struct LusgsOptions {
+  bool enabled = false;
+  Real cfl = 1.0e3;
+  Real cfl_start = 5.0;
+  int ramp = 50;
+  LusgsParams params;
+  Real cfl_at(long iteration) const;
+};
+
 struct SolverOptions {
   Gas gas;
   Real cfl = 6.0;
   RkScheme rk;
+  LusgsOptions lusgs;
   DissipationParams diss;
   SmoothingParams smoothing;
   BoundaryParams bc;
@@ -119,6 +133,8 @@ class FlowSolver {
   // One hybrid multistage step on level l; the first stage's residual
   // norms are returned when `norms` is set.
   void rk_step(int l, ResidualNorms* norms, bool ghosts_current = false);
+  // The LU-SGS alternative of rk_step (options().lusgs.enabled).
+  void lusgs_step(int l, ResidualNorms* norms, bool ghosts_current);
   void cycle(int l, ResidualNorms* norms, bool ghosts_current = false);
   void fill_bcs(int l);
   void count_work(int l, int evaluations);

@@ -4,7 +4,7 @@
 # transfers, boundary conditions), viscous fluxes, the Spalart-Allmaras model
 # and the wall distance.
 add_library(osprey_kernels geometry.cpp boundary.cpp residual.cpp time_step.cpp reductions.cpp transfer.cpp
-                           matrix_dissipation.cpp viscous.cpp turbulence.cpp wall_distance.cpp
+                           matrix_dissipation.cpp lusgs.cpp viscous.cpp turbulence.cpp wall_distance.cpp
                            parallel.cpp halo.cpp grid_motion.cpp phase_timer.cpp)
 target_include_directories(osprey_kernels PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos Kokkos::kokkoskernels osprey_mesh osprey_core

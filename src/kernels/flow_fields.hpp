@@ -58,6 +58,14 @@ struct DissipationParams {
   bool matrix_coarse = false;
 };
 
+// Spectral-radius factor of a cell for the scalar dissipation in the direction
+// whose radius is `lam` (the other direction's is `other`): the sum, or
+// Martinelli's lam (1 + (other / lam)^sigma).
+KOKKOS_INLINE_FUNCTION Real diss_scale(bool martinelli, Real sigma, Real lam, Real other) {
+  if (!martinelli) return lam + other;
+  return lam * (1.0 + kmath::pow(other / lam, sigma));
+}
+
 // Far-field options: free stream plus an optional point vortex (SPEC §5 option).
 struct FarFieldParams {
   FreeStream fs;

@@ -13,13 +13,6 @@ KOKKOS_INLINE_FUNCTION Real diss_var(const Field4& w, const Field3& p, bool enth
   return (v == 3 && enthalpy) ? w(b, 3, j, i) + p(b, j, i) : w(b, v, j, i);
 }
 
-// Spectral-radius factor of a cell for dissipation in the direction whose radius
-// is `lam` (the other direction's is `other`).
-KOKKOS_INLINE_FUNCTION Real diss_scale(bool martinelli, Real sigma, Real lam, Real other) {
-  if (!martinelli) return lam + other;
-  return lam * (1.0 + kmath::pow(other / lam, sigma));
-}
-
 }  // namespace
 
 void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas) {

@@ -75,3 +75,27 @@ TEST(EulerNaca0012, MultigridDoesNotChangeTheAnswer) {
     EXPECT_NEAR(cd[k], cd[0], 1e-9);
   }
 }
+
+TEST(EulerNaca0012, LusgsConvergesToTheRungeKuttaSolution) {
+  // LU-SGS only changes the path to R = 0 (docs/lusgs.md): the same small
+  // subsonic case converged to round-off by single-grid LU-SGS and by 2-level
+  // Runge-Kutta gives the same C_l and C_d to 1e-9. First-cell wall pressure,
+  // with which LU-SGS is stable at its default CFL 1000 on this coarse grid.
+  const std::vector<std::string> g = {
+      "grid.cells_airfoil=48",          "grid.cells_wake=8",
+      "grid.cells_normal=32",           "run.residual_drop=12.5",
+      "run.max_iterations=20000",       "numerics.farfield_vortex=false",
+      "numerics.wall_pressure=constant"};
+  auto rk = g, lu = g;
+  rk.push_back("multigrid.levels=2");
+  lu.push_back("multigrid.levels=1");
+  lu.push_back("numerics.smoother=lusgs");
+  const auto a = run_case("naca0012_euler_m050_a125.toml", rk);
+  const auto b = run_case("naca0012_euler_m050_a125.toml", lu);
+  ASSERT_TRUE(a.run.converged) << "RK drop " << a.run.drop;
+  ASSERT_TRUE(b.run.converged) << "LU-SGS drop " << b.run.drop;
+  std::printf("RK 2 levels: %ld cycles; LU-SGS 1 level: %ld steps; cl %.12f / %.12f\n",
+              a.run.iterations, b.run.iterations, a.run.co.cl, b.run.co.cl);
+  EXPECT_NEAR(b.run.co.cl, a.run.co.cl, 1e-9);
+  EXPECT_NEAR(b.run.co.cd, a.run.co.cd, 1e-9);
+}

@@ -1,0 +1,136 @@
+// LU-SGS sweeps (lusgs.hpp): forward and backward hyperplane sweeps, then a
+// per-cell change limiter and the update.
+#include "kernels/lusgs.hpp"
+
+namespace osprey {
+
+namespace {
+
+// 0.5 (F(W_nb + dW_nb) . S - F(W_nb) . S - omega lam_nb dW_nb): the
+// off-diagonal term dR_c/dW_nb dW_nb of the Rusanov linearisation, matrix-free.
+KOKKOS_INLINE_FUNCTION Cons off_diagonal(const Gas& gas, const Cons& wnb, const Cons& dwnb, Real sx,
+                                         Real sy, Real vg, Real omega_lam) {
+  const Cons w1{wnb.r + dwnb.r, wnb.ru + dwnb.ru, wnb.rv + dwnb.rv, wnb.rE + dwnb.rE};
+  const Cons f1 = convective_flux(gas, w1, sx, sy, vg);
+  const Cons f0 = convective_flux(gas, wnb, sx, sy, vg);
+  return {0.5 * (f1.r - f0.r - omega_lam * dwnb.r), 0.5 * (f1.ru - f0.ru - omega_lam * dwnb.ru),
+          0.5 * (f1.rv - f0.rv - omega_lam * dwnb.rv), 0.5 * (f1.rE - f0.rE - omega_lam * dwnb.rE)};
+}
+
+struct Sweep {
+  Gas gas;
+  Real omega, cfl, tc;
+  bool matrix, martinelli;
+  Real sigma;
+  IntView1 ni, nj;
+  Field4 w, dw, res, si, sj;
+  Field3 vol, li, lj, vgi, vgj;
+
+  // Coefficient of the split Jacobians in i (j): the dissipation's own
+  // scaling of that direction, so that the implicit operator dominates the
+  // residual's dissipation at every frequency (with the sum scaling the i
+  // dissipation of a thin cell carries lam_j); matrix dissipation is bounded
+  // by the direction's spectral radius.
+  KOKKOS_INLINE_FUNCTION Real coef_i(int b, int j, int i) const {
+    return matrix ? li(b, j, i) : diss_scale(martinelli, sigma, li(b, j, i), lj(b, j, i));
+  }
+  KOKKOS_INLINE_FUNCTION Real coef_j(int b, int j, int i) const {
+    return matrix ? lj(b, j, i) : diss_scale(martinelli, sigma, lj(b, j, i), li(b, j, i));
+  }
+  KOKKOS_INLINE_FUNCTION Real diagonal(int b, int j, int i) const {
+    // V/dt with dt = cfl V / (lam_i + lam_j), the BDF coefficient, and the
+    // Jacobian's diagonal 0.5 omega sum_faces c.
+    return (li(b, j, i) + lj(b, j, i)) / cfl + tc * vol(b, j, i) +
+           omega * (coef_i(b, j, i) + coef_j(b, j, i));
+  }
+
+  // Lower neighbours (i-1, j), (i, j-1): the faces of the cell at (j, i), whose
+  // vectors point from the neighbour to the cell, so S_c->nb = -S.
+  KOKKOS_INLINE_FUNCTION void forward(int b, int j, int i) const {
+    Cons acc{-res(b, 0, j, i), -res(b, 1, j, i), -res(b, 2, j, i), -res(b, 3, j, i)};
+    if (i > 0) {
+      const Cons o = off_diagonal(gas, load(w, b, j, i - 1), load(dw, b, j, i - 1), -si(b, 0, j, i),
+                                  -si(b, 1, j, i), -vgi(b, j, i), omega * coef_i(b, j, i - 1));
+      acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
+    }
+    if (j > 0) {
+      const Cons o = off_diagonal(gas, load(w, b, j - 1, i), load(dw, b, j - 1, i), -sj(b, 0, j, i),
+                                  -sj(b, 1, j, i), -vgj(b, j, i), omega * coef_j(b, j - 1, i));
+      acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
+    }
+    const Real d = 1.0 / diagonal(b, j, i);
+    store(dw, b, j, i, Cons{acc.r * d, acc.ru * d, acc.rv * d, acc.rE * d});
+  }
+
+  // Upper neighbours (i+1, j), (i, j+1): faces i+1 and j+1, S_c->nb = +S.
+  KOKKOS_INLINE_FUNCTION void backward(int b, int j, int i) const {
+    Cons acc{0, 0, 0, 0};
+    if (i + 1 < ni(b)) {
+      const Cons o =
+          off_diagonal(gas, load(w, b, j, i + 1), load(dw, b, j, i + 1), si(b, 0, j, i + 1),
+                       si(b, 1, j, i + 1), vgi(b, j, i + 1), omega * coef_i(b, j, i + 1));
+      acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
+    }
+    if (j + 1 < nj(b)) {
+      const Cons o =
+          off_diagonal(gas, load(w, b, j + 1, i), load(dw, b, j + 1, i), sj(b, 0, j + 1, i),
+                       sj(b, 1, j + 1, i), vgj(b, j + 1, i), omega * coef_j(b, j + 1, i));
+      acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
+    }
+    const Real d = 1.0 / diagonal(b, j, i);
+    const Cons x = load(dw, b, j, i);
+    store(dw, b, j, i,
+          Cons{x.r - acc.r * d, x.ru - acc.ru * d, x.rv - acc.rv * d, x.rE - acc.rE * d});
+  }
+};
+
+}  // namespace
+
+void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const LusgsParams& lp,
+                const DissipationParams& dp, Real cfl) {
+  const auto& e = g.ext;
+  const bool matrix = dp.matrix && (!dp.coarse || dp.matrix_coarse);
+  const Sweep sw{gas,   lp.omega, cfl,     f.time_coef, matrix, dp.martinelli, dp.sigma,
+                 e.ni,  e.nj,     f.w,     f.tmp,       f.res,  g.si,          g.sj,
+                 g.vol, f.lam_i,  f.lam_j, f.vgi,       f.vgj};
+  const IntView1 ni = e.ni, nj = e.nj;
+  const int planes = e.ni_max + e.nj_max - 1;
+  // Hyperplane s = i + j: the cells of a plane depend only on the previous
+  // plane (forward) or the next one (backward), so each plane is one launch.
+  for (int s = 0; s < planes; ++s)
+    for_each_line(
+        "lusgs_forward", e.nb, e.ni_max, KOKKOS_LAMBDA(int b, int i) {
+          const int j = s - i;
+          if (i < ni(b) && j >= 0 && j < nj(b)) sw.forward(b, j, i);
+        });
+  for (int s = planes - 1; s >= 0; --s)
+    for_each_line(
+        "lusgs_backward", e.nb, e.ni_max, KOKKOS_LAMBDA(int b, int i) {
+          const int j = s - i;
+          if (i < ni(b) && j >= 0 && j < nj(b)) sw.backward(b, j, i);
+        });
+  // Under-relaxation where the linearisation is far from valid (start-up,
+  // shocks forming): the cell's dW is scaled so that density and pressure
+  // change by at most max_change, and halved until the pressure stays positive.
+  const Field4 w = f.w, dw = f.tmp;
+  const Real cap = lp.max_change;
+  for_each_cell(
+      "lusgs_update", e, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Cons w0 = load(w, b, j, i);
+        const Cons d = load(dw, b, j, i);
+        const Real p0 = gas.pressure(w0);
+        const Cons w1{w0.r + d.r, w0.ru + d.ru, w0.rv + d.rv, w0.rE + d.rE};
+        const Real ch =
+            kmath::fmax(kmath::fabs(d.r) / w0.r, kmath::fabs(gas.pressure(w1) - p0) / p0);
+        Real s = ch > cap ? cap / ch : 1.0;
+        for (int k = 0; k < 30; ++k) {
+          const Cons ws{w0.r + s * d.r, w0.ru + s * d.ru, w0.rv + s * d.rv, w0.rE + s * d.rE};
+          if (ws.r > 0.0 && gas.pressure(ws) > 0.0) break;
+          s *= 0.5;
+        }
+        store(w, b, j, i,
+              Cons{w0.r + s * d.r, w0.ru + s * d.ru, w0.rv + s * d.rv, w0.rE + s * d.rE});
+      });
+}
+
+}  // namespace osprey

@@ -1,0 +1,43 @@
+// LU-SGS pseudo-time smoother (Yoon & Jameson, AIAA J. 26(9), 1988), an
+// alternative to the explicit Runge-Kutta step of SPEC §6 for grids whose
+// cells are too thin for an explicit scheme (RANS grids run as Euler, aspect
+// ratios up to 1e7: the explicit local step is set by the wall-normal
+// spacing, so signals cross a wall cell along the wall in ~AR steps).
+//
+// One step solves (V/dt + tc V + J) dW = -R approximately, with R the full JST
+// residual (forcing and BDF source included, as in the RK stages), tc the
+// dual-time coefficient, and J the first-order Rusanov linearisation
+//     dR_c/dW_nb = 0.5 (A_nb . S_c->nb - omega c_nb I),
+//     dR_c/dW_c  = omega (c_i + c_j) I          (sum of S over a cell = 0),
+// c the dissipation's spectral-radius scaling of the face's direction (>= the
+// direction's radius, so the split is upwind),
+// split into lower (i-1, j-1), diagonal D and upper (i+1, j+1) parts and
+// factored as (D + L) D^-1 (D + U): a forward and a backward sweep over the
+// hyperplanes i + j = const (each one kernel launch over the cells of the
+// plane, every block of the pack at once). The off-diagonal products A dW are
+// taken matrix-free as F(W + dW) - F(W), so D is scalar and nothing is
+// stored. Ghost cells (physical boundaries, connections, halo pieces) keep
+// dW = 0: the boundary conditions and the neighbours across connections enter
+// explicitly through R (block-Jacobi across cuts).
+//
+// With omega >= 1 the factored operator is diagonally dominant for any dt, so
+// the step is stable at CFL numbers of 1e3-1e6; R = 0 gives dW = 0, so the
+// converged state is that of the explicit scheme (the same R).
+#pragma once
+#include "kernels/flow_fields.hpp"
+
+namespace osprey {
+
+struct LusgsParams {
+  Real omega = 1.0;       // over-estimate of the Jacobian spectral radii (>= 1)
+  Real max_change = 0.2;  // cap of |d rho| / rho and |d p| / p per cell and step
+};
+
+// dt = cfl V / (lam_i + lam_j); f.res must hold the stage residual R(W) and
+// f.lam_i, f.lam_j the state's spectral radii. Writes dW into f.tmp and adds
+// it to f.w (cells only; ghosts are left to the next boundary fill). Returns
+// nothing: the caller's residual norms come from f.res.
+void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const LusgsParams& lp,
+                const DissipationParams& dp, Real cfl);
+
+}  // namespace osprey

@@ -1,0 +1,172 @@
+// LU-SGS sweeps (kernels/lusgs.hpp): the update solves the factored system
+// (D + L) D^-1 (D + U) dW = -R exactly (up to round-off), with the
+// matrix-free off-diagonal products recomputed here on the host; a zero
+// residual leaves the state bit-identical.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "kernels/lusgs.hpp"
+#include "support/device_access.hpp"
+#include "support/test_grids.hpp"
+
+using namespace osprey;
+using osprey::testing::HostField3;
+using osprey::testing::HostField4;
+
+namespace {
+
+struct LusgsCase {
+  Geometry g;
+  FlowFields f;
+  Gas gas;
+};
+
+// A distorted box with a perturbed uniform flow, random residuals and random
+// face grid speeds (a moving grid), spectral radii from the state.
+LusgsCase make_setup(int ni, int nj, double residual_scale) {
+  osprey::testing::BoxSpec s;
+  s.ni = ni;
+  s.nj = nj;
+  s.distortion = 0.3;
+  LusgsCase st{build_geometry(osprey::testing::make_box(s)), {}, {}};
+  st.f = make_flow_fields(st.g);
+  FreeStream fs;
+  fs.mach = 0.7;
+  fs.alpha = 0.1;
+  fs.p = 1.0 / st.gas.gamma;
+  const Cons c = st.gas.cons(fs.prim());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double base[NVAR] = {c.r, c.ru, c.rv, c.rE};
+  osprey::testing::set_field4(
+      st.f.w, NVAR, [&](int, int v, int, int) { return base[v] * (1.0 + 0.05 * u(rng)); });
+  osprey::testing::set_field4(st.f.res, NVAR,
+                              [&](int, int, int, int) { return residual_scale * u(rng); });
+  auto set3 = [&](const Field3& f3, double scale) {
+    auto h = Kokkos::create_mirror_view(f3.view());
+    for (size_t j = 0; j < h.extent(1); ++j)
+      for (size_t i = 0; i < h.extent(2); ++i) h(0, j, i) = scale * u(rng);
+    Kokkos::deep_copy(f3.view(), h);
+  };
+  set3(st.f.vgi, 0.02);
+  set3(st.f.vgj, 0.02);
+  compute_cell_aux(st.g, st.f, st.gas);
+  st.f.time_coef = 0.7;
+  Kokkos::fence();
+  return st;
+}
+
+// A host copy that does not alias the device view (on host backends the
+// mirror of HostField4 is the view itself).
+HostField4 snapshot(const Field4& f) {
+  Field4 c("snapshot", {0, int(f.extent(0)) - 1}, {0, int(f.extent(1)) - 1},
+           {f.begin(2), f.end(2) - 1}, {f.begin(3), f.end(3) - 1});
+  Kokkos::deep_copy(c.view(), f.view());
+  return HostField4(c);
+}
+
+Cons flux(const Gas& gas, const Cons& w, double sx, double sy, double vg) {
+  return convective_flux(gas, w, sx, sy, vg);
+}
+
+}  // namespace
+
+class LusgsScaling : public ::testing::TestWithParam<int> {};
+
+TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
+  const int ni = 10, nj = 7;
+  LusgsCase st = make_setup(ni, nj, 1e-4);
+  DissipationParams dp;
+  dp.martinelli = GetParam() == 1;
+  dp.matrix = GetParam() == 2;
+  LusgsParams lp;
+  lp.omega = 1.3;
+  lp.max_change = 10.0;  // no under-relaxation: the algebra alone
+  const double cfl = 50.0;
+  const HostField4 w0 = snapshot(st.f.w), r = snapshot(st.f.res);
+  lusgs_step(st.g, st.f, st.gas, lp, dp, cfl);
+  Kokkos::fence();
+  HostField4 w1(st.f.w), si(st.g.si), sj(st.g.sj);
+  HostField3 vol(st.g.vol), li(st.f.lam_i), lj(st.f.lam_j), vgi(st.f.vgi), vgj(st.f.vgj);
+  auto ld = [](const HostField4& a, int j, int i) {
+    return Cons{a(0, 0, j, i), a(0, 1, j, i), a(0, 2, j, i), a(0, 3, j, i)};
+  };
+  auto ci = [&](int j, int i) {
+    return dp.matrix ? li(0, j, i) : diss_scale(dp.martinelli, dp.sigma, li(0, j, i), lj(0, j, i));
+  };
+  auto cj = [&](int j, int i) {
+    return dp.matrix ? lj(0, j, i) : diss_scale(dp.martinelli, dp.sigma, lj(0, j, i), li(0, j, i));
+  };
+  auto diag = [&](int j, int i) {
+    return (li(0, j, i) + lj(0, j, i)) / cfl + 0.7 * vol(0, j, i) +
+           lp.omega * (ci(j, i) + cj(j, i));
+  };
+  // dW, and the off-diagonal product of a neighbour's increment.
+  std::vector<Cons> dw(ni * nj), dws(ni * nj);
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const Cons a = ld(w0, j, i), b = ld(w1, j, i);
+      dw[j * ni + i] = {b.r - a.r, b.ru - a.ru, b.rv - a.rv, b.rE - a.rE};
+    }
+  auto offd = [&](const Cons& wn, const Cons& d, double sx, double sy, double vg, double c,
+                  double out[NVAR]) {
+    const Cons f1 =
+        flux(st.gas, {wn.r + d.r, wn.ru + d.ru, wn.rv + d.rv, wn.rE + d.rE}, sx, sy, vg);
+    const Cons f0 = flux(st.gas, wn, sx, sy, vg);
+    const double df[NVAR] = {f1.r - f0.r, f1.ru - f0.ru, f1.rv - f0.rv, f1.rE - f0.rE};
+    const double dd[NVAR] = {d.r, d.ru, d.rv, d.rE};
+    for (int v = 0; v < NVAR; ++v) out[v] += 0.5 * (df[v] - lp.omega * c * dd[v]);
+  };
+  // Backward relation: D dW* = D dW + U(dW).
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      double u[NVAR] = {0, 0, 0, 0};
+      if (i + 1 < ni)
+        offd(ld(w0, j, i + 1), dw[j * ni + i + 1], si(0, 0, j, i + 1), si(0, 1, j, i + 1),
+             vgi(0, j, i + 1), ci(j, i + 1), u);
+      if (j + 1 < nj)
+        offd(ld(w0, j + 1, i), dw[(j + 1) * ni + i], sj(0, 0, j + 1, i), sj(0, 1, j + 1, i),
+             vgj(0, j + 1, i), cj(j + 1, i), u);
+      const double d = diag(j, i);
+      const Cons x = dw[j * ni + i];
+      dws[j * ni + i] = {x.r + u[0] / d, x.ru + u[1] / d, x.rv + u[2] / d, x.rE + u[3] / d};
+    }
+  // Forward relation: D dW* + L(dW*) = -R, to round-off of the residual scale.
+  double worst = 0, scale = 0;
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      double l[NVAR] = {0, 0, 0, 0};
+      if (i > 0)
+        offd(ld(w0, j, i - 1), dws[j * ni + i - 1], -si(0, 0, j, i), -si(0, 1, j, i), -vgi(0, j, i),
+             ci(j, i - 1), l);
+      if (j > 0)
+        offd(ld(w0, j - 1, i), dws[(j - 1) * ni + i], -sj(0, 0, j, i), -sj(0, 1, j, i),
+             -vgj(0, j, i), cj(j - 1, i), l);
+      const Cons x = dws[j * ni + i];
+      const double xs[NVAR] = {x.r, x.ru, x.rv, x.rE};
+      for (int v = 0; v < NVAR; ++v) {
+        worst = std::max(worst, std::fabs(diag(j, i) * xs[v] + l[v] + r(0, v, j, i)));
+        scale = std::max(scale, std::fabs(r(0, v, j, i)));
+      }
+    }
+  EXPECT_LT(worst, 1e-10 * scale) << "scale " << scale;
+  // The increment is not trivially small: the test would see a missing term.
+  double dmax = 0;
+  for (const Cons& d : dw) dmax = std::max(dmax, std::fabs(d.r));
+  EXPECT_GT(dmax, 1e-3 * scale);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lusgs, LusgsScaling, ::testing::Values(0, 1, 2));
+
+TEST(Lusgs, ZeroResidualLeavesTheStateUnchanged) {
+  LusgsCase st = make_setup(9, 6, 0.0);
+  const HostField4 w0 = snapshot(st.f.w);
+  lusgs_step(st.g, st.f, st.gas, LusgsParams{}, DissipationParams{}, 1e6);
+  Kokkos::fence();
+  HostField4 w1(st.f.w);
+  for (int v = 0; v < NVAR; ++v)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 9; ++i) EXPECT_EQ(w1(0, v, j, i), w0(0, v, j, i));
+}
