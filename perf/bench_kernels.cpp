@@ -17,6 +17,7 @@
 #include "driver/case_options.hpp"
 #include "driver/environment.hpp"
 #include "driver/flow_solver.hpp"
+#include "kernels/lusgs.hpp"
 #include "mesh/grid_options.hpp"
 #include "osprey/version.hpp"
 
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
     grid = mesh::build_grid(c);
     opt = driver::solver_options(c);
     opt.mg.levels = 1;
+    opt.lusgs.enabled = false;  // the RK step is timed; the LU-SGS sweeps separately
     grid_name = case_file;
   } else {
     grid = box_grid(ni, nj);
@@ -122,6 +124,12 @@ int main(int argc, char** argv) {
   const double t_res = seconds(steps, [&] { stage_residual(g, f); });
   const double t_smooth = seconds(steps, [&] { smooth_residual(g, f, opt.smoothing); });
   const double t_upd = seconds(steps, [&] { rk_update(g, f, 0.0); });
+  // LU-SGS sweeps (kernels/lusgs.hpp) on the same residual; the state they
+  // move is restored afterwards.
+  Kokkos::deep_copy(f.w0.view(), f.w.view());
+  const double t_lusgs =
+      seconds(steps, [&] { lusgs_step(g, f, opt.gas, LusgsParams{}, opt.diss, 1000.0); });
+  Kokkos::deep_copy(f.w.view(), f.w0.view());
   const double t_step = seconds(steps, [&] { solver.iterate(); });
   const double updates = cells * stages / t_step;
 
@@ -153,6 +161,14 @@ int main(int argc, char** argv) {
       fl_aux + fl_conv + fl_res + fl_smooth + fl_upd +
       (diss_stages * (fl_diss + fl_asm_d) + (stages - diss_stages) * fl_asm) / stages;
 
+  // LU-SGS per cell: each sweep reads W and dW of two neighbours, two face
+  // vectors and speeds, the radii of three cells, vol (and R forward), and
+  // writes dW; the update reads W and dW and writes W. Flops: two neighbour
+  // terms of two convective fluxes (2 x 20) and 12 more, the diagonal 10,
+  // the scaling 8 per sweep; the update's limiter about 40.
+  const double words_lusgs = 2 * (8 + 8 + 4 + 2 + 6 + 1 + 4 + 4) - 4 + 12;
+  const double flops_lusgs = 2 * (2 * 52 + 10 + 8) + 40;
+
   nlohmann::json j;
   j["benchmark"] = "rk_stage_kernels";
   j["commit"] = OSPREY_GIT_COMMIT;
@@ -170,6 +186,11 @@ int main(int argc, char** argv) {
   j["arithmetic_intensity_flop_per_byte"] = flops_stage / (8.0 * words_stage);
   j["achieved_gbytes_per_second"] = updates * 8.0 * words_stage / 1e9;
   j["achieved_gflops_per_second"] = updates * flops_stage / 1e9;
+  j["lusgs"] = {{"seconds_per_step", t_lusgs},
+                {"cell_updates_per_second", cells / t_lusgs},
+                {"bytes_per_cell", 8.0 * words_lusgs},
+                {"flops_per_cell", flops_lusgs},
+                {"launches_per_step", 2 * (g.ext.ni_max + g.ext.nj_max - 1) + 1}};
   j["kernel_seconds_per_call"] = {{"boundary_conditions", t_bc},    {"cell_aux", t_aux},
                                   {"convective_fluxes", t_conv},    {"dissipation_fluxes", t_diss},
                                   {"assemble_residual", t_asm},     {"stage_residual", t_res},
