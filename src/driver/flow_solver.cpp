@@ -300,10 +300,16 @@ std::string FlowSolver::update_transition(bool geometric) {
   if (!geometric) update_auxiliary();
   const std::string d = update_intermittency(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
                                              opt_.viscous, opt_.bc, geometric);
+  restrict_intermittency_levels();
+  return d;
+}
+
+void FlowSolver::restrict_intermittency_levels() {
+  if (!turbulent() || !opt_.viscous.transition.active()) return;
   for (int l = 1; l < levels(); ++l)
     restrict_intermittency(levels_[l - 1]->g, levels_[l - 1]->visc, levels_[l]->g,
                            levels_[l]->visc);
-  return d;
+  Kokkos::fence();
 }
 
 void FlowSolver::viscous_step_start(int l) {

@@ -99,6 +99,15 @@ class FlowSolver {
   // RMS of the SA residual of the last fine-level step (0 without SA).
   Real turbulence_residual() const { return sa_residual_; }
 
+  // --- restart (unsteady checkpoints) ---
+  // Cycles run so far: they time the forced-transition updates, so a restart
+  // continues the count.
+  long iterations() const { return iterations_; }
+  void set_iterations(long n) { iterations_ = n; }
+  // After gamma_tr of the finest level was set from outside (a checkpoint):
+  // the coarse levels' copies, as update_transition makes them.
+  void restrict_intermittency_levels();
+
  private:
   struct Level {
     Geometry g;

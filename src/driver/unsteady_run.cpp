@@ -51,22 +51,33 @@ DualTimeFlow::DualTimeFlow(FlowSolver& s, double pivot_x, double pivot_y) : s_(s
     const Geometry* finer = l > 0 ? &s.geometry(l - 1) : nullptr;
     const ReferenceGeometry* fref = l > 0 ? &ref_[l - 1] : nullptr;
     ref_.push_back(capture_reference(s.geometry(l), pivot_x, pivot_y, finer, fref));
+    if (s.viscous()) xv_ref_.push_back(copy_points(s.viscous_level(l).v.xv));
   }
   wn_ = like(s.fields(0).w, "w_n");
   wnm1_ = like(s.fields(0).w, "w_nm1");
+  if (s.turbulent()) {
+    san_ = like(s.viscous_level(0).t.nt, "sa_n");
+    sanm1_ = like(s.viscous_level(0).t.nt, "sa_nm1");
+  }
   motion_.pivot_x = pivot_x;
   motion_.pivot_y = pivot_y;
 }
 
 void DualTimeFlow::move(const st::RigidGridMotion& m) {
   motion_ = m;
-  for (int l = 0; l < s_.levels(); ++l)
+  for (int l = 0; l < s_.levels(); ++l) {
     apply_rigid_motion(s_.geometry(l), s_.fields(l), ref_[l], to_kernel(m));
+    if (s_.viscous()) move_points(s_.viscous_level(l).v.xv, xv_ref_[l], ref_[l], to_kernel(m));
+  }
 }
 
 void DualTimeFlow::reset_history() {
   Kokkos::deep_copy(wn_.view(), s_.fields(0).w.view());
   Kokkos::deep_copy(wnm1_.view(), s_.fields(0).w.view());
+  if (s_.turbulent()) {
+    Kokkos::deep_copy(san_.view(), s_.viscous_level(0).t.nt.view());
+    Kokkos::deep_copy(sanm1_.view(), s_.viscous_level(0).t.nt.view());
+  }
 }
 
 void DualTimeFlow::begin_step(double dt, bool bdf2) {
@@ -74,12 +85,20 @@ void DualTimeFlow::begin_step(double dt, bool bdf2) {
   for (int l = 0; l < s_.levels(); ++l) s_.fields(l).time_coef = tc;
   // Coarse levels keep tsrc = 0: the source reaches them through the FAS forcing.
   bdf_source(s_.geometry(0), s_.fields(0).tsrc, wn_, wnm1_, dt, bdf2);
+  // SA is solved on the finest level only (viscous_model.hpp): its source lives
+  // there, with the same weights, and time_coef of that level (set above).
+  if (s_.turbulent())
+    bdf_source(s_.geometry(0), s_.viscous_level(0).t.tsrc, san_, sanm1_, dt, bdf2, 1);
   Kokkos::fence();
 }
 
 void DualTimeFlow::end_step() {
   Kokkos::deep_copy(wnm1_.view(), wn_.view());
   Kokkos::deep_copy(wn_.view(), s_.fields(0).w.view());
+  if (s_.turbulent()) {
+    Kokkos::deep_copy(sanm1_.view(), san_.view());
+    Kokkos::deep_copy(san_.view(), s_.viscous_level(0).t.nt.view());
+  }
 }
 
 void DualTimeFlow::stop() {
@@ -225,13 +244,23 @@ st::ResponseSummary UnsteadyRun::analyze() const {
 }
 
 // --- checkpoints ----------------------------------------------------------
-// A sequence of records: name length, name, data length, data (64-bit
-// little-endian lengths). Doubles of the flow fields are raw bytes of the
-// whole views (ghosts included); everything else is exact hex-float text.
+// A header line "OSPREY-UNSTEADY-CHECKPOINT-<format>", then a sequence of
+// records: name length, name, data length, data (64-bit little-endian
+// lengths). Doubles of the flow fields are raw bytes of the whole views
+// (ghosts included); everything else is exact hex-float text.
+// Format 2 adds the record "solver" (flow model, cycle count) and, for
+// RANS-SA, rho nu~ of the finest level with its two histories and gamma_tr.
+// Format 1 has neither; it is read for Euler and laminar cases (whose state it
+// holds completely), with the cycle count taken as 0 as before.
 
 namespace {
 
-const char* kMagic = "OSPREY-UNSTEADY-CHECKPOINT-1\n";
+const std::string kMagicPrefix = "OSPREY-UNSTEADY-CHECKPOINT-";
+constexpr int kFormat = 2;
+
+std::string model_name(FlowModel m) {
+  return m == FlowModel::RansSa ? "rans-sa" : (m == FlowModel::Laminar ? "laminar" : "euler");
+}
 
 void put_record(std::string& out, const std::string& name, const std::string& data) {
   const uint64_t n = name.size(), d = data.size();
@@ -292,14 +321,25 @@ void UnsteadyRun::write_checkpoint(const std::string& path) const {
   put_series(resp, "cl", response_.cl);
   put_series(resp, "cm", response_.cm);
   put_series(resp, "cd", response_.cd);
-  std::string out = kMagic;
+  st::StateWriter solver;
+  solver.put("model", model_name(s_.options().viscous.model));
+  solver.put("iterations", static_cast<long long>(s_.iterations()));
+  std::string out = kMagicPrefix + std::to_string(kFormat) + "\n";
   put_record(out, "meta", meta.str());
+  put_record(out, "solver", solver.str());
   put_record(out, "structure", model_->checkpoint());
   put_record(out, "response", resp.str());
   put_record(out, "steps_csv", steps_csv_);
   put_record(out, "w", field_bytes(s_.fields(0).w));
   put_record(out, "w_n", field_bytes(flow_.wn()));
   put_record(out, "w_nm1", field_bytes(flow_.wnm1()));
+  if (s_.turbulent()) {
+    const TurbulenceFields& t = s_.viscous_level(0).t;
+    put_record(out, "sa_nt", field_bytes(t.nt));
+    put_record(out, "sa_nt_n", field_bytes(flow_.sa_n()));
+    put_record(out, "sa_nt_nm1", field_bytes(flow_.sa_nm1()));
+    put_record(out, "sa_gamma", field_bytes(t.gamma));
+  }
   write_file_atomic(path, out);
 }
 
@@ -307,11 +347,17 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot open the checkpoint");
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string magic = kMagic;
-  if (all.compare(0, magic.size(), magic) != 0)
+  if (all.compare(0, kMagicPrefix.size(), kMagicPrefix) != 0)
     throw InputError(path + ": not an unsteady checkpoint of osprey (wrong header)");
+  const size_t eol = all.find('\n', kMagicPrefix.size());
+  const std::string fmt =
+      eol == std::string::npos ? "" : all.substr(kMagicPrefix.size(), eol - kMagicPrefix.size());
+  const int format = fmt == "1" ? 1 : (fmt == "2" ? 2 : 0);
+  if (format == 0)
+    throw InputError(path + ": checkpoint format '" + fmt + "' (this osprey reads formats 1 and " +
+                     std::to_string(kFormat) + ")");
   std::map<std::string, std::string> rec;
-  size_t p = magic.size();
+  size_t p = eol + 1;
   auto take = [&](size_t n) {
     if (p + n > all.size()) throw InputError(path + ": truncated checkpoint");
     std::string s = all.substr(p, n);
@@ -327,6 +373,27 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   }
   for (const char* k : {"meta", "structure", "response", "steps_csv", "w", "w_n", "w_nm1"})
     if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
+  // The flow model must be the case's: a RANS-SA restart needs rho nu~ and its history.
+  const std::string model = model_name(s_.options().viscous.model);
+  long iterations = 0;
+  if (format == 1) {
+    if (s_.turbulent())
+      throw InputError(path +
+                       ": format 1 checkpoint (written before the SA state was part of "
+                       "checkpoints) cannot restart a flow.model = \"rans-sa\" case: it holds "
+                       "no nu~ and no nu~ history");
+  } else {
+    if (!rec.count("solver")) throw InputError(path + ": checkpoint lacks the record 'solver'");
+    st::StateReader sv(rec["solver"], path);
+    const std::string written = sv.word("model");
+    if (written != model)
+      throw InputError(path + ": written by a flow.model = \"" + written +
+                       "\" run, this case has flow.model = \"" + model + "\"");
+    iterations = static_cast<long>(sv.integer("iterations"));
+    if (s_.turbulent())
+      for (const char* k : {"sa_nt", "sa_nt_n", "sa_nt_nm1", "sa_gamma"})
+        if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
+  }
   st::StateReader meta(rec["meta"], path);
   step_ = static_cast<long>(meta.integer("step"));
   total_cycles_ = static_cast<long>(meta.integer("total_cycles"));
@@ -363,6 +430,16 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   set_field(s_.fields(0).w, rec["w"], path);
   set_field(flow_.wn(), rec["w_n"], path);
   set_field(flow_.wnm1(), rec["w_nm1"], path);
+  s_.set_iterations(iterations);
+  if (s_.turbulent()) {
+    const TurbulenceFields& t = s_.viscous_level(0).t;
+    set_field(t.nt, rec["sa_nt"], path);
+    set_field(flow_.sa_n(), rec["sa_nt_n"], path);
+    set_field(flow_.sa_nm1(), rec["sa_nt_nm1"], path);
+    set_field(t.gamma, rec["sa_gamma"], path);
+    Kokkos::fence();
+    s_.restrict_intermittency_levels();
+  }
   Kokkos::fence();
 }
 

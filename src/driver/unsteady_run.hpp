@@ -12,6 +12,8 @@
 //     axis) -> structure.update(loads) -> move the grid of every level
 //   until the density residual of R* dropped inner_drop orders (or inner_max cycles)
 //   structure.update(final loads), accept; W^(n-1) = W^n, W^n = W
+// RANS-SA: rho nu~ of the finest level (the only level that solves SA) has
+// its own history and BDF source with the same weights (TurbulenceFields::tsrc).
 #pragma once
 #include <memory>
 #include <string>
@@ -31,29 +33,39 @@ class Config;
 
 namespace osprey::driver {
 
-// Dual time stepping of a FlowSolver on a grid in rigid motion about (pivot_x, pivot_y).
+// Dual time stepping of a FlowSolver on a grid in rigid motion about (pivot_x, pivot_y):
+// the mean-flow state W and, for RANS-SA, rho nu~ of the finest level.
 class DualTimeFlow {
  public:
   DualTimeFlow(FlowSolver& s, double pivot_x, double pivot_y);
   // Moves every level to `m` (pivot as given at construction) with its grid velocities.
   void move(const structure::RigidGridMotion& m);
-  // Starts the history at the current state: W^n = W^(n-1) = W (a steady state).
+  // Starts the history at the current state: W^n = W^(n-1) = W (a steady state),
+  // likewise rho nu~.
   void reset_history();
-  // Opens a real step of `dt` flow time units: BDF2 or backward Euler weights.
+  // Opens a real step of `dt` flow time units: BDF2 or backward Euler weights
+  // (mean flow and SA alike).
   void begin_step(double dt, bool bdf2);
-  // Closes it: W^(n-1) = W^n, W^n = W.
+  // Closes it: W^(n-1) = W^n, W^n = W (and rho nu~).
   void end_step();
   // Back to steady pseudo-time iterations (no time terms).
   void stop();
   FlowSolver& solver() { return s_; }
   const Field4& wn() const { return wn_; }
   const Field4& wnm1() const { return wnm1_; }
+  // rho nu~ at n and n-1 (RANS-SA only; unallocated otherwise).
+  const Field4& sa_n() const { return san_; }
+  const Field4& sa_nm1() const { return sanm1_; }
   const structure::RigidGridMotion& motion() const { return motion_; }
 
  private:
   FlowSolver& s_;
   std::vector<ReferenceGeometry> ref_;
+  // Viscous flow: the auxiliary-cell centroids of every level (ViscousFields::xv,
+  // the viscous and SA face gradients) in the reference position; they move too.
+  std::vector<Field4> xv_ref_;
   Field4 wn_, wnm1_;
+  Field4 san_, sanm1_;
   structure::RigidGridMotion motion_;
 };
 
@@ -92,8 +104,11 @@ class UnsteadyRun {
   long unconverged_steps() const { return unconverged_; }
   structure::ResponseSummary analyze() const;
 
-  // Whole state (flow W, W^n, W^(n-1), structure, response, step log) to a
-  // binary file; reading it back continues the run bit-identically.
+  // Whole state (flow W, W^n, W^(n-1), for RANS-SA rho nu~ with its history
+  // and gamma_tr, the cycle count, structure, response, step log) to a binary
+  // file, written to a temporary name and renamed; reading it back continues
+  // the run bit-identically. Format 1 checkpoints (before SA was part of
+  // them) are read for Euler and laminar cases.
   void write_checkpoint(const std::string& path) const;
   void read_checkpoint(const std::string& path);
 

@@ -1,11 +1,11 @@
 // Boundary-condition kernels: each fills the NG ghost layers of the faces of
 // one boundary type (SPEC §3, seed 2.2.5.1). Walls and symmetry planes mirror
 // the interior state (normal relative velocity reversed; at no-slip walls of
-// viscous flow the whole relative velocity); the far field sets
-// the ghosts to the characteristic boundary state from Riemann invariants;
-// outflow faces extrapolate (with the free-stream back pressure where the
-// outflow is subsonic); connections copy the donor's interior cells; corners
-// are extrapolated.
+// viscous flow the whole relative velocity); the far field sets the ghosts to
+// the characteristic boundary state from Riemann invariants of the velocity
+// relative to the (moving) face; outflow faces extrapolate (with the
+// free-stream back pressure where the outflow is subsonic); connections copy
+// the donor's interior cells; corners are extrapolated.
 #include "kernels/flow_fields.hpp"
 #include "kernels/halo.hpp"
 
@@ -115,10 +115,19 @@ KOKKOS_INLINE_FUNCTION void far_velocity(const FarFieldParams& fp, Real gamma, R
 }
 
 // Characteristic far field (Riemann invariants normal to the face; entropy and
-// tangential velocity from the upwind side; supersonic in/outflow handled).
-void farfield_state(const Geometry& g, const FaceList& f, const Field4& w,
+// tangential velocity from the upwind side; supersonic in/outflow handled), in
+// the frame of the moving face (SPEC §4): the characteristic speeds are
+// V_r and V_r +- a with V_r = (u - u_g) . n, so the in/outflow decisions and
+// the invariants V_r +- 2 a / (gamma - 1) use the relative normal velocity,
+// and u_g . n is added back to the boundary state's normal velocity (the
+// state stays absolute). Galilean invariance: a uniform grid velocity U with
+// the free stream and the interior shifted by U gives the ghosts shifted by U.
+// A static grid has u_g . n = 0: the absolute form, bit for bit.
+void farfield_state(const Geometry& g, const FaceList& f, const FlowFields& ff,
                     const BoundaryParams& bp) {
   if (f.n == 0) return;
+  const Field4 w = ff.w;
+  const Field3 vgi = ff.vgi, vgj = ff.vgj;
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
@@ -139,7 +148,9 @@ void farfield_state(const Geometry& g, const FaceList& f, const Field4& w,
         const Real se = fp.fs.p / kmath::pow(fp.fs.rho, g);
         const Real rhoe = kmath::pow(ae2 / (g * se), 1.0 / gm1);
         const Real ai = gas.sound_speed(qi);
-        const Real vni = qi.u * nx + qi.v * ny, vne = ue * nx + ve * ny;
+        const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, t, ni(b), nj(b));
+        const Real uni = qi.u * nx + qi.v * ny, une = ue * nx + ve * ny;  // absolute
+        const Real vni = uni - vg, vne = une - vg;                        // relative
         Prim qb;
         if (vni <= -ai) {  // supersonic inflow: everything from outside
           qb = {rhoe, ue, ve, rhoe * ae2 / g};
@@ -148,20 +159,20 @@ void farfield_state(const Geometry& g, const FaceList& f, const Field4& w,
         } else {
           const Real rp = vni + 2.0 * ai / gm1;  // leaves the domain
           const Real rm = vne - 2.0 * ae / gm1;  // enters the domain
-          const Real vnb = 0.5 * (rp + rm);
+          const Real vnb = 0.5 * (rp + rm);      // relative to the face
           const Real ab = 0.25 * gm1 * (rp - rm);
           Real sb, ut, vt;
           if (vnb > 0.0) {  // outflow: entropy and tangential velocity from inside
             sb = qi.p / kmath::pow(qi.rho, g);
-            ut = qi.u - vni * nx;
-            vt = qi.v - vni * ny;
+            ut = qi.u - uni * nx;
+            vt = qi.v - uni * ny;
           } else {
             sb = se;
-            ut = ue - vne * nx;
-            vt = ve - vne * ny;
+            ut = ue - une * nx;
+            vt = ve - une * ny;
           }
           const Real rb = kmath::pow(ab * ab / (g * sb), 1.0 / gm1);
-          qb = {rb, ut + vnb * nx, vt + vnb * ny, rb * ab * ab / g};
+          qb = {rb, ut + (vnb + vg) * nx, vt + (vnb + vg) * ny, rb * ab * ab / g};
         }
         const Cons wb = gas.cons(qb);
         for (int l = 0; l < NG; ++l) {
@@ -219,7 +230,7 @@ void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const Bou
   else
     mirror_state(g, g.bc.wall, f.w, f.ug);
   mirror_state(g, g.bc.symmetry, f.w, f.ug);
-  farfield_state(g, g.bc.farfield, f.w, bp);
+  farfield_state(g, g.bc.farfield, f, bp);
   outflow_state(g, g.bc.outflow, f.w, bp);
   apply_connections(g, f.w, NVAR);
   fill_corner_ghosts(g, f.w, NVAR);

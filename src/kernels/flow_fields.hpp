@@ -33,6 +33,21 @@ struct FlowFields {
 
 FlowFields make_flow_fields(const Geometry& g);
 
+// Normal grid speed u_g . n at the boundary face (side, t) of block b, n the
+// outward unit normal of face_frame: the face's vg = u_g . S over its area
+// (exactly zero on static grids, where vg = 0).
+KOKKOS_INLINE_FUNCTION Real boundary_grid_speed(const FaceGeometry& g, const Field3& vgi,
+                                                const Field3& vgj, int b, int side, int t, int ni,
+                                                int nj) {
+  int fj, fi;
+  boundary_face(side, t, ni, nj, fj, fi);
+  const bool is = is_i_side(side);
+  const Real sx = is ? g.si(b, 0, fj, fi) : g.sj(b, 0, fj, fi);
+  const Real sy = is ? g.si(b, 1, fj, fi) : g.sj(b, 1, fj, fi);
+  const Real vg = is ? vgi(b, fj, fi) : vgj(b, fj, fi);
+  return outward_sign(side) * vg / kmath::sqrt(sx * sx + sy * sy);
+}
+
 // Dissipation options (SPEC §5).
 struct DissipationParams {
   JstCoefficients jst;

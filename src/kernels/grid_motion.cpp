@@ -135,13 +135,26 @@ void apply_rigid_motion(const Geometry& g, const FlowFields& f, const ReferenceG
   Kokkos::fence();
 }
 
+void move_points(const Field4& out, const Field4& ref_points, const ReferenceGeometry& ref,
+                 const RigidMotion& motion) {
+  RigidMotion m = motion;
+  m.px = ref.px;
+  m.py = ref.py;
+  transform_points(out, ref_points, m, kmath::cos(m.theta), kmath::sin(m.theta));
+  Kokkos::fence();
+}
+
+Field4 copy_points(const Field4& points) {
+  return copy4(points);
+}
+
 void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const Field4& wnm1,
-                Real dt, bool bdf2) {
+                Real dt, bool bdf2, int nvar) {
   const Field3 vol = g.vol;
   const Real a = bdf2 ? -2.0 / dt : -1.0 / dt, b2 = bdf2 ? 0.5 / dt : 0.0;
   for_each_cell(
       "bdf_source", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-        for (int v = 0; v < NVAR; ++v)
+        for (int v = 0; v < nvar; ++v)
           tsrc(b, v, j, i) = vol(b, j, i) * (a * wn(b, v, j, i) + b2 * wnm1(b, v, j, i));
       });
 }

@@ -52,11 +52,21 @@ ReferenceGeometry capture_reference(const Geometry& g, Real px, Real py,
 void apply_rigid_motion(const Geometry& g, const FlowFields& f, const ReferenceGeometry& ref,
                         const RigidMotion& m);
 
+// Moves a further point field of level `ref` (b, 2, j, i), e.g. the viscous
+// auxiliary-cell centroids ViscousFields::xv, with the grid: `out` = image of
+// its reference copy `ref_points` under `m`, like the nodes and centroids.
+void move_points(const Field4& out, const Field4& ref_points, const ReferenceGeometry& ref,
+                 const RigidMotion& m);
+
+// Copy of a point field (the reference for move_points).
+Field4 copy_points(const Field4& points);
+
 // BDF source of dual time stepping on the finest level (SPEC §7):
 //   BDF2:           tsrc = vol (-4 W^n + W^(n-1)) / (2 dt),  time_coef = 3 / (2 dt)
 //   backward Euler: tsrc = -vol W^n / dt,                     time_coef = 1 / dt
 // Volumes are constant under rigid motion, so vol W is the conserved quantity.
+// `nvar` variables: NVAR for the mean flow, 1 for rho nu~ (TurbulenceFields::tsrc).
 void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const Field4& wnm1,
-                Real dt, bool bdf2);
+                Real dt, bool bdf2, int nvar = NVAR);
 
 }  // namespace osprey

@@ -77,9 +77,10 @@ struct FaceFlux {
 };
 
 struct Residual {
-  Field4 q, w, nt, grad, fi, fj, dist, res, lhs;
+  Field4 q, w, nt, grad, fi, fj, dist, res, lhs, tsrc;
   Field3 vol, mu_l;
   SaConstants c;
+  Real tc;
   Residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
            const TurbulenceFields& t, const SaParams& sp)
       : q(v.q),
@@ -91,9 +92,11 @@ struct Residual {
         dist(t.dist),
         res(t.res),
         lhs(t.lhs),
+        tsrc(t.tsrc),
         vol(g.vol),
         mu_l(v.mu_l),
-        c(sp.c) {}
+        c(sp.c),
+        tc(f.time_coef) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     const Real rho = w(b, 0, j, i), rnt = nt(b, 0, j, i), nut = q(b, 3, j, i);
     const Real nu = mu_l(b, j, i) / rho;
@@ -106,11 +109,19 @@ struct Residual {
     const Real diff = c.cb2 / c.sigma * rho * (nx * nx + ny * ny) -
                       sa_diffusivity(c, rho * nu, rnt) / (rho * c.sigma) * (rx * nx + ry * ny);
     const Real vo = vol(b, j, i);
-    res(b, 0, j, i) = fi(b, 0, j, i + 1) - fi(b, 0, j, i) + fj(b, 0, j + 1, i) - fj(b, 0, j, i) -
-                      vo * (src.s + diff);
-    lhs(b, 0, j, i) = -fj(b, 1, j, i);
-    lhs(b, 1, j, i) =
+    Real r = fi(b, 0, j, i + 1) - fi(b, 0, j, i) + fj(b, 0, j + 1, i) - fj(b, 0, j, i) -
+             vo * (src.s + diff);
+    Real diag =
         fi(b, 1, j, i + 1) - fi(b, 2, j, i) + fj(b, 1, j + 1, i) - fj(b, 2, j, i) + vo * src.jac;
+    // BDF2 (or backward-Euler) real-time term, linear in rho nu~: exact in the
+    // implicit operator, so the dual-time update needs no point-implicit factor.
+    if (tc > 0.0) {
+      r += tc * vo * rnt + tsrc(b, 0, j, i);
+      diag += tc * vo;
+    }
+    res(b, 0, j, i) = r;
+    lhs(b, 0, j, i) = -fj(b, 1, j, i);
+    lhs(b, 1, j, i) = diag;
     lhs(b, 2, j, i) = fj(b, 2, j + 1, i);
   }
 };
@@ -129,6 +140,7 @@ TurbulenceFields make_turbulence_fields(const Geometry& g) {
   t.lhs = make_field4("sa_lhs", e, 3);
   t.res = make_field4("sa_residual", e, 1);
   t.tmp = make_field4("sa_scratch", e, 2);
+  t.tsrc = make_field4("sa_time_source", e, 1);
   Kokkos::deep_copy(t.gamma.view(), 1.0);
   return t;
 }
@@ -136,6 +148,7 @@ TurbulenceFields make_turbulence_fields(const Geometry& g) {
 void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
                             const SaParams& sp) {
   const Field4 nt = t.nt, w = f.w;
+  const Field3 vgi = f.vgi, vgj = f.vgj;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const FaceGeometry geo = g.faces();
   const Real nut_inf = sp.nut_inf;
@@ -157,9 +170,11 @@ void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const Turbul
           } else {
             bool inflow = false;
             if (kind == 3) {
+              // Inflow where the mass flux relative to the (moving) face enters.
               Real nx, ny, fx, fy;
               face_frame(geo, b, sd, tt, ni(b), nj(b), nx, ny, fx, fy);
-              inflow = w(b, 1, gj, gi) * nx + w(b, 2, gj, gi) * ny < 0.0;
+              const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, tt, ni(b), nj(b));
+              inflow = w(b, 1, gj, gi) * nx + w(b, 2, gj, gi) * ny - w(b, 0, gj, gi) * vg < 0.0;
             }
             const Real nut = inflow ? nut_inf : nt(b, 0, c0j, c0i) / w(b, 0, c0j, c0i);
             nt(b, 0, gj, gi) = w(b, 0, gj, gi) * nut;

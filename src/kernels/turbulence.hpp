@@ -125,6 +125,12 @@ struct TurbulenceFields {
   Field4 lhs;     // (b, 3, j, i) implicit operator: j-1 coefficient, diagonal, j+1 coefficient
   Field4 res;     // (b, 1, j, i) residual (right-hand side, then the update)
   Field4 tmp;     // (b, 2, j, i) tridiagonal scratch
+  // Dual time stepping (SPEC §7), the same BDF2 form as the mean flow
+  // (FlowFields::tsrc): the residual gains time_coef vol rho nu~ + tsrc with
+  // tsrc = vol (-4 (rho nu~)^n + (rho nu~)^(n-1)) / (2 dt) and the implicit
+  // operator's diagonal time_coef vol (the FlowFields' time_coef of the level).
+  // Set on the level that solves SA (the finest); zero in steady runs.
+  Field4 tsrc;  // (b, 1, j, i)
 };
 
 // Allocates the fields, sets gamma = 1 and dist = 0.
@@ -132,7 +138,8 @@ TurbulenceFields make_turbulence_fields(const Geometry& g);
 
 // Ghost values of rho nu~ (after the mean-flow boundary conditions): -rho nu~
 // of the mirror cell at walls (nu~ = 0 on the wall), rho_ghost nu~_inf at
-// far-field inflow faces, the interior nu~ at far-field outflow and outflow
+// far-field inflow faces (where the ghost's velocity relative to the moving
+// face points inward), the interior nu~ at far-field outflow and outflow
 // faces, the mirror value at symmetry planes, the donor across connections.
 void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
                             const SaParams& sp);
@@ -143,8 +150,10 @@ void sa_eddy_viscosity(const Geometry& g, const ViscousFields& v, const Turbulen
                        const SaParams& sp);
 
 // SA residual R = sum(F . S) - vol (sources) into t.res and the implicit operator
-// into t.lhs. Needs the mean-flow face fluxes fi, fj, di, dj of the current
-// state (mass flux), viscous_cell_state and viscous_node_values with nq = 4.
+// into t.lhs; with f.time_coef > 0 (dual time stepping) the residual is
+// R* = R + time_coef vol rho nu~ + t.tsrc and the diagonal gains time_coef vol.
+// Needs the mean-flow face fluxes fi, fj, di, dj of the current state (mass
+// flux), viscous_cell_state and viscous_node_values with nq = 4.
 void sa_residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                  const TurbulenceFields& t, const SaParams& sp);
 

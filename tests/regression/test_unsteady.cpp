@@ -1,13 +1,19 @@
 // Unsteady runs on a small NACA 0012 C-grid (SPEC §7-9): the temporal order
 // of BDF2 dual time stepping for a forced pitching airfoil, the release
-// procedure as specified, and a bit-identical restart of a coupled
-// aeroelastic run from its checkpoint.
+// procedure as specified, a bit-identical restart of a coupled aeroelastic
+// run from its checkpoint (also from the older format 1), and of a forced
+// RANS-SA run with forced transition.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
+#include <utility>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -16,6 +22,7 @@
 #include "driver/unsteady_run.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
+#include "support/device_access.hpp"
 
 using namespace osprey;
 namespace st = osprey::structure;
@@ -55,6 +62,42 @@ std::unique_ptr<Case> make_case(const std::string& file, const std::vector<std::
       st::motion_from_config(*c->cfg), st::start_from_config(*c->cfg),
       driver::unsteady_settings(*c->cfg));
   return c;
+}
+
+// The checkpoint `in` rewritten in format 1, the layout before the SA state
+// was part of checkpoints: header "...-1", the record "solver" left out (the
+// SA records too: a format-1 file never had them). Records: 64-bit name
+// length, name, 64-bit data length, data.
+void write_format1(const std::string& in, const std::string& out) {
+  std::ifstream f(in, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string all = ss.str();
+  size_t p = all.find('\n') + 1;
+  std::string o = "OSPREY-UNSTEADY-CHECKPOINT-1\n";
+  auto length = [&]() {
+    uint64_t n;
+    std::memcpy(&n, all.data() + p, sizeof n);
+    p += sizeof n;
+    return static_cast<size_t>(n);
+  };
+  while (p < all.size()) {
+    const size_t start = p;
+    const std::string name = all.substr(p + sizeof(uint64_t), length());
+    p += name.size();
+    p += length();
+    if (name != "solver" && name.rfind("sa_", 0) != 0) o += all.substr(start, p - start);
+  }
+  std::ofstream(out, std::ios::binary) << o;
+}
+
+std::string load_error(driver::UnsteadyRun& run, const std::string& path) {
+  try {
+    run.read_checkpoint(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace
@@ -131,7 +174,84 @@ TEST(Unsteady, ReleaseAndBitIdenticalRestart) {
     EXPECT_EQ(ra.cm[k], rb.cm[k]) << "sample " << k;
   }
   EXPECT_EQ(a->run->steps_csv(), b->run->steps_csv());
+
+  // The same checkpoint in format 1 (before the SA state was added) holds the
+  // whole state of an Euler run: it continues bit-identically too.
+  const std::string ck1 = std::filesystem::temp_directory_path() / "osprey_unsteady_restart_f1.bin";
+  write_format1(ck, ck1);
+  auto c = make_case("isogai_euler_m0825_vf060.toml", sets);
+  c->run->read_checkpoint(ck1);
+  while (c->run->steps_done() < c->run->total_steps()) c->run->step();
+  const st::ResponseSeries& rc = c->run->response();
+  ASSERT_EQ(rc.size(), ra.size());
+  for (size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra.h_over_b[k], rc.h_over_b[k]) << "sample " << k;
+    EXPECT_EQ(ra.cl[k], rc.cl[k]) << "sample " << k;
+  }
+  EXPECT_EQ(a->run->steps_csv(), c->run->steps_csv());
   std::filesystem::remove(ck);
+  std::filesystem::remove(ck1);
+}
+
+// Forced pitch of the RANS-SA CT5 case on the coarse grid (Re 1e6), with
+// forced transition on the upper surface whose intermittency is recomputed
+// from the wall pressure every 3 cycles: a checkpoint at step 4 of 8
+// continues the loads, the step log and rho nu~ bit-identically (nu~ with its
+// two BDF2 histories, gamma_tr and the cycle count are in the checkpoint).
+// The checkpoint rewritten in format 1 (no SA state) is refused with the file
+// and the reason, and so is the RANS-SA checkpoint for an Euler case.
+TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
+  const std::vector<std::string> sets =
+      coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
+              "unsteady.periods=0.5", "unsteady.inner_max=6", "unsteady.inner_drop=2",
+              "transition.xtr_upper=0.1", "transition.update_interval=3"});
+  auto a = make_case("naca0012_ct5_sa.toml", sets);
+  ASSERT_TRUE(a->solver->turbulent());
+  a->run->start(60, 10);
+  const std::string ck = std::filesystem::temp_directory_path() / "osprey_unsteady_sa_restart.bin";
+  while (a->run->steps_done() < a->run->total_steps()) {
+    a->run->step();
+    if (a->run->steps_done() == 4) a->run->write_checkpoint(ck);
+  }
+  auto b = make_case("naca0012_ct5_sa.toml", sets);
+  b->run->read_checkpoint(ck);
+  EXPECT_EQ(b->run->steps_done(), 4);
+  while (b->run->steps_done() < b->run->total_steps()) b->run->step();
+  const st::ResponseSeries &ra = a->run->response(), &rb = b->run->response();
+  ASSERT_EQ(ra.size(), 9u);
+  ASSERT_EQ(rb.size(), ra.size());
+  for (size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra.alpha_deg[k], rb.alpha_deg[k]) << "sample " << k;
+    EXPECT_EQ(ra.cl[k], rb.cl[k]) << "sample " << k;
+    EXPECT_EQ(ra.cm[k], rb.cm[k]) << "sample " << k;
+    EXPECT_EQ(ra.cd[k], rb.cd[k]) << "sample " << k;
+  }
+  EXPECT_EQ(a->run->steps_csv(), b->run->steps_csv());
+  EXPECT_NE(ra.cl[8], ra.cl[4]);  // the loads do change over the continued steps
+  osprey::testing::HostField4 na(a->solver->viscous_level().t.nt),
+      nb(b->solver->viscous_level().t.nt);
+  const Geometry& g = a->solver->geometry();
+  long differ = 0;
+  for (int blk = 0; blk < g.ext.nb; ++blk)
+    for (int j = 0; j < g.ext.nj_h(blk); ++j)
+      for (int i = 0; i < g.ext.ni_h(blk); ++i) differ += na(blk, 0, j, i) != nb(blk, 0, j, i);
+  EXPECT_EQ(differ, 0);
+
+  const std::string ck1 =
+      std::filesystem::temp_directory_path() / "osprey_unsteady_sa_restart_f1.bin";
+  write_format1(ck, ck1);
+  auto c = make_case("naca0012_ct5_sa.toml", sets);
+  const std::string e1 = load_error(*c->run, ck1);
+  EXPECT_NE(e1.find(ck1), std::string::npos) << e1;
+  EXPECT_NE(e1.find("format 1"), std::string::npos) << e1;
+  auto d = make_case("naca0012_ct5_euler.toml", coarse({}));
+  const std::string e2 = load_error(*d->run, ck);
+  EXPECT_NE(e2.find(ck), std::string::npos) << e2;
+  EXPECT_NE(e2.find("rans-sa"), std::string::npos) << e2;
+  std::printf("format 1 for RANS-SA: %s\nEuler case, RANS-SA checkpoint: %s\n", e1.c_str(),
+              e2.c_str());
+  std::filesystem::remove(ck);
+  std::filesystem::remove(ck1);
 }
 
 // Inconsistent unsteady input is refused with the key named.

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
+#include "kernels/grid_motion.hpp"
 #include "kernels/transfer.hpp"
 #include "kernels/turbulence.hpp"
 #include "kernels/wall_distance.hpp"
@@ -12,6 +15,7 @@
 #include "support/test_grids.hpp"
 
 using namespace osprey;
+using osprey::testing::HostField3;
 using osprey::testing::HostField4;
 
 // Reference values: the TMR "SA" formulas evaluated by hand (a short Python
@@ -132,6 +136,75 @@ TEST(SpalartAllmaras, ImplicitUpdateKeepsNuTildeNonNegative) {
   for (int j = 0; j < s.nj; ++j)
     for (int i = 0; i < s.ni; ++i) EXPECT_GE(nt(0, 0, j, i), 0.0);
   EXPECT_LT(nt(0, 0, 0, 3), 1e-2);
+}
+
+// Dual time stepping of the SA equation (SPEC §7: BDF2 on vol rho nu~). For a
+// rho nu~ linear in time, nt^n = nt - d and nt^(n-1) = nt - 2 d, the BDF2
+// term (3 nt - 4 nt^n + nt^(n-1)) vol / (2 dt) and the backward-Euler term
+// (nt - nt^n) vol / dt are both vol d / dt exactly, so the residual R* of the
+// dual-time update differs from the steady R by vol d / dt up to the round-off
+// of the cancelling terms (about 1.5 vol nt / dt each), and the implicit
+// diagonal by time_coef vol. Fails if the time term or its source is missing.
+TEST(SpalartAllmaras, DualTimeTermOfFieldLinearInTime) {
+  osprey::testing::BoxSpec s;
+  s.ni = 10;
+  s.nj = 8;
+  s.distortion = 0.3;
+  s.shear = 0.3;
+  const Geometry g = build_geometry(osprey::testing::make_box(s));
+  FlowFields f = make_flow_fields(g);
+  ViscousFields v = make_viscous_fields(g, true);
+  TurbulenceFields t = make_turbulence_fields(g);
+  const Gas gas;
+  set_uniform(g, f.w, gas.cons({1.0, 0.2, -0.1, 1.0 / 1.4}));
+  HostField4 xc(g.xc);
+  auto nut = [&](int b, int j, int i) {
+    return 2e-4 * (1.0 + 0.5 * std::sin(3.0 * xc(b, 0, j, i)) * std::cos(2.0 * xc(b, 1, j, i)));
+  };
+  auto dnut = [&](int b, int j, int i) { return 3e-5 * (1.0 + xc(b, 0, j, i) * xc(b, 1, j, i)); };
+  osprey::testing::set_field4(v.q, 4, [&](int b, int k, int j, int i) {
+    return k == 3 ? nut(b, j, i) : (k == 0 ? 0.2 : (k == 1 ? -0.1 : 1.0));
+  });
+  osprey::testing::set_field4(t.nt, 1, [&](int b, int, int j, int i) { return nut(b, j, i); });
+  Kokkos::deep_copy(v.mu_l.view(), 1e-5);
+  Kokkos::deep_copy(t.dist.view(), 0.5);
+  viscous_node_values(g, v);
+  const SaParams sp;
+  sa_residual(g, f, v, t, sp);
+  const Field4 res0 = make_field4("res0", g.ext, 1), lhs0 = make_field4("lhs0", g.ext, 3);
+  Kokkos::deep_copy(res0.view(), t.res.view());
+  Kokkos::deep_copy(lhs0.view(), t.lhs.view());
+  const Field4 ntn = make_field4("ntn", g.ext, 1), ntnm1 = make_field4("ntnm1", g.ext, 1);
+  osprey::testing::set_field4(
+      ntn, 1, [&](int b, int, int j, int i) { return nut(b, j, i) - dnut(b, j, i); });
+  osprey::testing::set_field4(
+      ntnm1, 1, [&](int b, int, int j, int i) { return nut(b, j, i) - 2.0 * dnut(b, j, i); });
+  const double dt = 0.37;
+  for (bool bdf2 : {true, false}) {
+    f.time_coef = bdf2 ? 1.5 / dt : 1.0 / dt;
+    bdf_source(g, t.tsrc, ntn, ntnm1, dt, bdf2, 1);
+    sa_residual(g, f, v, t, sp);
+    Kokkos::fence();
+    HostField4 r(t.res), r0(res0), l(t.lhs), l0(lhs0);
+    HostField3 vol(g.vol);
+    double worst = 0, worst_diag = 0, scale = 0;
+    for (int j = 0; j < s.nj; ++j)
+      for (int i = 0; i < s.ni; ++i) {
+        const double vo = vol(0, j, i);
+        worst =
+            std::max(worst, std::fabs(r(0, 0, j, i) - r0(0, 0, j, i) - vo * dnut(0, j, i) / dt));
+        worst_diag =
+            std::max(worst_diag, std::fabs(l(0, 1, j, i) - l0(0, 1, j, i) - f.time_coef * vo) /
+                                     std::fabs(l(0, 1, j, i)));
+        EXPECT_EQ(l(0, 0, j, i), l0(0, 0, j, i));
+        EXPECT_EQ(l(0, 2, j, i), l0(0, 2, j, i));
+        scale = std::max(scale, 2.0 * vo * nut(0, j, i) / dt + std::fabs(r0(0, 0, j, i)));
+      }
+    EXPECT_LT(worst, 16 * std::numeric_limits<double>::epsilon() * scale) << "bdf2 " << bdf2;
+    EXPECT_LT(worst_diag, 16 * std::numeric_limits<double>::epsilon()) << "bdf2 " << bdf2;
+    std::printf("%s: max |R* - R - vol d/dt| = %.3g (scale %.3g)\n",
+                bdf2 ? "BDF2" : "backward Euler", worst, scale);
+  }
 }
 
 TEST(WallDistance, ExactOnFlatPlateGrid) {
