@@ -4,11 +4,14 @@
 Usage: scripts/plot_rae2822_ar138.py RUN_DIR [--case 9] [--data DIR] [-o OUT.png]
 
 RUN_DIR is the output folder of `osprey run inputs/rae2822_case9_sa.toml`
-(its surface.csv: x, y, cp, cf, dstar, theta per wall face). DIR holds the
+(its surface.csv: x, y, cp, cf, cf_edge, dstar, theta per wall face). DIR holds the
 decoded AR-138 files (default ../shared/data/experiments/rae2822_agard_ar138
 beside the project): RAE2822_AR138_caseNN_cp.dat (upper and lower C_p) and
 RAE2822_AR138_caseNN_bl_integrals.dat (C_f, delta*/c, theta/c per station).
-Writes a 2 x 2 figure: C_p, C_f, delta*/c and theta/c over x/c.
+Writes a 2 x 2 figure: C_p, C_f, delta*/c and theta/c over x/c. AR-138's
+skin friction is referenced to the local dynamic pressure at the edge of the
+boundary layer (as the seed notes for its figure 2.9), so the solid C_f lines
+are cf_edge; the free-stream-referenced cf is drawn dashed.
 Uses Debian's python3 (numpy, matplotlib).
 """
 import argparse
@@ -29,7 +32,7 @@ def load_run(run_dir):
         rows = list(csv.DictReader(open(path)))
     except OSError as e:
         sys.exit(f"{path}: {e.strerror}")
-    need = ("x", "y", "cp", "cf", "dstar", "theta")
+    need = ("x", "y", "cp", "cf", "cf_edge", "dstar", "theta")
     missing = [k for k in need if rows and k not in rows[0]]
     if not rows or missing:
         sys.exit(f"{path}: no wall faces or missing columns {missing} (a viscous run is needed)")
@@ -77,7 +80,9 @@ def main():
         o = np.argsort(d["x"][m])
         x = d["x"][m][o]
         ax[0, 0].plot(x, d["cp"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
-        ax[0, 1].plot(x, d["cf"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
+        ax[0, 1].plot(x, d["cf_edge"][m][o], color=colours[s], label=f"Osprey {labels[s]} (q_e)")
+        ax[0, 1].plot(x, d["cf"][m][o], "--", lw=0.8, color=colours[s],
+                      label=f"Osprey {labels[s]} (q_inf)")
         ax[1, 0].plot(x, d["dstar"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
         ax[1, 1].plot(x, d["theta"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
     ax[0, 0].plot(cp[:, 0], cp[:, 1], "o", mfc="none", color="tab:blue", label="AR-138 upper")
@@ -88,7 +93,7 @@ def main():
         for k, axk in ((1, ax[0, 1]), (2, ax[1, 0]), (3, ax[1, 1])):
             axk.plot(bl_x[m, 0], bl_x[m, k], mk, mfc="none", color=c, label=f"AR-138 {s}")
     ax[0, 0].invert_yaxis()
-    for axk, name in ((ax[0, 0], "C_p"), (ax[0, 1], "C_f"), (ax[1, 0], "delta*/c"),
+    for axk, name in ((ax[0, 0], "C_p"), (ax[0, 1], "C_f (on the edge dynamic pressure)"), (ax[1, 0], "delta*/c"),
                       (ax[1, 1], "theta/c")):
         axk.set_xlabel("x/c")
         axk.set_ylabel(name)
