@@ -136,7 +136,8 @@ UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
   total_steps_ = static_cast<long>(std::ceil(u.periods * period / dtau_ - 1e-9));
   dt_flow_ = units_.tflow_from_tau(dtau_);
   model_ = st::make_structural_model(section, vf, motion, dtau_, start);
-  steps_csv_ = "step,tau,t_flow,cycles,drop,res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
+  steps_csv_ = std::string("step,tau,t_flow,cycles,drop,") + (s.turbulent() ? "drop_sa," : "") +
+               "res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
 }
 
 double UnsteadyRun::free_from() const {
@@ -179,7 +180,10 @@ StepReport UnsteadyRun::step() {
   flow_.begin_step(dt_flow_, bdf2);
   flow_.move(rigid(m));
   const bool coupled = model_->responds_to_loads();
-  double r0 = 0;
+  // With RANS-SA the inner stop also needs the SA residual: a step stopped on
+  // the mean flow alone would leave nu~ (and so mu_T) lagging the motion.
+  const bool sa = s_.turbulent();
+  double r0 = 0, s0 = 0;
   for (int k = 1; k <= u_.inner_max; ++k) {
     const ResidualNorms n = s_.iterate();
     r.cycles = k;
@@ -189,11 +193,16 @@ StepReport UnsteadyRun::step() {
     if (k == 1) r0 = n.rms[0];
     r.residual = n.rms[0];
     r.drop = r0 > 0 && n.rms[0] > 0 ? std::log10(r0 / n.rms[0]) : 0.0;
+    if (sa) {
+      const double rs = s_.turbulence_residual();
+      if (k == 1) s0 = rs;
+      r.drop_sa = s0 > 0 && rs > 0 ? std::log10(s0 / rs) : 0.0;
+    }
     if (coupled && k % u_.structure_interval == 0) {
       m = model_->update(current_loads());
       flow_.move(rigid(m));
     }
-    if (k >= u_.inner_min && r.drop >= u_.inner_drop) {
+    if (k >= u_.inner_min && r.drop >= u_.inner_drop && (!sa || r.drop_sa >= u_.inner_drop)) {
       r.converged = true;
       break;
     }
@@ -226,7 +235,12 @@ void UnsteadyRun::record(const StepReport& r) {
   std::ostringstream o;
   o.precision(10);
   o << r.step << "," << r.tau << "," << units_.tflow_from_tau(r.tau) << "," << r.cycles << ","
-    << r.drop << "," << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
+    << r.drop << ",";
+  // The column follows the header: a checkpoint written before it existed
+  // continues its steps.csv without it.
+  if (steps_csv_.substr(0, steps_csv_.find('\n')).find(",drop_sa,") != std::string::npos)
+    o << r.drop_sa << ",";
+  o << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
     << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd
     << "\n";
   steps_csv_ += o.str();

@@ -75,6 +75,9 @@ struct StepReport {
   int cycles = 0;
   double drop = 0;      // orders of the density residual of R* below the step's first cycle
   double residual = 0;  // last measured density residual (RMS of R*/vol)
+  // RANS-SA: orders of the SA residual (rho nu~ equation) below the step's
+  // first cycle; a step is converged only when both drops reach inner_drop.
+  double drop_sa = 0;
   bool converged = false;
 };
 

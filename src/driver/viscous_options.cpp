@@ -62,6 +62,10 @@ void declare_viscous_options(Schema& s) {
         "Pseudo time step of the line-implicit SA update over the mean-flow local time step")
       .def(10.0)
       .positive();
+  s.choice("turbulence.implicit", {"j-lines", "adi"},
+           "Implicit SA update: tridiagonal solves along the wall-normal j lines (i neighbours "
+           "lagged), or approximately factored j lines then i lines (docs/viscous.md)")
+      .def("j-lines");
 
   s.section("transition",
             "Forced laminar-turbulent transition by Cebeci's intermittency on the eddy viscosity "
@@ -110,6 +114,7 @@ ViscousOptions viscous_options(const Config& c, double mach, double gamma) {
   o.sa.negative = c.string("turbulence.variant") == "sa-neg";
   o.sa.nut_inf = c.real("turbulence.farfield_ratio") * t.mu_inf;  // nu_inf = mu_inf / rho_inf
   o.sa.cfl_ratio = c.real("turbulence.cfl_ratio");
+  o.sa.adi = c.string("turbulence.implicit") == "adi";
   if (c.has("transition.xtr_upper")) o.transition.xtr_upper = c.real("transition.xtr_upper");
   if (c.has("transition.xtr_lower")) o.transition.xtr_lower = c.real("transition.xtr_lower");
   o.transition.interval = static_cast<int>(c.integer("transition.update_interval"));

@@ -123,6 +123,8 @@ struct Residual {
     lhs(b, 0, j, i) = -fj(b, 1, j, i);
     lhs(b, 1, j, i) = diag;
     lhs(b, 2, j, i) = fj(b, 2, j + 1, i);
+    lhs(b, 3, j, i) = -fi(b, 1, j, i);  // i - 1 neighbour (the ADI i-line pass)
+    lhs(b, 4, j, i) = fi(b, 2, j, i + 1);
   }
 };
 
@@ -137,9 +139,9 @@ TurbulenceFields make_turbulence_fields(const Geometry& g) {
   t.grad = make_field4("sa_gradients", e, 8);
   t.fi = make_field4("sa_flux_i", e, 3);
   t.fj = make_field4("sa_flux_j", e, 3);
-  t.lhs = make_field4("sa_lhs", e, 3);
+  t.lhs = make_field4("sa_lhs", e, 5);
   t.res = make_field4("sa_residual", e, 1);
-  t.tmp = make_field4("sa_scratch", e, 2);
+  t.tmp = make_field4("sa_scratch", e, 3);
   t.tsrc = make_field4("sa_time_source", e, 1);
   Kokkos::deep_copy(t.gamma.view(), 1.0);
   return t;
@@ -214,29 +216,98 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   const Field3 dt = f.dt, vol = g.vol;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const Real ratio = sp.cfl_ratio;
-  const bool neg = sp.negative;
+  const bool neg = sp.negative, adi = sp.adi;
+  // Thomas algorithm on a_k x_{k-1} + d_k x_k + c_k x_{k+1} = r_k along one
+  // grid line, ghost neighbours lagged (x = 0 there); tmp holds c'_k and d'_k.
+  // j lines: (D + J_j) y = -R, with D = vol / (ratio dt) + the full diagonal.
+  // With adi, i lines then: (D + J_i) dx = D y, the approximate factorisation
+  // (D + J_j) D^-1 (D + J_i) dx = -R, which couples the cells along i in one
+  // update (without it the i neighbours are lagged: a Jacobi sweep in i).
+  auto dia = [=] KOKKOS_FUNCTION(int b, int j, int i) {
+    return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
+  };
+  auto apply = [=] KOKKOS_FUNCTION(int b, int j, int i, Real x) {
+    const Real v = nt(b, 0, j, i) + x;
+    nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+  };
+  // A column whose j = 0 face is a JMin-JMin connection (the C-grid wake cut)
+  // is solved with its partner column as one line through the cut, like the
+  // residual smoothing: the wake cells on either side of the cut are coupled
+  // mostly to each other (thin cells, normal diffusion), and lagging that
+  // neighbour turns their update into a Jacobi iteration with a factor near 1
+  // (the SA residual then stalls there). Decomposed levels keep the lagged
+  // neighbour (RANS runs on one rank; docs/parallel.md).
+  const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
+  const bool join = !g.halo;
   for_each_line(
-      "sa_line_implicit_update", g.ext.nb, g.ext.ni_max, KOKKOS_LAMBDA(int b, int i) {
+      "sa_line_implicit_j", g.ext.nb, g.ext.ni_max, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
-        const int n = nj(b);
-        // Thomas algorithm on a_j x_{j-1} + d_j x_j + c_j x_{j+1} = -R_j, ghost
-        // neighbours lagged (x = 0 there); tmp holds c'_j and d'_j.
+        const int bd = join ? pb(b, i) : -1, id = join ? pc(b, i) : -1;
+        if (bd >= 0 && !(b < bd || (b == bd && i < id))) return;  // the partner solves it
+        const int njd = bd >= 0 ? nj(bd) : 0, n = njd + nj(b);
+        // Line position k: down the partner column (j = njd-1 .. 0), then up (b, i).
+        auto cell = [&](int k, int& bb, int& jj, int& ii) {
+          if (k < njd)
+            bb = bd, jj = njd - 1 - k, ii = id;
+          else
+            bb = b, jj = k - njd, ii = i;
+        };
+        // Coefficients of the previous and next cell along the line.
+        auto coef = [&](int k, Real& a, Real& c) {
+          int bb, jj, ii;
+          cell(k, bb, jj, ii);
+          const Real lo = lhs(bb, 0, jj, ii), hi = lhs(bb, 2, jj, ii);
+          if (k < njd) {
+            a = k > 0 ? hi : 0.0;
+            c = lo;  // j - 1, or across the cut at j = 0
+          } else {
+            a = (jj > 0 || njd > 0) ? lo : 0.0;
+            c = k < n - 1 ? hi : 0.0;
+          }
+        };
         Real cp = 0.0, dp = 0.0;
-        for (int j = 0; j < n; ++j) {
-          const Real a = j > 0 ? lhs(b, 0, j, i) : 0.0;
-          const Real c = j < n - 1 ? lhs(b, 2, j, i) : 0.0;
-          const Real d = vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
+        for (int k = 0; k < n; ++k) {
+          int bb, jj, ii;
+          cell(k, bb, jj, ii);
+          Real a, c;
+          coef(k, a, c);
+          const Real m = dia(bb, jj, ii) - a * cp;
+          cp = c / m;
+          dp = (-res(bb, 0, jj, ii) - a * dp) / m;
+          tmp(bb, 0, jj, ii) = cp;
+          tmp(bb, 1, jj, ii) = dp;
+        }
+        Real x = 0.0;
+        for (int k = n - 1; k >= 0; --k) {
+          int bb, jj, ii;
+          cell(k, bb, jj, ii);
+          x = tmp(bb, 1, jj, ii) - tmp(bb, 0, jj, ii) * x;
+          if (adi)
+            tmp(bb, 2, jj, ii) = x;
+          else
+            apply(bb, jj, ii, x);
+        }
+      });
+  if (!adi) return;
+  for_each_line(
+      "sa_line_implicit_i", g.ext.nb, g.ext.nj_max, KOKKOS_LAMBDA(int b, int j) {
+        if (j >= nj(b)) return;
+        const int n = ni(b);
+        Real cp = 0.0, dp = 0.0;
+        for (int i = 0; i < n; ++i) {
+          const Real a = i > 0 ? lhs(b, 3, j, i) : 0.0;
+          const Real c = i < n - 1 ? lhs(b, 4, j, i) : 0.0;
+          const Real d = dia(b, j, i);
           const Real m = d - a * cp;
           cp = c / m;
-          dp = (-res(b, 0, j, i) - a * dp) / m;
+          dp = (d * tmp(b, 2, j, i) - a * dp) / m;
           tmp(b, 0, j, i) = cp;
           tmp(b, 1, j, i) = dp;
         }
         Real x = 0.0;
-        for (int j = n - 1; j >= 0; --j) {
+        for (int i = n - 1; i >= 0; --i) {
           x = tmp(b, 1, j, i) - tmp(b, 0, j, i) * x;
-          const Real v = nt(b, 0, j, i) + x;
-          nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+          apply(b, j, i, x);
         }
       });
 }

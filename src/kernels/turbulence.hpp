@@ -61,6 +61,7 @@ struct SaParams {
   bool negative = false;  // SA-neg; else the standard model with nu~ clipped at 0
   Real nut_inf = 0.0;     // far-field nu~ (3 nu_inf, TMR)
   Real cfl_ratio = 10.0;  // pseudo time step of the SA update / mean-flow local time step
+  bool adi = false;       // implicit update: j lines only, or j lines then i lines (ADI)
 };
 
 KOKKOS_INLINE_FUNCTION Real sa_fv1(const SaConstants& c, Real chi) {
@@ -158,7 +159,8 @@ void sa_residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                  const TurbulenceFields& t, const SaParams& sp);
 
 // Backward-Euler update (vol / (cfl_ratio dt) + lhs) d(rho nu~) = -R, solved
-// along j lines; clips rho nu~ at 0 for the standard model.
+// along j lines (i neighbours lagged) or, with sp.adi, approximately factored
+// into j lines then i lines; clips rho nu~ at 0 for the standard model.
 void sa_implicit_update(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
                         const SaParams& sp);
 

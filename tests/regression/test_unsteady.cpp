@@ -13,7 +13,9 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -252,6 +254,48 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
               e2.c_str());
   std::filesystem::remove(ck);
   std::filesystem::remove(ck1);
+}
+
+// With RANS-SA a real step ends only when the SA residual has dropped by
+// inner_drop as well as the density residual (both reported in steps.csv).
+// On this grid the SA residual falls far more slowly than the density one
+// (0.43 against 2.6 orders in 200 cycles of the first step), so a stop on the
+// density alone would end the steps with nu~ (and mu_T) lagging the motion:
+// here every step must run to the cap although its density drop is reached.
+TEST(Unsteady, RansInnerStopWaitsForTheSaResidual) {
+  const double target = 1.5;
+  const int cap = 40;
+  auto a = make_case(
+      "naca0012_ct5_sa.toml",
+      coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
+              "unsteady.periods=0.25", "unsteady.inner_max=40", "unsteady.inner_drop=1.5"}));
+  a->run->start(60, 10);
+  while (a->run->steps_done() < a->run->total_steps()) a->run->step();
+  std::istringstream csv(a->run->steps_csv());
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line.rfind("step,tau,t_flow,cycles,drop,drop_sa,res_rho,converged,", 0), 0u) << line;
+  int rows = 0, held = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string x; std::getline(row, x, ',');) v.push_back(std::stod(x));
+    ASSERT_EQ(v.size(), 13u) << line;
+    const double cycles = v[3], drop = v[4], drop_sa = v[5];
+    const bool converged = v[7] == 1.0;
+    EXPECT_TRUE(std::isfinite(drop_sa)) << line;
+    if (converged) {
+      EXPECT_GE(drop, target) << line;
+      EXPECT_GE(drop_sa, target) << line;
+    } else {
+      EXPECT_EQ(cycles, cap) << line;
+    }
+    held += !converged && drop >= target && drop_sa < target;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_GT(held, 0);  // the SA criterion did hold steps back
+  std::printf("%s", a->run->steps_csv().c_str());
 }
 
 // Inconsistent unsteady input is refused with the key named.

@@ -2,9 +2,12 @@
 // the exact wall distance on simple geometries.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include "kernels/grid_motion.hpp"
 #include "kernels/transfer.hpp"
@@ -138,6 +141,109 @@ TEST(SpalartAllmaras, ImplicitUpdateKeepsNuTildeNonNegative) {
   EXPECT_LT(nt(0, 0, 0, 3), 1e-2);
 }
 
+// The implicit SA update is exact linear algebra on the operator of
+// sa_residual: on a block whose JMin side is, as in a C-grid, a wall in the
+// middle and a cut connecting its two ends (reversed), the j-line update must
+// solve (D + J_j) x = -R with the neighbour across the cut implicit (the two
+// columns one line), and the ADI update (D + J_j) D^-1 (D + J_i) x = -R, with
+// D = vol / (cfl_ratio dt) + diagonal. Random diagonally dominant coefficients;
+// SA-neg so that no clip interferes. Checked to 1e-12 of the residual scale.
+TEST(SpalartAllmaras, ImplicitUpdateSolvesLinesThroughTheWakeCut) {
+  const int ni = 16, nj = 6, cut = 4;
+  mesh::Grid grid = osprey::testing::make_box({ni, nj});
+  auto& segs = grid.blocks[0].segments;
+  segs.erase(
+      std::remove_if(segs.begin(), segs.end(),
+                     [](const mesh::BoundarySegment& x) { return x.side == mesh::Side::JMin; }),
+      segs.end());
+  auto side = [](int b, int e, mesh::BcType t) {
+    mesh::BoundarySegment x;
+    x.side = mesh::Side::JMin;
+    x.begin = b;
+    x.end = e;
+    x.type = t;
+    x.name = t == mesh::BcType::Wall ? "wall" : "cut";
+    return x;
+  };
+  mesh::BoundarySegment lo = side(0, cut, mesh::BcType::Connection),
+                        hi = side(ni - cut, ni, mesh::BcType::Connection);
+  lo.donor_block = hi.donor_block = 0;
+  lo.donor_side = hi.donor_side = mesh::Side::JMin;
+  lo.donor_begin = ni - cut;
+  hi.donor_begin = 0;
+  lo.reversed = hi.reversed = true;
+  segs.push_back(lo);
+  segs.push_back(side(cut, ni - cut, mesh::BcType::Wall));
+  segs.push_back(hi);
+  const Geometry g = build_geometry(grid);
+  FlowFields f = make_flow_fields(g);
+  TurbulenceFields t = make_turbulence_fields(g);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  std::vector<double> rnd(static_cast<size_t>(8) * (nj + 2 * NG + 1) * (ni + 2 * NG + 1));
+  for (double& x : rnd) x = u(rng);
+  auto at = [&](int v, int j, int i) {
+    return rnd[(static_cast<size_t>(v) * (nj + 2 * NG + 1) + j + NG) * (ni + 2 * NG + 1) + i + NG];
+  };
+  // lhs: a_j, diagonal, c_j, a_i, c_i (off-diagonals negative, as upwind/diffusion give).
+  osprey::testing::set_field4(t.lhs, 5, [&](int, int v, int j, int i) {
+    return v == 1 ? 4.0 + at(1, j, i) : -at(v, j, i);
+  });
+  osprey::testing::set_field4(t.res, 1, [&](int, int, int j, int i) { return at(5, j, i) - 0.5; });
+  osprey::testing::set_field4(t.nt, 1, [&](int, int, int j, int i) { return 1.0 + at(6, j, i); });
+  Kokkos::deep_copy(f.dt.view(), 0.3);
+  SaParams sp;
+  sp.negative = true;
+  sp.cfl_ratio = 2.0;
+  const HostField4 lhs(t.lhs), res(t.res);
+  // A copy (on host backends a HostField4 is the device view itself).
+  std::vector<double> nt0v(static_cast<size_t>(nj) * ni);
+  {
+    const HostField4 h(t.nt);
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) nt0v[static_cast<size_t>(j) * ni + i] = h(0, 0, j, i);
+  }
+  auto nt0 = [&](int j, int i) { return nt0v[static_cast<size_t>(j) * ni + i]; };
+  const HostField3 vol(g.vol);
+  auto dia = [&](int j, int i) { return vol(0, j, i) / (sp.cfl_ratio * 0.3) + lhs(0, 1, j, i); };
+  auto partner = [&](int i) { return i < cut ? ni - 1 - i : (i >= ni - cut ? ni - 1 - i : -1); };
+  for (bool adi : {false, true}) {
+    osprey::testing::set_field4(t.nt, 1, [&](int, int, int j, int i) {
+      return j >= 0 && j < nj && i >= 0 && i < ni ? nt0(j, i) : 1.0;
+    });
+    sp.adi = adi;
+    sa_implicit_update(g, f, t, sp);
+    Kokkos::fence();
+    const HostField4 nt(t.nt);
+    auto x = [&](int j, int i) { return nt(0, 0, j, i) - nt0(j, i); };
+    // z = x for the j-line update; z = D^-1 (D + J_i) x for ADI.
+    auto z = [&](int j, int i) {
+      if (!adi) return x(j, i);
+      double r = dia(j, i) * x(j, i);
+      if (i > 0) r += lhs(0, 3, j, i) * x(j, i - 1);
+      if (i < ni - 1) r += lhs(0, 4, j, i) * x(j, i + 1);
+      return r / dia(j, i);
+    };
+    double worst = 0, scale = 0, across = 0;
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) {
+        double r = dia(j, i) * z(j, i) + res(0, 0, j, i);
+        if (j > 0) r += lhs(0, 0, j, i) * z(j - 1, i);
+        if (j == 0 && partner(i) >= 0) {
+          r += lhs(0, 0, j, i) * z(0, partner(i));
+          across = std::max(across, std::fabs(lhs(0, 0, j, i) * z(0, partner(i))));
+        }
+        if (j < nj - 1) r += lhs(0, 2, j, i) * z(j + 1, i);
+        worst = std::max(worst, std::fabs(r));
+        scale = std::max(scale, std::fabs(res(0, 0, j, i)));
+      }
+    std::printf("%s: largest equation residual %.2e, residual scale %.2e, cut coupling %.2e\n",
+                adi ? "adi" : "j-lines", worst, scale, across);
+    EXPECT_LT(worst, 1e-12 * scale) << (adi ? "adi" : "j-lines");
+    EXPECT_GT(across, 1e-3 * scale);  // the coupling through the cut is not negligible
+  }
+}
+
 // Dual time stepping of the SA equation (SPEC §7: BDF2 on vol rho nu~). For a
 // rho nu~ linear in time, nt^n = nt - d and nt^(n-1) = nt - 2 d, the BDF2
 // term (3 nt - 4 nt^n + nt^(n-1)) vol / (2 dt) and the backward-Euler term
@@ -171,7 +277,7 @@ TEST(SpalartAllmaras, DualTimeTermOfFieldLinearInTime) {
   viscous_node_values(g, v);
   const SaParams sp;
   sa_residual(g, f, v, t, sp);
-  const Field4 res0 = make_field4("res0", g.ext, 1), lhs0 = make_field4("lhs0", g.ext, 3);
+  const Field4 res0 = make_field4("res0", g.ext, 1), lhs0 = make_field4("lhs0", g.ext, 5);
   Kokkos::deep_copy(res0.view(), t.res.view());
   Kokkos::deep_copy(lhs0.view(), t.lhs.view());
   const Field4 ntn = make_field4("ntn", g.ext, 1), ntnm1 = make_field4("ntnm1", g.ext, 1);
