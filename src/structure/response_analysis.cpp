@@ -188,12 +188,13 @@ std::vector<Peak> half_cycle_peaks(const std::vector<double>& tau, const std::ve
   return peaks;
 }
 
-GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0) {
+GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0, double tau_end) {
   GrowthFit f;
   f.tau0 = tau0;
+  f.tau_end = tau_end;
   std::vector<const Peak*> use;
   for (auto& p : peaks)
-    if (p.tau >= tau0 - 1e-12 * std::abs(tau0)) use.push_back(&p);
+    if (p.tau >= tau0 - 1e-12 * std::abs(tau0) && p.tau < tau_end) use.push_back(&p);
   f.n_peaks = static_cast<int>(use.size());
   if (use.size() < 3) return f;
   f.h0 = (std::isnan(h0) || h0 <= 0) ? std::abs(use.front()->value) : h0;
@@ -328,7 +329,48 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     else
       tau0 = free_from;
   }
+  // Limit cycle: an envelope that grew and then stopped changing.
+  const size_t nl = 6;  // three cycles
+  if (s.peaks.size() >= nl + 2) {
+    double lo = 1e300, hi = 0.0, sum = 0.0;
+    for (size_t k = s.peaks.size() - nl; k < s.peaks.size(); ++k) {
+      double v = std::abs(s.peaks[k].value);
+      lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+    }
+    double lco_amp = sum / static_cast<double>(nl);
+    double first = std::abs(s.peaks.front().value);
+    if ((hi - lo) <= opt.lco_tolerance * lco_amp && lco_amp > 1.2 * first) {
+      s.lco = true;
+      s.lco_h_over_b = lco_amp;
+      for (auto& p : s.peaks)
+        if (std::abs(p.value) >= (1.0 - 2.5 * opt.lco_tolerance) * lco_amp) {
+          s.time_to_lco = p.tau - free_from;
+          break;
+        }
+      double aref = s.new_equilibrium ? ac : 0.0;
+      auto ap = half_cycle_peaks(tau, r.alpha_deg, aref, free_from);
+      if (ap.size() >= nl) {
+        double asum = 0.0;
+        for (size_t k = ap.size() - nl; k < ap.size(); ++k) asum += std::abs(ap[k].value);
+        s.lco_alpha_deg = asum / static_cast<double>(nl);
+      }
+    }
+  }
+
+  // The growth rate is that of the growing phase: once the envelope has
+  // reached a limit cycle the peaks stop growing, and a fit through both would
+  // report neither rate. With fewer than 3 peaks before the limit cycle (it was
+  // reached within the transient) the whole window is fitted.
   s.fit = fit_growth(s.peaks, tau0, opt.h0);
+  if (s.lco) {
+    const double tau_lco = free_from + s.time_to_lco;
+    const GrowthFit g = fit_growth(s.peaks, tau0, opt.h0, tau_lco);
+    if (g.ok && g.n_peaks < s.fit.n_peaks) {
+      s.fit = g;
+      s.notes.push_back("growth rate fitted before the limit cycle (tau < " +
+                        std::to_string(tau_lco) + ")");
+    }
+  }
   if (!s.fit.ok) s.notes.push_back("fewer than 3 peaks of |h/b| after tau0: no growth rate");
   s.growth_rate = s.fit.growth_rate;
   s.frequency_ratio = frequency_from_peaks(s.peaks, tau0);
@@ -360,35 +402,7 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
   s.classification = std::string(s.stable ? "stable" : "unstable") +
                      (s.new_equilibrium ? "_about_new" : "_about_original");
 
-  // 5. Limit cycle: an envelope that grew and then stopped changing.
-  const size_t nl = 6;  // three cycles
-  if (s.peaks.size() >= nl + 2) {
-    double lo = 1e300, hi = 0.0, sum = 0.0;
-    for (size_t k = s.peaks.size() - nl; k < s.peaks.size(); ++k) {
-      double v = std::abs(s.peaks[k].value);
-      lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
-    }
-    double lco_amp = sum / static_cast<double>(nl);
-    double first = std::abs(s.peaks.front().value);
-    if ((hi - lo) <= opt.lco_tolerance * lco_amp && lco_amp > 1.2 * first) {
-      s.lco = true;
-      s.lco_h_over_b = lco_amp;
-      for (auto& p : s.peaks)
-        if (std::abs(p.value) >= (1.0 - 2.5 * opt.lco_tolerance) * lco_amp) {
-          s.time_to_lco = p.tau - free_from;
-          break;
-        }
-      double aref = s.new_equilibrium ? ac : 0.0;
-      auto ap = half_cycle_peaks(tau, r.alpha_deg, aref, free_from);
-      if (ap.size() >= nl) {
-        double asum = 0.0;
-        for (size_t k = ap.size() - nl; k < ap.size(); ++k) asum += std::abs(ap[k].value);
-        s.lco_alpha_deg = asum / static_cast<double>(nl);
-      }
-    }
-  }
-
-  // 6. Modes of the generalized coordinates.
+  // 5. Modes of the generalized coordinates.
   if (opt.modal && r.has_eta) {
     double dt;
     std::vector<double> v1, v2;

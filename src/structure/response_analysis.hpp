@@ -30,7 +30,7 @@ std::vector<Peak> half_cycle_peaks(const std::vector<double>& tau, const std::ve
                                    double from_tau = -std::numeric_limits<double>::infinity());
 
 // |h/b| = h0 C e^{a (tau - tau0)} fitted by least squares to ln|peak| for peaks at
-// tau >= tau0 (seed (2.64), figure 2.10: h/h0 = 0.9988 exp(0.007936 (tau - tau0))).
+// tau0 <= tau < tau_end (seed (2.64), figure 2.10: h/h0 = 0.9988 exp(0.007936 (tau - tau0))).
 struct GrowthFit {
   bool ok = false;
   double growth_rate = std::numeric_limits<double>::quiet_NaN();  // a, per unit tau
@@ -38,10 +38,12 @@ struct GrowthFit {
   double h0 = std::numeric_limits<double>::quiet_NaN();
   double prefactor = std::numeric_limits<double>::quiet_NaN();  // C
   double r_squared = std::numeric_limits<double>::quiet_NaN();
+  double tau_end = std::numeric_limits<double>::infinity();
   int n_peaks = 0;
 };
 // h0 <= 0 or NaN: |first peak at or after tau0|. Needs 3 peaks.
-GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0);
+GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0,
+                     double tau_end = std::numeric_limits<double>::infinity());
 
 // omega from the half-cycle spacing (least squares of peak time against index), NaN if < 3 peaks.
 double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0);

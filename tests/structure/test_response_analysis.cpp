@@ -4,6 +4,7 @@
 // the CSV reader's error messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -170,6 +171,31 @@ TEST(ResponseAnalysis, NewEquilibriumAndLimitCycle) {
   ResponseSummary d = analyze_response(synthetic(-0.01, 0.7, 0.05, 300.0));
   EXPECT_EQ(d.classification, "stable_about_original");
   EXPECT_FALSE(d.lco);
+}
+
+// A response that grows exponentially and then saturates into a limit cycle
+// (as the Isogai case at M 0.875, V_F 2.7 does, docs/unsteady.md): the growth
+// rate is that of the growing phase. Envelope min(1e-3 e^{a t}, 0.05): the
+// peaks before the limit cycle are exactly exponential, so the fit returns a
+// to round-off of the peak location; a fit through the whole record (the
+// limit-cycle peaks included) would report a third of it.
+TEST(ResponseAnalysis, GrowthRateBeforeTheLimitCycle) {
+  const double a = 0.1, w = 4.0;
+  ResponseSeries r = synthetic(a, w, 2 * M_PI / w / 400, 150.0, [](double t, double a, double w) {
+    return std::min(1e-3 * std::exp(a * t), 0.05) * std::sin(w * t + 0.3);
+  });
+  ResponseSummary s = analyze_response(r);
+  ASSERT_TRUE(s.lco);
+  const double t_sat = std::log(50.0) / a;  // 39.1: the envelope reaches 0.05
+  EXPECT_NEAR(s.time_to_lco, t_sat, 2 * M_PI / w);
+  EXPECT_LT(s.fit.tau_end, t_sat + 2 * M_PI / w);
+  EXPECT_GE(s.fit.n_peaks, 20);
+  EXPECT_NEAR(s.growth_rate / a, 1.0, 1e-3);
+  EXPECT_EQ(s.classification, "unstable_about_original");
+  const GrowthFit whole = fit_growth(s.peaks, s.fit.tau0, 0.0);
+  std::printf("growth phase: %.6f (%d peaks, tau < %.3f); whole record: %.6f (%d peaks)\n",
+              s.growth_rate, s.fit.n_peaks, s.fit.tau_end, whole.growth_rate, whole.n_peaks);
+  EXPECT_LT(whole.growth_rate, 0.5 * a);
 }
 
 TEST(ResponseCsv, ErrorsNameTheProblem) {
