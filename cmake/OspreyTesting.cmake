@@ -16,6 +16,11 @@ function(osprey_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(OSPREY_ENABLE_SANITIZERS OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+    # Unoptimised code with ASan/UBSan and Kokkos bounds checks runs 10-50 times
+    # slower (unit_viscous's Couette study: about 10 s optimised, over 10 min here).
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 10")
+  endif()
   set(T_ENV "OMP_PROC_BIND=false;OSPREY_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(OSPREY_ENABLE_SANITIZERS)
     # Leaks of Open MPI / hwloc at MPI_Init are suppressed (tests/lsan.supp); full
