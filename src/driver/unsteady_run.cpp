@@ -136,7 +136,8 @@ UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
   total_steps_ = static_cast<long>(std::ceil(u.periods * period / dtau_ - 1e-9));
   dt_flow_ = units_.tflow_from_tau(dtau_);
   model_ = st::make_structural_model(section, vf, motion, dtau_, start);
-  steps_csv_ = std::string("step,tau,t_flow,cycles,drop,") + (s.turbulent() ? "drop_sa," : "") +
+  sa_column_ = s.turbulent();
+  steps_csv_ = std::string("step,tau,t_flow,cycles,drop,") + (sa_column_ ? "drop_sa," : "") +
                "res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
 }
 
@@ -236,10 +237,7 @@ void UnsteadyRun::record(const StepReport& r) {
   o.precision(10);
   o << r.step << "," << r.tau << "," << units_.tflow_from_tau(r.tau) << "," << r.cycles << ","
     << r.drop << ",";
-  // The column follows the header: a checkpoint written before it existed
-  // continues its steps.csv without it.
-  if (steps_csv_.substr(0, steps_csv_.find('\n')).find(",drop_sa,") != std::string::npos)
-    o << r.drop_sa << ",";
+  if (sa_column_) o << r.drop_sa << ",";
   o << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
     << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd
     << "\n";
@@ -441,6 +439,9 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   response_.cm = get_series(resp, "cm");
   response_.cd = get_series(resp, "cd");
   steps_csv_ = rec["steps_csv"];
+  // The drop_sa column follows the restored header: a checkpoint written
+  // before the column existed continues its steps.csv without it.
+  sa_column_ = steps_csv_.substr(0, steps_csv_.find('\n')).find(",drop_sa,") != std::string::npos;
   set_field(s_.fields(0).w, rec["w"], path);
   set_field(flow_.wn(), rec["w_n"], path);
   set_field(flow_.wnm1(), rec["w_nm1"], path);

@@ -133,6 +133,7 @@ class UnsteadyRun {
   structure::AeroLoads loads_;
   structure::ResponseSeries response_;
   std::string steps_csv_;
+  bool sa_column_ = false;  // steps.csv has the drop_sa column (RANS-SA)
 };
 
 // `osprey run` of a case with case.type = forced | aeroelastic: writes
