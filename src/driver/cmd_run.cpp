@@ -85,10 +85,9 @@ int run_case(const RunArgs& a) {
   long it0 = 0;
   double r0 = 0;  // density residual of the first iteration (the reference of the drop)
   if (!rc.restart_file.empty()) {
-    load_state(solver, rc.restart_file);
-    const io::FileData d = io::read_file(rc.restart_file);
-    if (d.attributes.count("iteration")) it0 = static_cast<long>(d.attributes.at("iteration"));
-    if (d.attributes.count("residual_reference")) r0 = d.attributes.at("residual_reference");
+    const SteadyRestart rs = restart_steady(solver, rc.restart_file);
+    it0 = rs.iteration;
+    r0 = rs.residual_reference;
     say("restarted from " + rc.restart_file + " at iteration " + std::to_string(it0));
   } else {
     solver.full_multigrid_start();
@@ -99,12 +98,7 @@ int run_case(const RunArgs& a) {
   hist << "iteration,work_units,wall_s,res_rho,res_rhou,res_rhov,res_rhoE,drop,cl,cd,cm"
        << (solver.turbulent() ? ",res_nut" : "") << "\n";
   const std::string ckpt = out + "/checkpoint.h5";
-  auto write_checkpoint = [&](long it) {
-    io::FileData d = flow_file_data(solver, false);
-    d.attributes["iteration"] = static_cast<double>(it);
-    d.attributes["residual_reference"] = r0;
-    write_flow_file(solver, ckpt, d, false);  // root, or all ranks collectively
-  };
+  auto write_checkpoint = [&](long it) { write_steady_checkpoint(solver, ckpt, it, r0); };
 
   long it = it0;
   double drop = 0;

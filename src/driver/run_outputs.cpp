@@ -94,6 +94,34 @@ void load_state(FlowSolver& s, const std::string& file) {
   load_viscous_state(s, d);
 }
 
+void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iteration,
+                             double residual_reference) {
+  io::FileData d = flow_file_data(s, false);
+  d.attributes["iteration"] = static_cast<double>(iteration);
+  d.attributes["residual_reference"] = residual_reference;
+  // The solver's own count includes the full-multigrid start's coarse cycles.
+  d.attributes["solver_cycles"] = static_cast<double>(s.iterations());
+  write_flow_file(s, path, d, false);
+}
+
+SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
+  load_state(s, file);
+  const io::FileData d = io::read_file(file);
+  SteadyRestart r;
+  if (d.attributes.count("iteration"))
+    r.iteration = static_cast<long>(d.attributes.at("iteration"));
+  if (d.attributes.count("residual_reference"))
+    r.residual_reference = d.attributes.at("residual_reference");
+  // The cycle count times the forced-transition updates and the LU-SGS CFL
+  // ramp; the circulation is the one set after the checkpointed cycle.
+  s.set_iterations(d.attributes.count("solver_cycles")
+                       ? static_cast<long>(d.attributes.at("solver_cycles"))
+                       : r.iteration);
+  const SolverOptions& o = s.options();
+  if (o.bc.far.vortex) s.set_circulation(0.5 * o.bc.far.fs.mach * o.chord * s.coefficients().cl);
+  return r;
+}
+
 void write_surface_csv(FlowSolver& s, const std::string& path) {
   s.update_auxiliary();
   WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);

@@ -16,6 +16,22 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes);
 // InputError naming the file when the blocks do not match the grid.
 void load_state(FlowSolver& s, const std::string& file);
 
+// Checkpoint of a steady run (`osprey run`): the state of load_state with the
+// cycle count and the reference of the residual drop; written under a
+// temporary name and renamed (root, or all ranks collectively).
+void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iteration,
+                             double residual_reference);
+
+// Continues a steady run from a checkpoint of write_steady_checkpoint: the
+// state (with rho nu~ and the forced-transition intermittency of RANS runs),
+// the cycle count and the far-field circulation of the restored lift, so the
+// next cycles are those the uninterrupted run would have made.
+struct SteadyRestart {
+  long iteration = 0;
+  double residual_reference = 0;  // 0: not in the file
+};
+SteadyRestart restart_steady(FlowSolver& s, const std::string& file);
+
 // surface.csv: one row per wall face (block, segment, i-or-j index, x, y, s, cp),
 // s the arc length along each wall segment from its first face; viscous runs
 // add cf, cf_edge, yplus, dstar, theta, ue (viscous_outputs.hpp).

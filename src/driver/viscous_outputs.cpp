@@ -123,20 +123,33 @@ std::vector<std::pair<std::string, std::vector<double>>> viscous_cell_fields(Flo
 void load_viscous_state(FlowSolver& s, const io::FileData& d) {
   if (!s.turbulent()) return;
   const Geometry& g = s.geometry();
-  const Field4 nt = s.viscous_level().t.nt;
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), nt.view());
-  bool any = false;
-  for (int b = 0; b < g.ext.nb && b < static_cast<int>(d.blocks.size()); ++b) {
-    const io::BlockData& k = d.blocks[b];
-    for (auto& [name, vals] : k.cell_fields) {
-      if (name != "rho_nutilde") continue;
-      for (int j = 0; j < k.nj; ++j)
-        for (int i = 0; i < k.ni; ++i)
-          h(b, 0, j + NG, i + NG) = vals[static_cast<std::size_t>(j) * k.ni + i];
-      any = true;
+  // Copies one scalar cell field of the file into `f` (component 0); false
+  // when the file does not have it.
+  auto load = [&](const char* field, const Field4& f) {
+    auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), f.view());
+    bool any = false;
+    for (int b = 0; b < g.ext.nb && b < static_cast<int>(d.blocks.size()); ++b) {
+      const io::BlockData& k = d.blocks[b];
+      for (auto& [name, vals] : k.cell_fields) {
+        if (name != field) continue;
+        for (int j = 0; j < k.nj; ++j)
+          for (int i = 0; i < k.ni; ++i)
+            h(b, 0, j + NG, i + NG) = vals[static_cast<std::size_t>(j) * k.ni + i];
+        any = true;
+      }
     }
+    if (any) Kokkos::deep_copy(f.view(), h);
+    return any;
+  };
+  load("rho_nutilde", s.viscous_level().t.nt);
+  // The forced-transition intermittency was computed from the wall pressure of
+  // an earlier cycle: restored as written, the restart continues the run
+  // instead of starting again from the geometric estimate.
+  const Field4 gamma = s.viscous_level().t.gamma;
+  if (s.options().viscous.transition.active() && load("intermittency", gamma)) {
+    fill_scalar_ghosts(g, gamma);  // as update_intermittency leaves them
+    s.restrict_intermittency_levels();
   }
-  if (any) Kokkos::deep_copy(nt.view(), h);
 }
 
 std::optional<double> skin_friction_at(FlowSolver& s, double x) {

@@ -6,3 +6,5 @@ osprey_add_test(NAME regression_euler_airfoil SOURCES test_euler_airfoil.cpp
 osprey_add_test(NAME regression_unsteady SOURCES test_unsteady.cpp LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
 osprey_add_test(NAME regression_flat_plate SOURCES test_flat_plate.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
+osprey_add_test(NAME regression_steady_restart SOURCES test_steady_restart.cpp
+                LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 300)
