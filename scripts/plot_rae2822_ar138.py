@@ -3,6 +3,8 @@
 
 Usage: scripts/plot_rae2822_ar138.py RUN_DIR [--case 9] [--data DIR] [-o OUT.png]
 
+A case without decoded data files (case 10) is drawn without measured points.
+
 RUN_DIR is the output folder of `osprey run inputs/rae2822_case9_sa.toml`
 (its surface.csv: x, y, cp, cf, cf_edge, dstar, theta per wall face). DIR holds the
 decoded AR-138 files (default ../shared/data/experiments/rae2822_agard_ar138
@@ -68,9 +70,13 @@ def main():
     d, side = load_run(a.run_dir)
     cp_file = os.path.join(a.data, f"RAE2822_AR138_case{a.case:02d}_cp.dat")
     bl_file = os.path.join(a.data, f"RAE2822_AR138_case{a.case:02d}_bl_integrals.dat")
-    cp = load_table(cp_file, (0, 2, 3, 5))
-    bl_x = load_table(bl_file, (0, 3, 4, 5))
-    bl_side = load_table(bl_file, (2,), dtype=str)
+    have_data = os.path.exists(cp_file) and os.path.exists(bl_file)
+    if have_data:
+        cp = load_table(cp_file, (0, 2, 3, 5))
+        bl_x = load_table(bl_file, (0, 3, 4, 5))
+        bl_side = load_table(bl_file, (2,), dtype=str)
+    else:
+        print(f"no AR-138 data for case {a.case} in {a.data}: Osprey only")
 
     fig, ax = plt.subplots(2, 2, figsize=(11, 8))
     labels = {1: "upper", 0: "lower"}
@@ -85,13 +91,14 @@ def main():
                       label=f"Osprey {labels[s]} (q_inf)")
         ax[1, 0].plot(x, d["dstar"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
         ax[1, 1].plot(x, d["theta"][m][o], color=colours[s], label=f"Osprey {labels[s]}")
-    ax[0, 0].plot(cp[:, 0], cp[:, 1], "o", mfc="none", color="tab:blue", label="AR-138 upper")
-    ax[0, 0].plot(cp[:, 2], cp[:, 3], "s", mfc="none", color="tab:red", label="AR-138 lower")
-    for s, mk in (("upper", "o"), ("lower", "s")):
-        m = bl_side == s
-        c = "tab:blue" if s == "upper" else "tab:red"
-        for k, axk in ((1, ax[0, 1]), (2, ax[1, 0]), (3, ax[1, 1])):
-            axk.plot(bl_x[m, 0], bl_x[m, k], mk, mfc="none", color=c, label=f"AR-138 {s}")
+    if have_data:
+        ax[0, 0].plot(cp[:, 0], cp[:, 1], "o", mfc="none", color="tab:blue", label="AR-138 upper")
+        ax[0, 0].plot(cp[:, 2], cp[:, 3], "s", mfc="none", color="tab:red", label="AR-138 lower")
+        for s, mk in (("upper", "o"), ("lower", "s")):
+            m = bl_side == s
+            c = "tab:blue" if s == "upper" else "tab:red"
+            for k, axk in ((1, ax[0, 1]), (2, ax[1, 0]), (3, ax[1, 1])):
+                axk.plot(bl_x[m, 0], bl_x[m, k], mk, mfc="none", color=c, label=f"AR-138 {s}")
     ax[0, 0].invert_yaxis()
     for axk, name in ((ax[0, 0], "C_p"), (ax[0, 1], "C_f (on the edge dynamic pressure)"), (ax[1, 0], "delta*/c"),
                       (ax[1, 1], "theta/c")):
@@ -99,10 +106,15 @@ def main():
         axk.set_ylabel(name)
         axk.grid(alpha=0.3)
         axk.legend(fontsize=8)
-    ax[1, 0].set_ylim(0, 0.015)
-    ax[1, 1].set_ylim(0, 0.008)
+    # Case 9's ranges; a separated case (10) needs room for its thick layer.
+    big = d["dstar"][d["x"] < 0.98].max() > 0.015
+    ax[1, 0].set_ylim(0, 0.03 if big else 0.015)
+    ax[1, 1].set_ylim(0, 0.012 if big else 0.008)
     ax[0, 1].set_ylim(-0.002, 0.008)
-    fig.suptitle(f"RAE 2822 case {a.case}: Osprey ({os.path.basename(os.path.abspath(a.run_dir))}) against AGARD AR-138")
+    ax[0, 1].axhline(0.0, color="k", lw=0.6)
+    run = os.path.basename(os.path.abspath(a.run_dir))
+    fig.suptitle(f"RAE 2822 case {a.case}: Osprey ({run})" +
+                 (" against AGARD AR-138" if have_data else " (no measured data decoded)"))
     fig.tight_layout()
     tmp = out + ".tmp.png"
     fig.savefig(tmp, dpi=110)
