@@ -59,8 +59,9 @@ void declare_viscous_options(Schema& s) {
       .def(3.0)
       .positive();
   s.add("turbulence.cfl_ratio", OptType::Real,
-        "Pseudo time step of the line-implicit SA update over the mean-flow local time step")
-      .def(10.0)
+        "Pseudo time step of the line-implicit SA update over the mean-flow local time step "
+        "(larger values feed an SA / mean-flow oscillation in the wall rows, docs/viscous.md)")
+      .def(6.0)
       .positive();
   s.choice("turbulence.implicit", {"j-lines", "adi"},
            "Implicit SA update: tridiagonal solves along the wall-normal j lines (i neighbours "

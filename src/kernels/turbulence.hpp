@@ -60,7 +60,7 @@ struct SaParams {
   SaConstants c;
   bool negative = false;  // SA-neg; else the standard model with nu~ clipped at 0
   Real nut_inf = 0.0;     // far-field nu~ (3 nu_inf, TMR)
-  Real cfl_ratio = 10.0;  // pseudo time step of the SA update / mean-flow local time step
+  Real cfl_ratio = 6.0;   // pseudo time step of the SA update / mean-flow local time step
   bool adi = false;       // implicit update: j lines only, or j lines then i lines (ADI)
 };
 

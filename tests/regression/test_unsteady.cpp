@@ -259,7 +259,7 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
 // With RANS-SA a real step ends only when the SA residual has dropped by
 // inner_drop as well as the density residual (both reported in steps.csv).
 // On this grid the SA residual falls far more slowly than the density one
-// (0.43 against 2.6 orders in 200 cycles of the first step), so a stop on the
+// (0.07-0.33 against 1.9-2.2 orders in the 40 cycles of each step), so a stop on the
 // density alone would end the steps with nu~ (and mu_T) lagging the motion:
 // here every step must run to the cap although its density drop is reached.
 TEST(Unsteady, RansInnerStopWaitsForTheSaResidual) {
