@@ -142,8 +142,8 @@ int run_case(const RunArgs& a) {
     if (hist_row || print || opt.bc.far.vortex) {
       co = solver.coefficients();
       if (opt.bc.far.vortex) {
-        // Gamma = 0.5 |u_inf| c C_l, refreshed as the lift converges.
-        solver.set_circulation(0.5 * opt.bc.far.fs.mach * opt.chord * co.cl);
+        // The far-field circulation follows the lift as it converges.
+        solver.set_circulation_from_lift(co.cl);
       }
     }
     const double wall = std::chrono::duration<double>(now - t0).count();

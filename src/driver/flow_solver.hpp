@@ -100,6 +100,10 @@ class FlowSolver {
   const SolverOptions& options() const { return opt_; }
   SolverOptions& options() { return opt_; }
   void set_circulation(Real gamma) { opt_.bc.far.circulation = gamma; }
+  // The point vortex of a lift coefficient: Gamma = 0.5 |u_inf| c C_l.
+  void set_circulation_from_lift(Real cl) {
+    set_circulation(0.5 * opt_.bc.far.fs.mach * opt_.chord * cl);
+  }
 
   // --- viscous flow (viscous_model.hpp) ---
   bool viscous() const { return opt_.viscous.viscous(); }

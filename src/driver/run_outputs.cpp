@@ -64,7 +64,10 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
 }
 
 void load_state(FlowSolver& s, const std::string& file) {
-  const io::FileData d = io::read_file(file);
+  load_state(s, io::read_file(file), file);
+}
+
+void load_state(FlowSolver& s, const io::FileData& d, const std::string& file) {
   if (s.decomposition()) return load_state_decomposed(s, d, file);  // pieces of the whole grid
   const Geometry& g = s.geometry();
   if (static_cast<int>(d.blocks.size()) != g.ext.nb)
@@ -105,8 +108,8 @@ void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iterat
 }
 
 SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
-  load_state(s, file);
   const io::FileData d = io::read_file(file);
+  load_state(s, d, file);
   SteadyRestart r;
   if (d.attributes.count("iteration"))
     r.iteration = static_cast<long>(d.attributes.at("iteration"));
@@ -117,8 +120,7 @@ SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
   s.set_iterations(d.attributes.count("solver_cycles")
                        ? static_cast<long>(d.attributes.at("solver_cycles"))
                        : r.iteration);
-  const SolverOptions& o = s.options();
-  if (o.bc.far.vortex) s.set_circulation(0.5 * o.bc.far.fs.mach * o.chord * s.coefficients().cl);
+  if (s.options().bc.far.vortex) s.set_circulation_from_lift(s.coefficients().cl);
   return r;
 }
 

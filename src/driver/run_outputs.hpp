@@ -15,6 +15,8 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes);
 // Sets the finest-level state from a file written by flow_file_data; throws
 // InputError naming the file when the blocks do not match the grid.
 void load_state(FlowSolver& s, const std::string& file);
+// The same from a file already read (`file` names it in errors).
+void load_state(FlowSolver& s, const io::FileData& d, const std::string& file);
 
 // Checkpoint of a steady run (`osprey run`): the state of load_state with the
 // cycle count and the reference of the residual drop; written under a

@@ -34,9 +34,9 @@ SteadyIterator::Step SteadyIterator::next() {
   if (s_.viscous() && !restarted_ && it_ - it0_ <= 10) r0_ = std::max(r0_, st.norms.rms[0]);
   st.drop = std::log10(r0_ / st.norms.rms[0]);
   if (s_.options().bc.far.vortex) {
-    // Gamma = 0.5 |u_inf| c C_l, refreshed every cycle as the lift converges.
+    // The far-field circulation follows the lift, every cycle, as it converges.
     const Coefficients c = coefficients();
-    s_.set_circulation(0.5 * s_.options().bc.far.fs.mach * s_.options().chord * c.cl);
+    s_.set_circulation_from_lift(c.cl);
   }
   return st;
 }

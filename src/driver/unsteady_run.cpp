@@ -224,7 +224,7 @@ StepReport UnsteadyRun::step() {
   total_cycles_ += r.cycles;
   if (!r.converged) ++unconverged_;
   if (s_.options().bc.far.vortex)  // far-field circulation follows the lift, once per step
-    s_.set_circulation(0.5 * s_.options().bc.far.fs.mach * s_.options().chord * loads_.cl);
+    s_.set_circulation_from_lift(loads_.cl);
   r.tau = model_->tau();
   response_.append(model_->motion(), loads_);
   record(r);
