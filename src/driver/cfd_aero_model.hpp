@@ -3,8 +3,12 @@
 // (UnsteadyRun: steady start, release, free response) with flow.mach and
 // structure.vf set, and the section parameters of the boundary file. The
 // response goes to the search's peak-fit analysis like the analytic
-// time-domain model's.
+// time-domain model's. A batch of evaluations (evaluate_all) is spread over
+// groups of MPI ranks (driver/ensemble.hpp): each group runs whole cases from a
+// shared queue on its own communicator and every rank gets every response, so
+// the search goes on identically on all ranks.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,15 +16,24 @@
 
 namespace osprey::driver {
 
+class Ensemble;
+
 class CfdAeroModel : public structure::AeroModel {
  public:
   // `case_file`: an aeroelastic case; `section`: replaces its [structure] values;
   // `out_dir`: each run writes response.csv and steps.csv to out_dir/m<M>_vf<V>/ (empty: none).
   // `extra_sets`: further `--set`-style overrides of the case (applied first).
+  // `group_size`: MPI ranks per run in evaluate_all (the world is split into groups).
   CfdAeroModel(std::string case_file, const structure::SectionParams& section, std::string out_dir,
-               bool quiet, std::vector<std::string> extra_sets = {});
+               bool quiet, std::vector<std::string> extra_sets = {}, int group_size = 1);
+  ~CfdAeroModel() override;
   std::string name() const override { return "cfd:" + case_file_; }
   structure::StabilityEvaluation evaluate(double mach, double vf) override;
+  std::vector<structure::StabilityEvaluation> evaluate_all(
+      const std::vector<structure::MachVf>& points) override;
+  int groups() const;
+  // Evaluations run by each group so far (the load balance of the queue).
+  const std::vector<long>& runs_per_group() const { return runs_per_group_; }
 
  private:
   std::string case_file_;
@@ -28,6 +41,8 @@ class CfdAeroModel : public structure::AeroModel {
   std::string out_dir_;
   bool quiet_;
   std::vector<std::string> extra_;
+  std::unique_ptr<Ensemble> ensemble_;
+  std::vector<long> runs_per_group_;
 };
 
 }  // namespace osprey::driver

@@ -52,7 +52,8 @@ class RecordingModel : public st::AeroModel {
 };
 
 std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method,
-                                          const std::string& out = "") {
+                                          const std::string& out = "",
+                                          const std::vector<std::string>& case_sets = {}) {
   // flutter.aero selects the plug-in: coupled CFD runs of a case file, or analytic.
   if (cfg.string("flutter.aero") == "cfd") {
     if (!cfg.has("flutter.case"))
@@ -60,8 +61,12 @@ std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroMod
                        ": key 'flutter.case': aero = \"cfd\" needs the "
                        "aeroelastic case file to run");
     return std::make_unique<CfdAeroModel>(cfg.file("flutter.case"), st::section_from_config(cfg),
-                                          out.empty() ? "" : out + "/runs", false);
+                                          out.empty() ? "" : out + "/runs", false, case_sets,
+                                          static_cast<int>(cfg.integer("flutter.group_size")));
   }
+  if (!case_sets.empty())
+    throw InputError(cfg.source() + ": --case-set '" + case_sets.front() +
+                     "': only the CFD model (flutter.aero = \"cfd\") runs a case file");
   return std::make_unique<st::AnalyticAeroModel>(
       st::section_from_config(cfg), st::thin_airfoil_from_config(cfg), method,
       st::time_domain_from_config(cfg), st::motion_from_config(cfg));
@@ -81,12 +86,17 @@ json point_json(const st::FlutterPoint& p) {
 struct FlutterCliOptions {
   std::string file, out;
   std::vector<std::string> sets;
+  std::vector<std::string> case_sets;  // overrides of flutter.case in every coupled run
+  int group_size = 0;                  // 0: flutter.group_size
 };
 
 void run_flutter(const FlutterCliOptions& o) {
   auto t_start = std::chrono::steady_clock::now();
   Schema schema = st::flutter_boundary_schema();
-  Config cfg = Config::load(schema, o.file, o.sets);
+  std::vector<std::string> sets = o.sets;
+  if (o.group_size > 0) sets.push_back("flutter.group_size=" + std::to_string(o.group_size));
+  Config cfg = Config::load(schema, o.file, sets);
+  const bool root = Environment::root();
   st::FlutterSearchOptions search = st::flutter_search_from_config(cfg);
   auto method = st::analytic_method_from_config(cfg);
   std::vector<double> machs = cfg.reals("flutter.mach");
@@ -95,15 +105,21 @@ void run_flutter(const FlutterCliOptions& o) {
 
   std::string out = o.out.empty() ? "out/" + fs::path(o.file).stem().string() : o.out;
   std::error_code ec;
-  fs::create_directories(out, ec);
+  if (root) fs::create_directories(out, ec);
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
-  auto model = make_model(cfg, method, out);
+  auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
-  write_file_atomic(out + "/case.toml", cfg.dump());
+  if (root) write_file_atomic(out + "/case.toml", cfg.dump());
+  if (root && cfd) {
+    const auto& m = static_cast<const CfdAeroModel&>(*model);
+    std::cout << "osprey flutter-boundary " << o.file << ": " << Environment::size()
+              << " rank(s) in " << m.groups() << " group(s) of "
+              << cfg.integer("flutter.group_size") << " running the coupled runs" << std::endl;
+  }
 
   std::unique_ptr<RecordingModel> recorder;
   st::AeroModel* used = model.get();
-  if (cfg.boolean("flutter.write_responses") &&
+  if (root && cfg.boolean("flutter.write_responses") &&
       method == st::AnalyticAeroModel::Method::TimeDomain) {
     fs::create_directories(out + "/responses", ec);
     recorder = std::make_unique<RecordingModel>(*model, out + "/responses");
@@ -122,8 +138,12 @@ void run_flutter(const FlutterCliOptions& o) {
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
-  for (double mach : machs) {
-    st::FlutterSearchResult res = st::find_flutter_points(*used, mach, search);
+  // All Mach numbers at once: their sweeps (and refinements) are independent.
+  const std::vector<st::FlutterSearchResult> results =
+      st::find_flutter_boundary(*used, machs, search);
+  for (size_t mi = 0; mi < machs.size(); ++mi) {
+    const double mach = machs[mi];
+    const st::FlutterSearchResult& res = results[mi];
     evaluations += res.samples.size();
     for (auto& s : res.samples)
       sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
@@ -143,7 +163,7 @@ void run_flutter(const FlutterCliOptions& o) {
       ref_points = st::find_flutter_points(*reference, mach, ro).points;
       for (auto& p : ref_points) jref.push_back(point_json(p));
     }
-    if (Environment::root()) {
+    if (root) {
       std::cout << "Mach " << mach << ": " << res.points.size() << " flutter point(s)\n";
       for (size_t k = 0; k < res.points.size(); ++k) {
         auto& p = res.points[k];
@@ -174,15 +194,22 @@ void run_flutter(const FlutterCliOptions& o) {
   j["kappa"] = first ? (*first)["kappa"] : json(nullptr);
   if (reference) j["eigenvalue_reference"] = jref;
   j["evaluations"] = evaluations;
+  if (cfd) {
+    const auto& m = static_cast<const CfdAeroModel&>(*model);
+    j["groups"] = m.groups();
+    j["group_size"] = cfg.integer("flutter.group_size");
+    j["runs_per_group"] = m.runs_per_group();
+  }
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
+  if (!root) return;
   write_file_atomic(out + "/sweep.csv", sweep.str());
   write_file_atomic(out + "/flutter_points.csv", pts.str());
   // The boundary over Mach (issue 8): the same points, one row per flutter point.
   write_file_atomic(out + "/boundary.csv", pts.str());
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
-  if (Environment::root()) std::cout << "wrote " << out << "/summary.json\n";
+  std::cout << "wrote " << out << "/summary.json\n";
   if (cfg.boolean("flutter.plots"))
     run_plot_script("plot_flutter_sweep.py",
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
@@ -201,8 +228,17 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
       ->required();
   cmd->add_option("-o,--output", o->out, "output folder (default out/<case stem>)");
   cmd->add_option("--set", o->sets, "override an option: section.key=value (repeatable)");
+  cmd->add_option(
+      "--case-set", o->case_sets,
+      "aero = cfd: override an option of the case every coupled run uses "
+      "(section.key=value, repeatable; Mach, V_F and [structure] come from the search)");
+  cmd->add_option("-g,--group-size", o->group_size,
+                  "MPI ranks per coupled run (default: flutter.group_size)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o, &result]() {
-    if (Environment::root()) run_flutter(*o);
+    // Every rank runs the search (the CFD model spreads its runs over the ranks);
+    // world rank 0 writes the outputs.
+    run_flutter(*o);
     result.exit_code = 0;
   });
 }

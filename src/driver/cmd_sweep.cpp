@@ -12,14 +12,11 @@
 //   [[cases]]                   # ... and/or a list, one table of overrides per case
 //   "flow.mach" = 0.8
 //
-// MPI_COMM_WORLD is split into groups of `group_size` consecutive ranks. The
-// next case comes from a shared counter on world rank 0 (MPI_Fetch_and_op on
-// a passive-target window), so a group that finishes early takes the next
-// case without a dispatcher rank and without anyone waiting on the slowest
-// group. Each case runs like `osprey run` on its group's communicator
-// (kernels/parallel.hpp) into DIR/case_NNN; its errors are caught, written to
-// DIR/case_NNN/error.txt and end only that case. World rank 0 then gathers
-// the per-case summary.json / error.txt into DIR/sweep.csv.
+// MPI_COMM_WORLD is split into groups of `group_size` consecutive ranks that
+// take the cases from a shared queue (driver/ensemble.hpp). Each case runs like
+// `osprey run` on its group's communicator (kernels/parallel.hpp) into DIR/case_NNN; its errors are
+// caught, written to DIR/case_NNN/error.txt and end only that case. World rank 0 then gathers the
+// per-case summary.json / error.txt into DIR/sweep.csv.
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cstdio>
@@ -34,6 +31,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "driver/commands.hpp"
+#include "driver/ensemble.hpp"
 #include "driver/environment.hpp"
 #include "kernels/parallel.hpp"
 
@@ -277,70 +275,32 @@ void write_table(const SweepPlan& p, const std::vector<int>& group_of) {
 
 int run_sweep(const SweepArgs& a) {
   const SweepPlan p = read_plan(a);
-  const int wrank = Environment::rank(), wsize = Environment::size();
-  const bool wroot = wrank == 0;
+  const bool wroot = Environment::root();
   if (wroot) fs::create_directories(p.out);
-  const int ngroups = (wsize + p.group_size - 1) / p.group_size;
-  const int group = wrank / p.group_size;
-  if (wroot && !a.quiet)
-    std::cout << "osprey sweep " << a.file << ": " << p.cases.size() << " cases, " << wsize
-              << " rank(s) in " << ngroups << " group(s) of " << p.group_size << ", base " << p.base
-              << std::endl;
   std::vector<int> group_of(p.cases.size(), -1);
-#ifdef OSPREY_HAVE_MPI
-  MPI_Comm gcomm;
-  MPI_Comm_split(MPI_COMM_WORLD, group, wrank, &gcomm);
-  int grank = 0;
-  MPI_Comm_rank(gcomm, &grank);
-  // The shared queue: a counter of handed-out cases in a window on world rank 0.
-  long* counter = nullptr;
-  MPI_Win win;
-  MPI_Win_allocate(wroot ? sizeof(long) : 0, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &counter,
-                   &win);
-  if (wroot) {
-    MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win);
-    *counter = 0;
-    MPI_Win_unlock(0, win);
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
-  auto next_case = [&]() {
-    long k = 0;
-    if (grank == 0) {
-      const long one = 1;
-      MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, win);
-      MPI_Fetch_and_op(&one, &k, MPI_LONG, 0, 0, MPI_SUM, win);
-      MPI_Win_unlock(0, win);
-    }
-    MPI_Bcast(&k, 1, MPI_LONG, 0, gcomm);
-    return k;
-  };
-#else
-  long served = 0;
-  auto next_case = [&]() { return served++; };
-  const int grank = 0;
-#endif
+  Ensemble ens(p.group_size);
+  const int group = ens.group();
+  if (wroot && !a.quiet)
+    std::cout << "osprey sweep " << a.file << ": " << p.cases.size() << " cases, "
+              << Environment::size() << " rank(s) in " << ens.groups() << " group(s) of "
+              << p.group_size << ", base " << p.base << std::endl;
   std::vector<int> mine;
-  for (long k = next_case(); k < static_cast<long>(p.cases.size()); k = next_case()) {
+  for (long k = ens.next(); k < static_cast<long>(p.cases.size()); k = ens.next()) {
     const std::string dir = case_dir(p, static_cast<size_t>(k));
     std::vector<std::string> sets = p.common;
     for (auto& [key, v] : p.cases[k].overrides) sets.push_back(key + "=" + v);
-    if (grank == 0) {
+    if (ens.group_root()) {
       fs::create_directories(dir);
       fs::remove(dir + "/error.txt");
     }
     std::string err;
-#ifdef OSPREY_HAVE_MPI
-    par::set_comm(gcomm);
-#endif
     try {
+      const Ensemble::OnGroup on(ens);
       run_case_file(p.base, dir, sets, true);
     } catch (const std::exception& e) {
       err = e.what();
     }
-#ifdef OSPREY_HAVE_MPI
-    par::set_comm(MPI_COMM_NULL);
-#endif
-    if (grank == 0) {
+    if (ens.group_root()) {
       if (!err.empty()) write_file_atomic(dir + "/error.txt", err + "\n");
       if (!a.quiet) {
         std::ostringstream l;
@@ -359,8 +319,6 @@ int run_sweep(const SweepArgs& a) {
   MPI_Reduce(group_of.data(), all.data(), static_cast<int>(group_of.size()), MPI_INT, MPI_MAX, 0,
              MPI_COMM_WORLD);
   group_of = all;
-  MPI_Win_free(&win);
-  MPI_Comm_free(&gcomm);
 #endif
   int failed = 0;
   if (wroot) {

@@ -1,6 +1,7 @@
 #include "structure/flutter.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -72,71 +73,151 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
   return s;
 }
 
-FlutterSearchResult find_flutter_points(AeroModel& model, double mach,
-                                        const FlutterSearchOptions& opt) {
-  if (!(opt.vf_min > 0) || !(opt.vf_max > opt.vf_min))
-    throw InputError("flutter search: need 0 < flutter.vf_min < flutter.vf_max");
-  if (opt.n_sweep < 2) throw InputError("flutter search: flutter.n_sweep must be at least 2");
+std::vector<StabilityEvaluation> AeroModel::evaluate_all(const std::vector<MachVf>& points) {
+  std::vector<StabilityEvaluation> out;
+  out.reserve(points.size());
+  for (const MachVf& p : points) out.push_back(evaluate(p.mach, p.vf));
+  return out;
+}
+
+namespace {
+
+// One sign change of the growth rate being refined (Illinois regula falsi keeps
+// the bracket and halves the function value of an end retained twice: superlinear,
+// never leaves the bracket; bisection halves it).
+struct Bracket {
+  size_t mach_index = 0;
+  StabilitySample lo, hi;
+  double g_lo = 0.0, g_hi = 0.0, x_prev = 0.0, x = 0.0;
+  int last = 0;  // -1: the low end moved last, +1: the high end
+  bool open = true;
+  FlutterPoint p;
+};
+
+double next_guess(const Bracket& b, RefineMethod refine) {
+  double x = refine == RefineMethod::Bisection
+                 ? 0.5 * (b.lo.vf + b.hi.vf)
+                 : b.lo.vf - b.g_lo * (b.hi.vf - b.lo.vf) / (b.g_hi - b.g_lo);
+  if (!(x > b.lo.vf && x < b.hi.vf)) x = 0.5 * (b.lo.vf + b.hi.vf);
+  return x;
+}
+
+// Takes the evaluation at b.x into the bracket; false when the bracket is done.
+bool update_bracket(Bracket& b, const StabilitySample& s, const FlutterSearchOptions& opt) {
+  b.p.iterations += 1;
+  if (!s.valid) return false;  // keep the last good bracket
+  if (is_stable(s) == is_stable(b.lo)) {
+    b.lo = s, b.g_lo = s.growth_rate;
+    if (b.last == -1) b.g_hi *= 0.5;
+    b.last = -1;
+  } else {
+    b.hi = s, b.g_hi = s.growth_rate;
+    if (b.last == +1) b.g_lo *= 0.5;
+    b.last = +1;
+  }
+  const bool done = std::abs(b.x - b.x_prev) < opt.vf_tolerance ||
+                    b.hi.vf - b.lo.vf < opt.vf_tolerance || s.growth_rate == 0.0;
+  b.x_prev = b.x;
+  return !done && b.p.iterations < opt.max_iterations;
+}
+
+}  // namespace
+
+std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
+                                                       const std::vector<double>& machs,
+                                                       const FlutterSearchOptions& opt) {
+  std::vector<double> vfs = opt.vf_sweep;
+  if (vfs.empty()) {
+    if (!(opt.vf_min > 0) || !(opt.vf_max > opt.vf_min))
+      throw InputError("flutter search: need 0 < flutter.vf_min < flutter.vf_max");
+    if (opt.n_sweep < 2) throw InputError("flutter search: flutter.n_sweep must be at least 2");
+    for (int i = 0; i < opt.n_sweep; ++i)
+      vfs.push_back(opt.vf_min + (opt.vf_max - opt.vf_min) * i / (opt.n_sweep - 1));
+  }
+  if (vfs.size() < 2 || !(vfs.front() > 0))
+    throw InputError("flutter search: flutter.vf_sweep needs at least two positive speed indices");
+  for (size_t k = 1; k < vfs.size(); ++k)
+    if (!(vfs[k] > vfs[k - 1])) throw InputError("flutter search: flutter.vf_sweep must ascend");
+  const size_t ns = vfs.size();
   if (!(opt.vf_tolerance > 0))
     throw InputError("flutter search: flutter.vf_tolerance must be positive");
 
-  FlutterSearchResult res;
-  res.mach = mach;
-  auto eval = [&](double vf, bool refinement) {
-    StabilitySample s = assess_stability(model.evaluate(mach, vf), opt.mu, opt.analysis);
-    s.refinement = refinement;
-    res.samples.push_back(s);
-    return s;
+  std::vector<FlutterSearchResult> res(machs.size());
+  // Evaluates a batch and files each sample under its Mach number.
+  auto eval = [&](const std::vector<MachVf>& pts, const std::vector<size_t>& mach_of,
+                  bool refinement) {
+    std::vector<StabilityEvaluation> ev = model.evaluate_all(pts);
+    if (ev.size() != pts.size())
+      throw std::logic_error("flutter search: the model returned a wrong number of evaluations");
+    std::vector<StabilitySample> out;
+    for (size_t k = 0; k < ev.size(); ++k) {
+      StabilitySample s = assess_stability(ev[k], opt.mu, opt.analysis);
+      s.refinement = refinement;
+      res[mach_of[k]].samples.push_back(s);
+      out.push_back(s);
+    }
+    return out;
   };
 
-  std::vector<StabilitySample> sweep;
-  for (int i = 0; i < opt.n_sweep; ++i) {
-    double vf = opt.vf_min + (opt.vf_max - opt.vf_min) * i / (opt.n_sweep - 1);
-    sweep.push_back(eval(vf, false));
+  // The sweeps of all Mach numbers in one batch.
+  std::vector<MachVf> pts;
+  std::vector<size_t> mach_of;
+  for (size_t m = 0; m < machs.size(); ++m) {
+    res[m].mach = machs[m];
+    for (double vf : vfs) {
+      pts.push_back({machs[m], vf});
+      mach_of.push_back(m);
+    }
+  }
+  const std::vector<StabilitySample> sweep = eval(pts, mach_of, false);
+
+  std::vector<Bracket> brackets;
+  for (size_t m = 0; m < machs.size(); ++m)
+    for (size_t i = 0; i + 1 < ns; ++i) {
+      const StabilitySample& lo = sweep[m * ns + i];
+      const StabilitySample& hi = sweep[m * ns + i + 1];
+      if (!lo.valid || !hi.valid || is_stable(lo) == is_stable(hi)) continue;
+      Bracket b;
+      b.mach_index = m;
+      b.lo = lo, b.hi = hi;
+      b.g_lo = lo.growth_rate, b.g_hi = hi.growth_rate, b.x_prev = lo.vf;
+      b.open = opt.refine != RefineMethod::Interpolate && opt.max_iterations > 0;
+      b.p.mach = machs[m];
+      b.p.onset = is_stable(lo);
+      brackets.push_back(b);
+    }
+
+  // Refinement rounds: the next evaluation of every open bracket, together.
+  for (;;) {
+    pts.clear(), mach_of.clear();
+    std::vector<Bracket*> open;
+    for (Bracket& b : brackets)
+      if (b.open) {
+        b.x = next_guess(b, opt.refine);
+        pts.push_back({machs[b.mach_index], b.x});
+        mach_of.push_back(b.mach_index);
+        open.push_back(&b);
+      }
+    if (open.empty()) break;
+    const std::vector<StabilitySample> got = eval(pts, mach_of, true);
+    for (size_t k = 0; k < open.size(); ++k) open[k]->open = update_bracket(*open[k], got[k], opt);
   }
 
-  for (size_t i = 0; i + 1 < sweep.size(); ++i) {
-    StabilitySample lo = sweep[i], hi = sweep[i + 1];
-    if (!lo.valid || !hi.valid || is_stable(lo) == is_stable(hi)) continue;
-    FlutterPoint p;
-    p.mach = mach;
-    p.onset = is_stable(lo);
-    if (opt.refine != RefineMethod::Interpolate) {
-      // Illinois regula falsi keeps the bracket and halves the function value of an
-      // end retained twice (superlinear, never leaves the bracket); bisection halves it.
-      double g_lo = lo.growth_rate, g_hi = hi.growth_rate, x_prev = lo.vf;
-      int last = 0;  // -1: the low end moved last, +1: the high end
-      for (int it = 1; it <= opt.max_iterations; ++it) {
-        double x = opt.refine == RefineMethod::Bisection
-                       ? 0.5 * (lo.vf + hi.vf)
-                       : lo.vf - g_lo * (hi.vf - lo.vf) / (g_hi - g_lo);
-        if (!(x > lo.vf && x < hi.vf)) x = 0.5 * (lo.vf + hi.vf);
-        StabilitySample s = eval(x, true);
-        p.iterations = it;
-        if (!s.valid) break;  // keep the last good bracket
-        if (is_stable(s) == is_stable(lo)) {
-          lo = s, g_lo = s.growth_rate;
-          if (last == -1) g_hi *= 0.5;
-          last = -1;
-        } else {
-          hi = s, g_hi = s.growth_rate;
-          if (last == +1) g_lo *= 0.5;
-          last = +1;
-        }
-        bool done = std::abs(x - x_prev) < opt.vf_tolerance || hi.vf - lo.vf < opt.vf_tolerance ||
-                    s.growth_rate == 0.0;
-        x_prev = x;
-        if (done) break;
-      }
-    }
-    p.vf_lo = lo.vf;
-    p.vf_hi = hi.vf;
-    p.vf = linear_zero(lo, hi);
-    p.frequency_ratio = lerp_at(p.vf, lo.vf, lo.frequency_ratio, hi.vf, hi.frequency_ratio);
+  for (Bracket& b : brackets) {
+    FlutterPoint p = b.p;
+    p.vf_lo = b.lo.vf;
+    p.vf_hi = b.hi.vf;
+    p.vf = linear_zero(b.lo, b.hi);
+    p.frequency_ratio = lerp_at(p.vf, b.lo.vf, b.lo.frequency_ratio, b.hi.vf, b.hi.frequency_ratio);
     p.kappa = opt.mu > 0 ? p.frequency_ratio / (p.vf * std::sqrt(opt.mu)) : 0.0;
-    res.points.push_back(p);
+    res[b.mach_index].points.push_back(p);
   }
   return res;
+}
+
+FlutterSearchResult find_flutter_points(AeroModel& model, double mach,
+                                        const FlutterSearchOptions& opt) {
+  return find_flutter_boundary(model, {mach}, opt).front();
 }
 
 // ---------------------------------------------------------------- AnalyticAeroModel

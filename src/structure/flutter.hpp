@@ -5,7 +5,9 @@
 // (assess_stability). The search sweeps V_F, brackets every sign change of the
 // growth rate (so several flutter points are found when it changes sign more than
 // once, seed §2.4) and refines each by the seed's linear interpolation, by
-// safeguarded secant (Illinois regula falsi) or by bisection.
+// safeguarded secant (Illinois regula falsi) or by bisection. Independent
+// evaluations (the sweep, the brackets' refinements) are handed to the model as
+// one batch, which a parallel model runs concurrently.
 #pragma once
 #include <complex>
 #include <limits>
@@ -27,11 +29,19 @@ struct StabilityEvaluation {
   double free_from = 0.0;                         //   end of the forced excitation
 };
 
+struct MachVf {
+  double mach = 0.0, vf = 0.0;
+};
+
 class AeroModel {
  public:
   virtual ~AeroModel() = default;
   virtual std::string name() const = 0;
   virtual StabilityEvaluation evaluate(double mach, double vf) = 0;
+  // Independent evaluations, results in the order of `points`. A model that can
+  // run them concurrently (the CFD model over MPI groups) overrides this; the
+  // default evaluates them one after another.
+  virtual std::vector<StabilityEvaluation> evaluate_all(const std::vector<MachVf>& points);
 };
 
 // Growth rate and frequency of one evaluation. Eigenvalues: the eigenvalue with
@@ -56,7 +66,8 @@ const char* refine_method_name(RefineMethod m);
 
 struct FlutterSearchOptions {
   double vf_min = 0.2, vf_max = 3.0;
-  int n_sweep = 15;  // uniformly spaced sweep points, ends included
+  int n_sweep = 15;              // uniformly spaced sweep points, ends included
+  std::vector<double> vf_sweep;  // explicit ascending sweep points (replace the three above)
   RefineMethod refine = RefineMethod::Secant;
   double vf_tolerance = 1e-5;  // stop when V_F changes by less than this
   int max_iterations = 50;     // per bracket
@@ -77,6 +88,15 @@ struct FlutterSearchResult {
   std::vector<FlutterPoint> points;      // ascending V_F
 };
 
+// The search at every Mach number of `machs` (one result each, same order).
+// Evaluations that do not depend on each other go to the model together, so a
+// parallel model runs them at once: first the sweeps of all Mach numbers, then
+// one refinement evaluation of every open bracket per round. Each bracket's
+// sequence of evaluations is the one a search of that bracket alone makes.
+std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
+                                                       const std::vector<double>& machs,
+                                                       const FlutterSearchOptions& opt);
+// One Mach number.
 FlutterSearchResult find_flutter_points(AeroModel& model, double mach,
                                         const FlutterSearchOptions& opt);
 

@@ -94,6 +94,11 @@ void declare_flutter_options(Schema& s) {
         "aero = cfd: the aeroelastic case file (grid, numerics, [unsteady], [motion]) run at each "
         "(Mach, V_F); its [structure] is replaced by this file's")
       .optional();
+  s.add("flutter.group_size", OptType::Int,
+        "aero = cfd under mpiexec: MPI ranks per coupled run; the ranks are split into groups "
+        "that run the independent evaluations (a sweep, the brackets' refinements) concurrently")
+      .def(1)
+      .min(1);
   s.add("flutter.mach", OptType::RealList,
         "Mach numbers of the boundary (the analytic model is incompressible and ignores it)")
       .def(std::vector<double>{0.0})
@@ -103,6 +108,11 @@ void declare_flutter_options(Schema& s) {
   s.add("flutter.n_sweep", OptType::Int, "sweep points, ends included (uniform in V_F)")
       .def(15)
       .min(2);
+  s.add("flutter.vf_sweep", OptType::RealList,
+        "explicit sweep points, ascending (replace vf_min, vf_max and n_sweep): brackets "
+        "where the flutter points are expected save whole runs")
+      .optional()
+      .positive();
   s.choice("flutter.refine", {"secant", "bisection", "interpolate"},
            "bracket refinement: safeguarded secant, bisection, or the seed's single linear "
            "interpolation")
@@ -215,6 +225,14 @@ FlutterSearchOptions flutter_search_from_config(const Config& c) {
   if (!(o.vf_max > o.vf_min))
     throw InputError(c.source() + ": key 'flutter.vf_max': must exceed flutter.vf_min");
   o.n_sweep = static_cast<int>(c.integer("flutter.n_sweep"));
+  if (c.has("flutter.vf_sweep")) {
+    o.vf_sweep = c.reals("flutter.vf_sweep");
+    if (o.vf_sweep.size() < 2)
+      throw InputError(c.source() + ": key 'flutter.vf_sweep': give at least two speed indices");
+    for (size_t k = 1; k < o.vf_sweep.size(); ++k)
+      if (!(o.vf_sweep[k] > o.vf_sweep[k - 1]))
+        throw InputError(c.source() + ": key 'flutter.vf_sweep': the speed indices must ascend");
+  }
   std::string r = c.string("flutter.refine");
   o.refine = r == "bisection"
                  ? RefineMethod::Bisection

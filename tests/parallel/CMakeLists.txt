@@ -1,6 +1,6 @@
 # MPI tests through mpiexec and the osprey executable (label `mpi`; `regression`
-# too, as they run the solver): the sweep, the rank-count independence on 1-4
-# ranks, the parallel HDF5 files and restarts.
+# too, as they run the solver): the sweep, the parallel flutter-boundary, the
+# rank-count independence on 1-4 ranks, the parallel HDF5 files and restarts.
 if(OSPREY_ENABLE_MPI AND TARGET osprey AND MPIEXEC_EXECUTABLE)
   # The test binary starts mpiexec itself (1 to 4 ranks); one ctest entry per subject.
   add_executable(parallel_mpi test_parallel.cpp)
@@ -9,7 +9,7 @@ if(OSPREY_ENABLE_MPI AND TARGET osprey AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(parallel_mpi PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              OSPREY_BIN="$<TARGET_FILE:osprey>" OSPREY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(parallel_mpi osprey)
-  foreach(_t sweep:Sweep.* ranks:Decomposition.* io:ParallelIo.*)
+  foreach(_t sweep:Sweep.* ranks:Decomposition.* io:ParallelIo.* flutter:FlutterBoundary.*)
     string(REPLACE ":" ";" _p ${_t})
     list(GET _p 0 _name)
     list(GET _p 1 _filter)

@@ -2,7 +2,8 @@
 // ranks in 2 groups, a failing case reported without stopping the others,
 // each case equal to its serial run), the domain decomposition (forces after
 // a fixed number of cycles equal for 1, 2, 3 and 4 ranks, also with cuts along
-// j; summary.json `ranks`) and the parallel HDF5 files (one flow.h5 equal to
+// j; summary.json `ranks`), `osprey flutter-boundary` over two groups (the
+// serial boundary) and the parallel HDF5 files (one flow.h5 equal to
 // the serial one, restarts on another rank count).
 #include <gtest/gtest.h>
 
@@ -147,6 +148,43 @@ TEST(Sweep, GroupsOfTwoRanksRunDecomposedCases) {
     EXPECT_EQ(r.at("status"), "ok") << r.at("error");
     EXPECT_EQ(r.at("ranks"), "2");
   }
+}
+
+// `osprey flutter-boundary` with the CFD model on two ranks: the two groups
+// share the batches (the sweeps of both Mach numbers, then the refinements),
+// and every file equals the one-rank run's, since each coupled run is the same
+// serial run wherever it runs. A run that fails ends the search on every rank
+// with the error of that run.
+TEST(FlutterBoundary, TwoGroupsGiveTheSerialBoundary) {
+  const fs::path one = scratch("flutter1"), two = scratch("flutter2");
+  const std::string args = "flutter-boundary " + kDir + "small_flutter.toml -o ";
+  ASSERT_EQ(mpirun(1, args + one.string(), one.string() + ".log"), 0)
+      << slurp(one.string() + ".log");
+  ASSERT_EQ(mpirun(2, args + two.string(), two.string() + ".log"), 0)
+      << slurp(two.string() + ".log");
+  for (const char* f : {"sweep.csv", "boundary.csv"}) {
+    EXPECT_EQ(slurp(one / f), slurp(two / f)) << f;
+  }
+  EXPECT_GE(read_csv(two / "sweep.csv").size(), 7u);  // 2 x 3 sweep points + refinement
+  const auto s1 = summary(one), s2 = summary(two);
+  EXPECT_EQ(s1["groups"].get<int>(), 1);
+  EXPECT_EQ(s2["groups"].get<int>(), 2);
+  const auto per = s2["runs_per_group"].get<std::vector<long>>();
+  ASSERT_EQ(per.size(), 2u);
+  EXPECT_GT(per[0], 0);
+  EXPECT_GT(per[1], 0);
+  EXPECT_EQ(per[0] + per[1], s2["evaluations"].get<long>());
+  EXPECT_EQ(s1["flutter_speed_index"], s2["flutter_speed_index"]);
+  // Each run wrote its response once, in its own folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(two / "runs"), fs::directory_iterator{}),
+            s2["evaluations"].get<long>());
+
+  const fs::path bad = scratch("flutter_bad");
+  EXPECT_EQ(
+      mpirun(2, args + bad.string() + " --case-set multigrid.levels=6", bad.string() + ".log"), 2);
+  const std::string log = slurp(bad.string() + ".log");
+  EXPECT_NE(log.find("coupled run at M"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(bad / "summary.json"));
 }
 
 // Forces of a decomposed run against the serial run: 1e-12 relative is the

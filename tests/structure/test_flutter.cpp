@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "structure/flutter.hpp"
 
 using namespace osprey::structure;
@@ -73,6 +74,93 @@ TEST(FlutterSearch, FindsEverySignChange) {
                   res.points[k].frequency_ratio / (res.points[k].vf * std::sqrt(60.0)), 1e-12);
     }
   }
+}
+
+namespace {
+
+// Records the batches the search hands to the model.
+class BatchRecorder : public CubicEigenModel {
+ public:
+  std::vector<std::vector<MachVf>> batches;
+  int single = 0;
+  StabilityEvaluation evaluate(double mach, double vf) override {
+    ++single;
+    StabilityEvaluation e = CubicEigenModel::evaluate(mach, vf);
+    // A Mach dependence, so that mixing up the Mach numbers of a batch shows.
+    for (auto& l : e.eigenvalues) l += std::complex<double>(0.0, mach);
+    return e;
+  }
+  std::vector<StabilityEvaluation> evaluate_all(const std::vector<MachVf>& points) override {
+    batches.push_back(points);
+    return AeroModel::evaluate_all(points);
+  }
+};
+
+}  // namespace
+
+// A parallel model gets every independent evaluation at once: the sweeps of all
+// Mach numbers in one batch, then one evaluation of every open bracket per
+// round; the points are those of separate searches at each Mach number.
+TEST(FlutterSearch, BatchesIndependentEvaluations) {
+  FlutterSearchOptions o;
+  o.vf_min = 0.2;
+  o.vf_max = 3.0;
+  o.n_sweep = 12;
+  o.refine = RefineMethod::Secant;
+  o.vf_tolerance = 1e-9;
+  BatchRecorder all;
+  const std::vector<double> machs = {0.7, 0.8};
+  const std::vector<FlutterSearchResult> res = find_flutter_boundary(all, machs, o);
+  ASSERT_EQ(res.size(), 2u);
+  ASSERT_GE(all.batches.size(), 2u);
+  ASSERT_EQ(all.batches[0].size(), 24u);  // both sweeps
+  EXPECT_EQ(all.batches[0][11].mach, 0.7);
+  EXPECT_EQ(all.batches[0][12].mach, 0.8);
+  EXPECT_EQ(all.batches[1].size(), 6u);  // three brackets at each Mach number
+  size_t total = 0;
+  for (size_t b = 0; b < all.batches.size(); ++b) {
+    total += all.batches[b].size();
+    if (b > 0) {
+      EXPECT_LE(all.batches[b].size(), all.batches[b - 1].size());
+    }
+  }
+  EXPECT_EQ(total, res[0].samples.size() + res[1].samples.size());
+  EXPECT_EQ(static_cast<size_t>(all.single), total);
+  for (size_t m = 0; m < machs.size(); ++m) {
+    BatchRecorder one;
+    const FlutterSearchResult r = find_flutter_points(one, machs[m], o);
+    ASSERT_EQ(r.points.size(), 3u);
+    ASSERT_EQ(res[m].points.size(), 3u);
+    EXPECT_EQ(r.samples.size(), res[m].samples.size());
+    for (size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(res[m].points[k].vf, r.points[k].vf);
+      EXPECT_EQ(res[m].points[k].iterations, r.points[k].iterations);
+      EXPECT_NEAR(res[m].points[k].frequency_ratio, 1.0 + machs[m] + res[m].points[k].vf, 1e-6);
+    }
+  }
+}
+
+// Explicit sweep points bracket the three roots with six evaluations; points
+// that do not ascend are refused.
+TEST(FlutterSearch, ExplicitSweepPoints) {
+  CubicEigenModel model;
+  FlutterSearchOptions o;
+  o.vf_sweep = {0.3, 0.7, 1.3, 1.8, 2.2, 2.9};
+  o.refine = RefineMethod::Interpolate;
+  const FlutterSearchResult res = find_flutter_points(model, 0.8, o);
+  EXPECT_EQ(res.samples.size(), 6u);
+  ASSERT_EQ(res.points.size(), 3u);
+  EXPECT_EQ(res.points[0].vf_lo, 0.3);
+  EXPECT_EQ(res.points[0].vf_hi, 0.7);
+  EXPECT_EQ(res.points[2].vf_lo, 2.2);
+  EXPECT_FALSE(res.points[1].onset);
+  o.refine = RefineMethod::Secant;
+  o.vf_tolerance = 1e-10;
+  const FlutterSearchResult fine = find_flutter_points(model, 0.8, o);
+  ASSERT_EQ(fine.points.size(), 3u);
+  EXPECT_NEAR(fine.points[1].vf, 1.5, 1e-8);
+  o.vf_sweep = {0.3, 0.3, 1.0};
+  EXPECT_THROW(find_flutter_points(model, 0.8, o), osprey::InputError);
 }
 
 TEST(FlutterSearch, WorksFromTimeDomainResponses) {
