@@ -172,6 +172,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
   std::vector<st::StabilityEvaluation> out(points.size());
   std::vector<int> seen(points.size(), 0);
   Failure first = Failure::None;
+  long first_k = n;
   std::string first_error;
   const std::vector<std::string> all = ens.all_gather(mine.bytes());
   for (size_t r = 0; r < all.size(); ++r) {
@@ -183,19 +184,19 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       const long k = unpack(u, e, f, err);
       if (k < 0 || k >= n || seen[k]++) throw std::logic_error("flutter-boundary: bad batch index");
       runs_per_group_[r / ens.group_size()] += 1;  // world rank r leads group r / group_size
-      if (f != Failure::None && first == Failure::None) {
+      if (f != Failure::None && k < first_k) {
         char where[96];
         std::snprintf(where, sizeof where, "coupled run at M %.6g, V_F %.6g: ", points[k].mach,
                       points[k].vf);
-        first = f, first_error = where + err;
+        first = f, first_k = k, first_error = where + err;
       }
       out[k] = std::move(e);
     }
   }
   for (long k = 0; k < n; ++k)
     if (!seen[k]) throw std::logic_error("flutter-boundary: an evaluation of the batch is missing");
-  // Every rank throws the same error, so all leave the search together, as the
-  // serial search leaves at its first failed run.
+  // Every rank throws the error of the batch's first failed run, so all leave
+  // the search together, as the serial search leaves at its first failed run.
   if (first != Failure::None) rethrow(first, first_error);
   return out;
 }

@@ -84,7 +84,8 @@ void run_analyze(const AnalyzeOptions& o) {
 
   std::cout << "growth rate " << s.growth_rate << " per unit tau (tau0 " << s.fit.tau0 << ", "
             << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << "), omega/omega_alpha "
-            << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "") << "\n"
+            << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "")
+            << (s.saturated ? ", saturated" : "") << "\n"
             << "wrote " << out << "/summary.json\n";
   if (!o.no_plots)
     run_plot_script("plot_response.py",

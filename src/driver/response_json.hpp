@@ -32,6 +32,7 @@ inline void add_response_summary(nlohmann::json& j, const structure::ResponseSum
   j["lco_h_over_b"] = json_number(s.lco_h_over_b);
   j["lco_alpha_deg"] = json_number(s.lco_alpha_deg);
   j["time_to_lco"] = json_number(s.time_to_lco);
+  j["saturated"] = s.saturated;
   j["tau0"] = json_number(s.fit.tau0);
   j["h0"] = json_number(s.fit.h0);
   j["fit_prefactor"] = json_number(s.fit.prefactor);

@@ -219,10 +219,10 @@ GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0, dou
   return f;
 }
 
-double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0) {
+double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0, double tau_end) {
   std::vector<double> t;
   for (auto& p : peaks)
-    if (p.tau >= tau0 - 1e-12 * std::abs(tau0)) t.push_back(p.tau);
+    if (p.tau >= tau0 - 1e-12 * std::abs(tau0) && p.tau < tau_end) t.push_back(p.tau);
   if (t.size() < 3) return kNaN;
   double m = static_cast<double>(t.size()), sk = 0, st = 0, skk = 0, skt = 0;
   for (size_t k = 0; k < t.size(); ++k) {
@@ -371,9 +371,55 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
                         std::to_string(tau_lco) + ")");
     }
   }
+  // Growth that saturated early into a large, irregular motion (no regular limit
+  // cycle): from tau0 the |h/b| peaks rose monotonically by more than a factor 2
+  // to the largest peak of the record, and no later peak reached it again. A fit
+  // through the whole window mixes the growth with the saturated motion and can
+  // even come out negative (a violently unstable case classed as stable); fit the
+  // growing phase, extended back towards the release while the peaks still rose
+  // when it holds fewer than 3 peaks, if it is exponential (R^2 >= 0.9). Limit: a
+  // beat of two decaying modes of close frequencies that starts at its minimum
+  // looks the same over its first rise; the note names the window fitted.
+  double fit_end = s.fit.tau_end;
+  if (!s.lco && !(s.fit.ok && s.fit.growth_rate > 0.0)) {
+    size_t k0 = 0;
+    while (k0 < s.peaks.size() && s.peaks[k0].tau < tau0 - 1e-12 * std::abs(tau0)) ++k0;
+    size_t km = k0;
+    for (size_t k = k0; k < s.peaks.size(); ++k)
+      if (std::abs(s.peaks[k].value) > std::abs(s.peaks[km].value)) km = k;
+    // A genuine maximum (at least 3 smaller peaks follow), reached by a monotone rise.
+    bool rising = km > k0 && km + 3 < s.peaks.size() &&
+                  std::abs(s.peaks[km].value) > 2.0 * std::abs(s.peaks[k0].value);
+    for (size_t k = k0; rising && k < km; ++k)
+      rising = std::abs(s.peaks[k + 1].value) > std::abs(s.peaks[k].value);
+    if (rising) {
+      size_t ks = k0;
+      while (km - ks + 1 < 3 && ks > 0 &&
+             std::abs(s.peaks[ks - 1].value) < std::abs(s.peaks[ks].value))
+        --ks;
+      const double end =
+          km + 1 < s.peaks.size() ? s.peaks[km + 1].tau : std::numeric_limits<double>::infinity();
+      const GrowthFit g = fit_growth(s.peaks, s.peaks[ks].tau, opt.h0, end);
+      if (g.ok && g.r_squared >= 0.9) {
+        char note[256];
+        std::snprintf(note, sizeof note,
+                      "|h/b| grew by a factor %.3g to its largest peak at tau = %.6g and "
+                      "saturated: growth rate fitted over the growing phase (tau %.6g to %.6g)",
+                      std::abs(s.peaks[km].value) / std::abs(s.peaks[ks].value), s.peaks[km].tau,
+                      s.peaks[ks].tau, s.peaks[km].tau);
+        s.notes.push_back(note);
+        s.fit = g;
+        s.saturated = true;
+        fit_end = end;
+      }
+    }
+  }
   if (!s.fit.ok) s.notes.push_back("fewer than 3 peaks of |h/b| after tau0: no growth rate");
   s.growth_rate = s.fit.growth_rate;
-  s.frequency_ratio = frequency_from_peaks(s.peaks, tau0);
+  // The frequency of the phase the growth rate describes (all peaks from tau0 unless
+  // the motion saturated).
+  s.frequency_ratio = s.saturated ? frequency_from_peaks(s.peaks, s.fit.tau0, fit_end)
+                                  : frequency_from_peaks(s.peaks, tau0);
   std::vector<double> hrel(r.h_over_b);
   for (double& v : hrel) v -= s.reference_h_over_b;
   {

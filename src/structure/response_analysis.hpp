@@ -45,8 +45,10 @@ struct GrowthFit {
 GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0,
                      double tau_end = std::numeric_limits<double>::infinity());
 
-// omega from the half-cycle spacing (least squares of peak time against index), NaN if < 3 peaks.
-double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0);
+// omega from the half-cycle spacing (least squares of peak time against index) of the
+// peaks at tau0 <= tau < tau_end, NaN if < 3 peaks.
+double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0,
+                            double tau_end = std::numeric_limits<double>::infinity());
 // omega at the largest peak of the Hann-windowed periodogram of y - mean for tau >= tau0,
 // refined by maximising the windowed Fourier sum between bins; NaN if < 16 samples.
 double frequency_from_spectrum(const std::vector<double>& tau, const std::vector<double>& y,
@@ -82,6 +84,9 @@ struct ResponseSummary {
   double lco_h_over_b = std::numeric_limits<double>::quiet_NaN();  // amplitude (half peak-to-peak)
   double lco_alpha_deg = std::numeric_limits<double>::quiet_NaN();
   double time_to_lco = std::numeric_limits<double>::quiet_NaN();  // from free_from
+  // The envelope grew to its largest peak and then stayed below it without a regular
+  // limit cycle (large, irregular motion): the fit covers the growing phase only.
+  bool saturated = false;
   std::vector<Peak> peaks;  // of h/b - reference, tau >= free_from
   std::vector<PoleEstimate> modes_eta1, modes_eta2;
   std::vector<std::string> notes;  // why something could not be determined

@@ -198,6 +198,37 @@ TEST(ResponseAnalysis, GrowthRateBeforeTheLimitCycle) {
   EXPECT_LT(whole.growth_rate, 0.5 * a);
 }
 
+// A violently unstable response that saturates within the transient into a
+// large irregular motion (the CFD Lee-Price-Wong section at M 0.3, V_F 0.7,
+// docs/unsteady.md): the whole-window fit from tau0 is negative, so the
+// response would be classed stable; the growth-phase fit recovers the rate.
+// Envelope 1e-3 e^{a t} up to 0.6, then a wandering 0.1-0.35.
+TEST(ResponseAnalysis, GrowthThatSaturatesInTheTransient) {
+  const double a = 0.15, w = 0.5;
+  ResponseSeries r = synthetic(a, w, 2 * M_PI / w / 200, 250.0, [](double t, double a, double w) {
+    const double ts = std::log(600.0) / a;
+    const double env =
+        t < ts ? 1e-3 * std::exp(a * t) : 0.6 * (0.375 + 0.2 * std::cos(0.23 * (t - ts) + 1.3));
+    return env * std::sin(w * t + 0.3);
+  });
+  ResponseSummary s = analyze_response(r);
+  EXPECT_FALSE(s.lco);
+  ASSERT_TRUE(s.saturated);
+  EXPECT_NEAR(s.growth_rate / a, 1.0, 1e-3);
+  EXPECT_NEAR(s.frequency_ratio / w, 1.0, 1e-3);
+  EXPECT_EQ(s.classification, "unstable_about_original");
+  EXPECT_GE(s.fit.n_peaks, 3);
+  // tau0 of the automatic window: 2 cycles after the first peak.
+  const GrowthFit whole = fit_growth(s.peaks, s.peaks[4].tau, 0.0);
+  std::printf("growth phase: %.6f (%d peaks from tau %.3f); whole window: %.6f (%d peaks)\n",
+              s.growth_rate, s.fit.n_peaks, s.fit.tau0, whole.growth_rate, whole.n_peaks);
+  EXPECT_LT(whole.growth_rate, 0.0);
+  // A decaying response is left alone.
+  ResponseSummary d = analyze_response(synthetic(-0.02, w, 2 * M_PI / w / 200, 250.0));
+  EXPECT_FALSE(d.saturated);
+  EXPECT_NEAR(d.growth_rate, -0.02, 1e-5);
+}
+
 TEST(ResponseCsv, ErrorsNameTheProblem) {
   auto msg = [](const std::string& text) {
     try {
