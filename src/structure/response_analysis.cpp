@@ -277,6 +277,50 @@ double frequency_from_spectrum(const std::vector<double>& tau, const std::vector
   return 0.5 * (lo + hi);
 }
 
+namespace {
+
+// Growth that saturated early into a large, irregular motion (no regular limit
+// cycle): from tau0 the |h/b| peaks rose monotonically by more than a factor 4
+// (beyond what a transient exchange between the modes gives), and the at least
+// 3 peaks after the end of the rise stay below 1.5 times its last peak (the
+// envelope stopped growing). A fit through the whole window mixes the growth
+// with the saturated motion: it comes out near zero or even negative (a
+// violently unstable case classed as neutral or stable). Returns the fit of the
+// rise (extended back towards the release while the peaks rose there, when it
+// holds fewer than 3 peaks or less than the factor 4) if it is exponential
+// (R^2 >= 0.9); not ok otherwise.
+// Limit: a beat of two decaying modes of close frequencies that starts at its
+// minimum looks the same over its first rise; the note names the window fitted.
+GrowthFit saturated_growth(const std::vector<Peak>& p, double tau0, double h0, std::string& note) {
+  size_t k0 = 0;
+  while (k0 < p.size() && p[k0].tau < tau0 - 1e-12 * std::abs(tau0)) ++k0;
+  size_t ke = k0;
+  while (ke + 1 < p.size() && std::abs(p[ke + 1].value) > std::abs(p[ke].value)) ++ke;
+  if (ke + 3 >= p.size()) return {};
+  double later = 0.0;
+  for (size_t k = ke + 1; k < p.size(); ++k) later = std::max(later, std::abs(p[k].value));
+  if (later > 1.5 * std::abs(p[ke].value)) return {};
+  // Back into the skipped cycles (not the first half cycle after the release)
+  // while the peaks rose there too, as far as 3 peaks and the factor 4 need.
+  auto enough = [&](size_t ks) {
+    return ke - ks + 1 >= 3 && std::abs(p[ke].value) > 4.0 * std::abs(p[ks].value);
+  };
+  size_t ks = k0;
+  while (!enough(ks) && ks > 1 && std::abs(p[ks - 1].value) < std::abs(p[ks].value)) --ks;
+  if (!enough(ks)) return {};
+  GrowthFit g = fit_growth(p, p[ks].tau, h0, p[ke + 1].tau);
+  if (!g.ok || g.r_squared < 0.9) return {};
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "|h/b| grew by a factor %.3g until tau = %.6g and saturated: growth rate fitted "
+                "over the growing phase (tau %.6g to %.6g)",
+                std::abs(p[ke].value) / std::abs(p[ks].value), p[ke].tau, p[ks].tau, p[ke].tau);
+  note = b;
+  return g;
+}
+
+}  // namespace
+
 ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysisOptions& opt) {
   if (r.size() < 3) throw InputError("response analysis: fewer than 3 samples");
   ResponseSummary s;
@@ -371,54 +415,34 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
                         std::to_string(tau_lco) + ")");
     }
   }
-  // Growth that saturated early into a large, irregular motion (no regular limit
-  // cycle): from tau0 the |h/b| peaks rose monotonically by more than a factor 2
-  // to the largest peak of the record, and no later peak reached it again. A fit
-  // through the whole window mixes the growth with the saturated motion and can
-  // even come out negative (a violently unstable case classed as stable); fit the
-  // growing phase, extended back towards the release while the peaks still rose
-  // when it holds fewer than 3 peaks, if it is exponential (R^2 >= 0.9). Limit: a
-  // beat of two decaying modes of close frequencies that starts at its minimum
-  // looks the same over its first rise; the note names the window fitted.
+  // Growth that saturated early into a large, irregular motion (saturated_growth).
+  // The growth from the original equilibrium is seen in the peaks about zero even
+  // when the late motion is centred elsewhere (about a new centre the small early
+  // oscillations do not even cross the reference).
   double fit_end = s.fit.tau_end;
-  if (!s.lco && !(s.fit.ok && s.fit.growth_rate > 0.0)) {
-    size_t k0 = 0;
-    while (k0 < s.peaks.size() && s.peaks[k0].tau < tau0 - 1e-12 * std::abs(tau0)) ++k0;
-    size_t km = k0;
-    for (size_t k = k0; k < s.peaks.size(); ++k)
-      if (std::abs(s.peaks[k].value) > std::abs(s.peaks[km].value)) km = k;
-    // A genuine maximum (at least 3 smaller peaks follow), reached by a monotone rise.
-    bool rising = km > k0 && km + 3 < s.peaks.size() &&
-                  std::abs(s.peaks[km].value) > 2.0 * std::abs(s.peaks[k0].value);
-    for (size_t k = k0; rising && k < km; ++k)
-      rising = std::abs(s.peaks[k + 1].value) > std::abs(s.peaks[k].value);
-    if (rising) {
-      size_t ks = k0;
-      while (km - ks + 1 < 3 && ks > 0 &&
-             std::abs(s.peaks[ks - 1].value) < std::abs(s.peaks[ks].value))
-        --ks;
-      const double end =
-          km + 1 < s.peaks.size() ? s.peaks[km + 1].tau : std::numeric_limits<double>::infinity();
-      const GrowthFit g = fit_growth(s.peaks, s.peaks[ks].tau, opt.h0, end);
-      if (g.ok && g.r_squared >= 0.9) {
-        char note[256];
-        std::snprintf(note, sizeof note,
-                      "|h/b| grew by a factor %.3g to its largest peak at tau = %.6g and "
-                      "saturated: growth rate fitted over the growing phase (tau %.6g to %.6g)",
-                      std::abs(s.peaks[km].value) / std::abs(s.peaks[ks].value), s.peaks[km].tau,
-                      s.peaks[ks].tau, s.peaks[km].tau);
-        s.notes.push_back(note);
-        s.fit = g;
-        s.saturated = true;
-        fit_end = end;
-      }
+  const std::vector<Peak>* fit_peaks = &s.peaks;
+  if (!s.lco) {
+    std::string note;
+    GrowthFit g = saturated_growth(s.peaks, tau0, opt.h0, note);
+    if (!g.ok && s.new_equilibrium) {
+      double t0 = opt.tau0;
+      const size_t skip = static_cast<size_t>(std::max(0, 2 * opt.skip_cycles));
+      if (std::isnan(t0)) t0 = peaks0.size() > skip ? peaks0[skip].tau : free_from;
+      g = saturated_growth(peaks0, t0, opt.h0, note);
+      if (g.ok) fit_peaks = &peaks0, note += " (peaks about the original equilibrium)";
+    }
+    if (g.ok) {
+      s.notes.push_back(note);
+      s.fit = g;
+      s.saturated = true;
+      fit_end = g.tau_end;
     }
   }
   if (!s.fit.ok) s.notes.push_back("fewer than 3 peaks of |h/b| after tau0: no growth rate");
   s.growth_rate = s.fit.growth_rate;
   // The frequency of the phase the growth rate describes (all peaks from tau0 unless
   // the motion saturated).
-  s.frequency_ratio = s.saturated ? frequency_from_peaks(s.peaks, s.fit.tau0, fit_end)
+  s.frequency_ratio = s.saturated ? frequency_from_peaks(*fit_peaks, s.fit.tau0, fit_end)
                                   : frequency_from_peaks(s.peaks, tau0);
   std::vector<double> hrel(r.h_over_b);
   for (double& v : hrel) v -= s.reference_h_over_b;

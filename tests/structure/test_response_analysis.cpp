@@ -223,6 +223,24 @@ TEST(ResponseAnalysis, GrowthThatSaturatesInTheTransient) {
   std::printf("growth phase: %.6f (%d peaks from tau %.3f); whole window: %.6f (%d peaks)\n",
               s.growth_rate, s.fit.n_peaks, s.fit.tau0, whole.growth_rate, whole.n_peaks);
   EXPECT_LT(whole.growth_rate, 0.0);
+  // The same growth saturating about a new centre (h/b 0.1): about that centre
+  // the small early oscillations do not cross the reference, so the growth is
+  // fitted on the peaks about the original equilibrium.
+  ResponseSeries rn = synthetic(a, w, 2 * M_PI / w / 200, 250.0, [](double t, double a, double w) {
+    const double ts = std::log(600.0) / a;
+    if (t < ts) return 1e-3 * std::exp(a * t) * std::sin(w * t + 0.3);
+    const double c = 0.1 * (1.0 - std::exp(-(t - ts) / 10.0));
+    return c + 0.6 * (0.375 + 0.2 * std::cos(0.23 * (t - ts) + 1.3)) * std::sin(w * t + 0.3);
+  });
+  ResponseSummary sn = analyze_response(rn);
+  EXPECT_TRUE(sn.new_equilibrium);
+  ASSERT_TRUE(sn.saturated);
+  EXPECT_NEAR(sn.growth_rate / a, 1.0, 1e-3);
+  EXPECT_EQ(sn.classification, "unstable_about_new");
+  bool about_original = false;
+  for (const auto& n : sn.notes)
+    about_original |= n.find("original equilibrium") != std::string::npos;
+  EXPECT_TRUE(about_original);
   // A decaying response is left alone.
   ResponseSummary d = analyze_response(synthetic(-0.02, w, 2 * M_PI / w / 200, 250.0));
   EXPECT_FALSE(d.saturated);
