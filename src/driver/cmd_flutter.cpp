@@ -105,7 +105,8 @@ void run_flutter(const FlutterCliOptions& o) {
 
   std::string out = o.out.empty() ? "out/" + fs::path(o.file).stem().string() : o.out;
   std::error_code ec;
-  if (root) fs::create_directories(out, ec);
+  // On every rank, so that all see the same error before the collective set-up.
+  fs::create_directories(out, ec);
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
   auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
