@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Wall time of one strongly coupled real time step (inner multigrid cycles and
 # structure updates included) and of a whole V_F run of the Isogai case,
-# written as JSON to perf/results/unsteady_<case>_<threads>t.json.
+# written as JSON (with the commit and the device) to
+# perf/results/unsteady_<case>_<threads>t.json.
 #
 # usage: perf/unsteady_timing.sh [CASE.toml] [STEPS] [--full]
 #   CASE   default inputs/isogai_euler_m0825_vf060.toml
@@ -29,13 +30,16 @@ if [[ $full == --full ]]; then
   OMP_NUM_THREADS=$t OMP_PROC_BIND=spread OMP_PLACES=threads "$bin" run "$case" -o "$work/full" --quiet \
     --set output.plots=false
 fi
-/usr/bin/python3 - "$work" "$case" "$t" "perf/results/unsteady_${name}_${t}t.json" "$bin" <<'PY'
+/usr/bin/python3 - "$work" "$case" "$t" "perf/results/unsteady_${name}_${t}t.json" "$bin" \
+  "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" \
+  "$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)" <<'PY'
 import json, os, re, sys
-work, case, threads, out, binary = sys.argv[1:6]
+work, case, threads, out, binary, commit, cpu = sys.argv[1:8]
 s = json.load(open(os.path.join(work, "short", "summary.json")))
 steady_s = s["wall_seconds"] - s["loop_seconds"]
 per_step = s["seconds_per_step"]
-res = {"case": case, "threads": int(threads), "cells": s["cells"],
+res = {"case": case, "commit": commit, "device": f"CPU {cpu}, OpenMP {threads} thread(s)",
+       "threads": int(threads), "cells": s["cells"],
        "multigrid_levels": s["multigrid_levels"],
        "seconds_per_coupled_step": per_step,
        "inner_cycles_per_step": s["inner_cycles_mean"],
