@@ -2,9 +2,9 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -26,62 +26,6 @@ std::string exact(double v) {
   return b;
 }
 
-// The bytes of one finished evaluation of a batch, for the exchange between
-// groups: its index, the evaluation (the response bit for bit) or the error.
-class Packer {
- public:
-  template <class T>
-  void put(const T& v) {
-    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void put(const std::vector<double>& v) {
-    put(static_cast<long long>(v.size()));
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
-  }
-  void put(const std::string& v) {
-    put(static_cast<long long>(v.size()));
-    out_ += v;
-  }
-  std::string& bytes() { return out_; }
-
- private:
-  std::string out_;
-};
-
-class Unpacker {
- public:
-  explicit Unpacker(const std::string& b) : b_(b) {}
-  bool done() const { return at_ >= b_.size(); }
-  template <class T>
-  void get(T& v) {
-    need(sizeof v);
-    std::memcpy(&v, b_.data() + at_, sizeof v);
-    at_ += sizeof v;
-  }
-  void get(std::vector<double>& v) {
-    long long n = 0;
-    get(n);
-    need(static_cast<size_t>(n) * sizeof(double));
-    v.resize(static_cast<size_t>(n));
-    if (n > 0) std::memcpy(v.data(), b_.data() + at_, v.size() * sizeof(double));
-    at_ += v.size() * sizeof(double);
-  }
-  void get(std::string& v) {
-    long long n = 0;
-    get(n);
-    need(static_cast<size_t>(n));
-    v = b_.substr(at_, static_cast<size_t>(n));
-    at_ += v.size();
-  }
-
- private:
-  void need(size_t n) const {
-    if (at_ + n > b_.size()) throw std::logic_error("flutter-boundary: truncated batch results");
-  }
-  const std::string& b_;
-  size_t at_ = 0;
-};
-
 // What went wrong in a run, so that every rank rethrows the same kind of error.
 enum class Failure : int { None, Input, Divergence, Io, Other };
 
@@ -98,31 +42,30 @@ enum class Failure : int { None, Input, Divergence, Io, Other };
   }
 }
 
-void pack(Packer& p, long index, const st::StabilityEvaluation& e, Failure f,
-          const std::string& error) {
-  p.put(index);
-  p.put(static_cast<int>(f));
-  p.put(error);
-  p.put(e.mach), p.put(e.vf), p.put(e.free_from), p.put(e.has_response);
-  const st::ResponseSeries& r = e.response;
-  p.put(r.has_eta), p.put(r.has_loads);
-  for (const auto* v : {&r.tau, &r.h_over_b, &r.alpha_deg, &r.eta1, &r.eta2, &r.cl, &r.cm, &r.cd})
-    p.put(*v);
+// One finished evaluation of a batch, for the exchange between groups: its
+// index, the failure or the evaluation in the exact state text (the response
+// bit for bit).
+nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
+                    const std::string& error) {
+  st::StateWriter w;
+  w.put("mach", e.mach);
+  w.put("vf", e.vf);
+  w.put("free_from", e.free_from);
+  w.put("has_response", static_cast<long long>(e.has_response));
+  st::write_response_state(w, e.response);
+  return {{"index", index}, {"failure", static_cast<int>(f)}, {"error", error}, {"state", w.str()}};
 }
 
-long unpack(Unpacker& u, st::StabilityEvaluation& e, Failure& f, std::string& error) {
-  long index = 0;
-  int fi = 0;
-  u.get(index);
-  u.get(fi);
-  f = static_cast<Failure>(fi);
-  u.get(error);
-  u.get(e.mach), u.get(e.vf), u.get(e.free_from), u.get(e.has_response);
-  st::ResponseSeries& r = e.response;
-  u.get(r.has_eta), u.get(r.has_loads);
-  for (auto* v : {&r.tau, &r.h_over_b, &r.alpha_deg, &r.eta1, &r.eta2, &r.cl, &r.cm, &r.cd})
-    u.get(*v);
-  return index;
+long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std::string& error) {
+  f = static_cast<Failure>(j.at("failure").get<int>());
+  error = j.at("error").get<std::string>();
+  st::StateReader r(j.at("state").get<std::string>(), "flutter-boundary batch");
+  e.mach = r.real("mach");
+  e.vf = r.real("vf");
+  e.free_from = r.real("free_from");
+  e.has_response = r.integer("has_response") != 0;
+  e.response = st::read_response_state(r);
+  return j.at("index").get<long>();
 }
 
 }  // namespace
@@ -148,7 +91,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
     const std::vector<st::MachVf>& points) {
   Ensemble& ens = *ensemble_;
   ens.restart();
-  Packer mine;
+  nlohmann::json mine = nlohmann::json::array();
   const long n = static_cast<long>(points.size());
   for (long k = ens.next(); k < n; k = ens.next()) {
     st::StabilityEvaluation e;
@@ -167,21 +110,23 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       f = Failure::Other, err = x.what();
     }
     // The group's root speaks for the group (its ranks hold the same response).
-    if (ens.group_root()) pack(mine, k, e, f, err);
+    if (ens.group_root()) mine.push_back(pack(k, e, f, err));
   }
   std::vector<st::StabilityEvaluation> out(points.size());
   std::vector<int> seen(points.size(), 0);
   Failure first = Failure::None;
   long first_k = n;
   std::string first_error;
-  const std::vector<std::string> all = ens.all_gather(mine.bytes());
+  const std::vector<std::string> all = ens.all_gather(
+      ens.group_root() ? mine.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+                       : std::string());
   for (size_t r = 0; r < all.size(); ++r) {
-    Unpacker u(all[r]);
-    while (!u.done()) {
+    if (all[r].empty()) continue;  // not a group leader
+    for (const nlohmann::json& item : nlohmann::json::parse(all[r])) {
       st::StabilityEvaluation e;
       Failure f = Failure::None;
       std::string err;
-      const long k = unpack(u, e, f, err);
+      const long k = unpack(item, e, f, err);
       if (k < 0 || k >= n || seen[k]++) throw std::logic_error("flutter-boundary: bad batch index");
       runs_per_group_[r / ens.group_size()] += 1;  // world rank r leads group r / group_size
       if (f != Failure::None && k < first_k) {

@@ -297,17 +297,6 @@ void set_field(const Field4& f, const std::string& bytes, const std::string& wha
   Kokkos::deep_copy(f.view(), h);
 }
 
-void put_series(st::StateWriter& w, const std::string& key, const std::vector<double>& v) {
-  w.put(key + ".n", static_cast<long long>(v.size()));
-  for (double x : v) w.put(key, x);
-}
-std::vector<double> get_series(st::StateReader& r, const std::string& key) {
-  const long long n = r.integer(key + ".n");
-  std::vector<double> v(static_cast<size_t>(n));
-  for (auto& x : v) x = r.real(key);
-  return v;
-}
-
 }  // namespace
 
 void UnsteadyRun::write_checkpoint(const std::string& path) const {
@@ -323,16 +312,7 @@ void UnsteadyRun::write_checkpoint(const std::string& path) const {
   const st::RigidGridMotion& g = flow_.motion();
   for (double v : {g.theta, g.theta_dot, g.dx, g.dy, g.vx, g.vy}) meta.put("grid", v);
   st::StateWriter resp;
-  resp.put("has_eta", static_cast<long long>(response_.has_eta));
-  resp.put("has_loads", static_cast<long long>(response_.has_loads));
-  put_series(resp, "tau", response_.tau);
-  put_series(resp, "h_over_b", response_.h_over_b);
-  put_series(resp, "alpha_deg", response_.alpha_deg);
-  put_series(resp, "eta1", response_.eta1);
-  put_series(resp, "eta2", response_.eta2);
-  put_series(resp, "cl", response_.cl);
-  put_series(resp, "cm", response_.cm);
-  put_series(resp, "cd", response_.cd);
+  st::write_response_state(resp, response_);
   st::StateWriter solver;
   solver.put("model", model_name(s_.options().viscous.model));
   solver.put("iterations", static_cast<long long>(s_.iterations()));
@@ -428,16 +408,7 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   flow_.move(g);
   model_->restore(rec["structure"]);
   st::StateReader resp(rec["response"], path);
-  response_.has_eta = resp.integer("has_eta") != 0;
-  response_.has_loads = resp.integer("has_loads") != 0;
-  response_.tau = get_series(resp, "tau");
-  response_.h_over_b = get_series(resp, "h_over_b");
-  response_.alpha_deg = get_series(resp, "alpha_deg");
-  response_.eta1 = get_series(resp, "eta1");
-  response_.eta2 = get_series(resp, "eta2");
-  response_.cl = get_series(resp, "cl");
-  response_.cm = get_series(resp, "cm");
-  response_.cd = get_series(resp, "cd");
+  response_ = st::read_response_state(resp);
   steps_csv_ = rec["steps_csv"];
   // The drop_sa column follows the restored header: a checkpoint written
   // before the column existed continues its steps.csv without it.

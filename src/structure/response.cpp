@@ -156,4 +156,48 @@ ResponseSeries parse_response_csv(const std::string& text, const std::string& na
   return r;
 }
 
+namespace {
+
+void put_series(StateWriter& w, const std::string& key, const std::vector<double>& v) {
+  w.put(key + ".n", static_cast<long long>(v.size()));
+  for (double x : v) w.put(key, x);
+}
+
+std::vector<double> get_series(StateReader& r, const std::string& key) {
+  const long long n = r.integer(key + ".n");
+  std::vector<double> v(static_cast<size_t>(n));
+  for (auto& x : v) x = r.real(key);
+  return v;
+}
+
+}  // namespace
+
+void write_response_state(StateWriter& w, const ResponseSeries& r) {
+  w.put("has_eta", static_cast<long long>(r.has_eta));
+  w.put("has_loads", static_cast<long long>(r.has_loads));
+  put_series(w, "tau", r.tau);
+  put_series(w, "h_over_b", r.h_over_b);
+  put_series(w, "alpha_deg", r.alpha_deg);
+  put_series(w, "eta1", r.eta1);
+  put_series(w, "eta2", r.eta2);
+  put_series(w, "cl", r.cl);
+  put_series(w, "cm", r.cm);
+  put_series(w, "cd", r.cd);
+}
+
+ResponseSeries read_response_state(StateReader& r) {
+  ResponseSeries s;
+  s.has_eta = r.integer("has_eta") != 0;
+  s.has_loads = r.integer("has_loads") != 0;
+  s.tau = get_series(r, "tau");
+  s.h_over_b = get_series(r, "h_over_b");
+  s.alpha_deg = get_series(r, "alpha_deg");
+  s.eta1 = get_series(r, "eta1");
+  s.eta2 = get_series(r, "eta2");
+  s.cl = get_series(r, "cl");
+  s.cm = get_series(r, "cm");
+  s.cd = get_series(r, "cd");
+  return s;
+}
+
 }  // namespace osprey::structure

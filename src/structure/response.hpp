@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "structure/coupling.hpp"
+#include "structure/state_io.hpp"
 
 namespace osprey::structure {
 
@@ -31,5 +32,11 @@ void write_response_csv(const std::string& path, const ResponseSeries& r);  // a
 // missing file or column, a non-number, tau not strictly increasing, fewer than 3 rows.
 ResponseSeries read_response_csv(const std::string& path);
 ResponseSeries parse_response_csv(const std::string& text, const std::string& name);
+
+// The series in the exact state text of state_io.hpp (bit for bit): the response
+// record of an unsteady checkpoint, and the responses a flutter-boundary batch
+// exchanges between MPI groups.
+void write_response_state(StateWriter& w, const ResponseSeries& r);
+ResponseSeries read_response_state(StateReader& r);
 
 }  // namespace osprey::structure
