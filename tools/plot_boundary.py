@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Flutter boundary over Mach for `osprey flutter-boundary` (aero = cfd).
 
-usage: plot_boundary.py BOUNDARY.csv OUT.png
+usage: plot_boundary.py BOUNDARY.csv [BOUNDARY.csv ...] OUT.png
 
 Flutter points (onset: filled, stable again above: open) against Mach, with
 the seed's inviscid Euler points of Isogai case A for comparison (SPEC §9, §11:
 V_F* = 0.483 at M 0.825; at M 0.875 unstable from 0.447, stable again from
-2.038, unstable from 2.59).
+2.038, unstable from 2.59). Several files (a boundary run as several
+invocations, one per group of Mach numbers) are drawn as one boundary; the
+lowest onset point of each Mach number is joined by a line.
 """
 import sys
 
@@ -20,23 +22,33 @@ SEED = [(0.825, 0.483, "onset"), (0.875, 0.447, "onset"), (0.875, 2.038, "recove
         (0.875, 2.59, "onset")]
 
 
+def read_points(path):
+    """(mach, vf, onset) rows of one boundary.csv; a missing or empty file has none."""
+    try:
+        d = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True, dtype=None,
+                                        encoding="utf-8"))
+    except (OSError, ValueError):
+        return []
+    if not d.size or not d.dtype.names:
+        return []
+    return [(float(m), float(v), k == "onset") for m, v, k in zip(d["mach"], d["vf"], d["kind"])]
+
+
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) < 3:
         print(__doc__, file=sys.stderr)
         return 2
+    rows = [r for path in argv[1:-1] for r in read_points(path)]
     fig, ax = plt.subplots(figsize=(7, 5))
-    try:
-        d = np.atleast_1d(np.genfromtxt(argv[1], delimiter=",", names=True, dtype=None,
-                                        encoding="utf-8"))
-        if d.size and d.dtype.names:
-            on = d["kind"] == "onset"
-            ax.plot(d["mach"][on], d["vf"][on], "o", color="C0", label="osprey, onset")
-            ax.plot(d["mach"][~on], d["vf"][~on], "o", mfc="none", color="C0",
-                    label="osprey, stable again")
-    except (OSError, ValueError):
-        pass
-    for m, v, k in SEED:
-        ax.plot(m, v, "s" if k == "onset" else "D", mfc="none" if k != "onset" else "C3",
+    if rows:
+        m, v, on = (np.array(c) for c in zip(*rows))
+        ax.plot(m[on], v[on], "o", color="C0", label="osprey, onset")
+        ax.plot(m[~on], v[~on], "o", mfc="none", color="C0", label="osprey, stable again")
+        first = sorted({mm: min(v[on & (m == mm)]) for mm in set(m[on])}.items())
+        if len(first) > 1:
+            ax.plot(*zip(*first), "-", color="C0", alpha=0.5)
+    for sm, sv, k in SEED:
+        ax.plot(sm, sv, "s" if k == "onset" else "D", mfc="none" if k != "onset" else "C3",
                 color="C3", label=None)
     ax.plot([], [], "s", color="C3", label="seed (Euler), onset")
     ax.plot([], [], "D", mfc="none", color="C3", label="seed, stable again")
@@ -45,7 +57,7 @@ def main(argv):
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(argv[2], dpi=110)
+    fig.savefig(argv[-1], dpi=110)
     return 0
 
 
