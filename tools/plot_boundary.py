@@ -23,9 +23,12 @@ SEED = [(0.825, 0.483, "onset"), (0.875, 0.447, "onset"), (0.875, 2.038, "recove
 
 
 def read_points(path):
-    """(mach, vf, onset) rows of one boundary.csv; a missing or empty file has none."""
+    """(mach, vf, onset) rows of one boundary.csv ('#' lines are comments); a
+    missing or empty file has none."""
     try:
-        d = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True, dtype=None,
+        with open(path, encoding="utf-8") as f:
+            lines = [ln for ln in f if not ln.startswith("#")]
+        d = np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True, dtype=None,
                                         encoding="utf-8"))
     except (OSError, ValueError):
         return []

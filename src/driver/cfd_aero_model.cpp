@@ -53,7 +53,11 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   w.put("free_from", e.free_from);
   w.put("has_response", static_cast<long long>(e.has_response));
   st::write_response_state(w, e.response);
-  return {{"index", index}, {"failure", static_cast<int>(f)}, {"error", error}, {"state", w.str()}};
+  return {{"index", index},
+          {"failure", static_cast<int>(f)},
+          {"error", error},
+          {"stopped", e.stopped},
+          {"state", w.str()}};
 }
 
 long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std::string& error) {
@@ -65,6 +69,7 @@ long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std
   e.free_from = r.real("free_from");
   e.has_response = r.integer("has_response") != 0;
   e.response = st::read_response_state(r);
+  e.stopped = j.at("stopped").get<std::string>();
   return j.at("index").get<long>();
 }
 
@@ -171,8 +176,18 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
   UnsteadyRun run(solver, section, motion, st::start_from_config(cfg), unsteady_settings(cfg));
   solver.full_multigrid_start();
   run.start(rc.max_iterations, rc.target_drop);
-  while (!run.done()) run.step();
   st::StabilityEvaluation e;
+  try {
+    while (!run.done()) run.step();
+  } catch (const DivergenceError& x) {
+    // A flow that breaks once the structure moves freely (an unstable response
+    // grown to large motions) ends this evaluation, not the search: the peaks
+    // up to the last good step are its growth rate (invalid with too few).
+    // One that breaks earlier (steady start, forced phase) is a set-up error.
+    const auto& tau = run.response().tau;
+    if (tau.empty() || !(tau.back() > run.free_from())) throw;
+    e.stopped = x.what();
+  }
   e.mach = mach;
   e.vf = vf;
   e.has_response = true;
@@ -191,7 +206,10 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
               << ", omega/omega_alpha " << a.frequency_ratio << ", " << run.steps_done()
-              << " steps, " << run.total_cycles() << " cycles, " << s << " s" << std::endl;
+              << " steps, " << run.total_cycles() << " cycles, " << s << " s";
+    if (!e.stopped.empty())
+      std::cout << " (diverged after the release: " << e.stopped << "; fitted up to there)";
+    std::cout << std::endl;
   }
   return e;
 }

@@ -147,7 +147,7 @@ void run_flutter(const FlutterCliOptions& o) {
   std::ostringstream sweep, pts;
   sweep.precision(12);
   pts.precision(12);
-  sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid\n";
+  sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid,diverged\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
@@ -161,7 +161,7 @@ void run_flutter(const FlutterCliOptions& o) {
     for (auto& s : res.samples)
       sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
             << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
-            << (s.valid ? 1 : 0) << "\n";
+            << (s.valid ? 1 : 0) << "," << (s.diverged ? 1 : 0) << "\n";
     for (auto& p : res.points) {
       pts << p.mach << "," << p.vf << "," << p.frequency_ratio << "," << p.kappa << ","
           << (p.onset ? "onset" : "recovery") << "," << p.vf_lo << "," << p.vf_hi << ","

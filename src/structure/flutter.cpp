@@ -64,6 +64,9 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.classification = r.classification;
     s.r_squared = r.fit.r_squared;
     s.n_peaks = r.fit.n_peaks;
+    // A run that diverged in its free response counts by the peaks it reached;
+    // with too few of them for a fit it is invalid and the search skips it.
+    s.diverged = !e.stopped.empty();
     s.valid = r.fit.ok;
   } else {
     throw InputError(
@@ -172,11 +175,16 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
   const std::vector<StabilitySample> sweep = eval(pts, mach_of, false);
 
   std::vector<Bracket> brackets;
+  // Brackets between consecutive valid sweep samples: an invalid one (no fit,
+  // e.g. a run that diverged before enough peaks) is stepped over.
   for (size_t m = 0; m < machs.size(); ++m)
-    for (size_t i = 0; i + 1 < ns; ++i) {
+    for (size_t i = 0, j; i < ns; i = j) {
+      for (j = i + 1; j < ns && !sweep[m * ns + j].valid; ++j) {
+      }
+      if (j >= ns) break;
       const StabilitySample& lo = sweep[m * ns + i];
-      const StabilitySample& hi = sweep[m * ns + i + 1];
-      if (!lo.valid || !hi.valid || is_stable(lo) == is_stable(hi)) continue;
+      const StabilitySample& hi = sweep[m * ns + j];
+      if (!lo.valid || is_stable(lo) == is_stable(hi)) continue;
       Bracket b;
       b.mach_index = m;
       b.lo = lo, b.hi = hi;

@@ -27,6 +27,9 @@ struct StabilityEvaluation {
   bool has_response = false;                      // time-domain models:
   ResponseSeries response;                        //   the coupled response
   double free_from = 0.0;                         //   end of the forced excitation
+  // Time-domain: why the run ended before its planned length (the flow diverged
+  // during the free response); the response ends at its last good step.
+  std::string stopped;
 };
 
 struct MachVf {
@@ -56,6 +59,7 @@ struct StabilitySample {
   std::string classification;  // response only
   double r_squared = std::numeric_limits<double>::quiet_NaN();
   int n_peaks = 0;
+  bool diverged = false;    // fitted on the response up to a divergence (evaluation.stopped)
   bool refinement = false;  // evaluated while refining a bracket (not in the sweep)
 };
 StabilitySample assess_stability(const StabilityEvaluation& e, double mu,

@@ -179,6 +179,49 @@ TEST(FlutterSearch, WorksFromTimeDomainResponses) {
 
 namespace {
 
+// The synthetic response, but the runs at V_F 0.8 and 1.6 "diverge": 0.8 right
+// after the start (too few peaks for a fit), 1.6 at tau 100 (about 12 peaks).
+class DivergingResponseModel : public SyntheticResponseModel {
+ public:
+  StabilityEvaluation evaluate(double mach, double vf) override {
+    StabilityEvaluation e = SyntheticResponseModel::evaluate(mach, vf);
+    const double end = vf == 0.8 ? 3.0 : vf == 1.6 ? 100.0 : 1e300;
+    if (end < e.response.tau.back()) {
+      size_t n = 0;
+      while (e.response.tau[n] <= end) ++n;
+      e.response.tau.resize(n), e.response.h_over_b.resize(n), e.response.alpha_deg.resize(n);
+      e.stopped = "diverged";
+    }
+    return e;
+  }
+};
+
+}  // namespace
+
+// A run that diverges in its free response ends that evaluation, not the
+// search: with enough peaks its growth rate counts, without it is invalid and
+// the bracket steps over it (here 0.4 .. 1.6 around the invalid 0.8).
+TEST(FlutterSearch, DivergedRunsCountByTheirPeaksOrAreSteppedOver) {
+  DivergingResponseModel model;
+  FlutterSearchOptions o;
+  o.vf_sweep = {0.4, 0.8, 1.6, 2.0};
+  o.vf_tolerance = 1e-8;
+  FlutterSearchResult res = find_flutter_points(model, 0.0, o);
+  ASSERT_GE(res.samples.size(), 4u);
+  EXPECT_TRUE(res.samples[1].diverged);
+  EXPECT_FALSE(res.samples[1].valid);
+  EXPECT_TRUE(res.samples[2].diverged);
+  ASSERT_TRUE(res.samples[2].valid);
+  EXPECT_NEAR(res.samples[2].growth_rate, 0.02 * (1.6 - 1.2), 1e-6);
+  EXPECT_FALSE(res.samples[0].diverged);
+  ASSERT_EQ(res.points.size(), 1u);
+  EXPECT_TRUE(res.points[0].onset);
+  EXPECT_TRUE(res.points[0].vf_lo >= 0.4 && res.points[0].vf_hi <= 1.6);
+  EXPECT_NEAR(res.points[0].vf, 1.2, 1e-7);
+}
+
+namespace {
+
 struct Comparison {
   double time_domain, eigen, freq_td, freq_eig;
   int evaluations;
