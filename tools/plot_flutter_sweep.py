@@ -5,7 +5,8 @@ usage: plot_flutter_sweep.py SWEEP.csv FLUTTER_POINTS.csv OUT.png
 
 One curve per Mach number; sweep points and refinement evaluations are marked
 differently, flutter points are drawn as vertical lines (solid: onset, dashed:
-stable again above).
+stable again above). A run superseded by its rerun at a finer step (the sweep.csv
+column `superseded`) is drawn as an open square beside its rerun.
 """
 import os
 import sys
@@ -31,7 +32,10 @@ def main(argv):
     fig, ax = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     for i, mach in enumerate(np.unique(s["mach"])):
         color = "C%d" % i
-        sel = (s["mach"] == mach) & (s["valid"] > 0)
+        valid = (s["mach"] == mach) & (s["valid"] > 0)
+        old = s["superseded"] > 0 if "superseded" in s.dtype.names else np.zeros(s.shape, bool)
+        sel = valid & ~old
+        ax[0].plot(s["vf"][valid & old], s["growth_rate"][valid & old], "s", mfc="none", color=color, ms=5)
         order = np.argsort(s["vf"][sel])
         vf, g, w, ref = (s[k][sel][order] for k in ("vf", "growth_rate", "frequency_ratio", "refinement"))
         label = "M = %g" % mach

@@ -51,6 +51,7 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   w.put("mach", e.mach);
   w.put("vf", e.vf);
   w.put("free_from", e.free_from);
+  w.put("dtau", e.dtau);
   w.put("has_response", static_cast<long long>(e.has_response));
   st::write_response_state(w, e.response);
   return {{"index", index},
@@ -67,6 +68,7 @@ long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std
   e.mach = r.real("mach");
   e.vf = r.real("vf");
   e.free_from = r.real("free_from");
+  e.dtau = r.real("dtau");
   e.has_response = r.integer("has_response") != 0;
   e.response = st::read_response_state(r);
   e.stopped = j.at("stopped").get<std::string>();
@@ -104,7 +106,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
     std::string err;
     try {
       const Ensemble::OnGroup on(ens);
-      e = evaluate(points[k].mach, points[k].vf);
+      e = evaluate_at_step(points[k].mach, points[k].vf, points[k].dtau);
     } catch (const InputError& x) {
       f = Failure::Input, err = x.what();
     } catch (const DivergenceError& x) {
@@ -152,6 +154,10 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
 }
 
 st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
+  return evaluate_at_step(mach, vf, 0.0);
+}
+
+st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, double dtau) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> sets = extra_;
   const std::vector<std::string> own = {
@@ -165,6 +171,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
       "structure.mu=" + exact(section_.mu),
       "structure.damping=[" + exact(section_.damping[0]) + "," + exact(section_.damping[1]) + "]"};
   sets.insert(sets.end(), own.begin(), own.end());
+  if (dtau > 0) sets.push_back("unsteady.dtau=" + exact(dtau));
   Schema schema;
   declare_case_options(schema);
   const Config cfg = Config::load(schema, case_file_, sets);
@@ -193,10 +200,15 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
   e.has_response = true;
   e.response = run.response();
   e.free_from = run.free_from();
+  e.dtau = run.dtau();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!out_dir_.empty() && par::root()) {
-    char name[96];
-    std::snprintf(name, sizeof name, "/m%.4f_vf%.6f", mach, vf);
+    // A rerun at a step the search set keeps the first run's folder beside it.
+    char name[128];
+    if (dtau > 0)
+      std::snprintf(name, sizeof name, "/m%.4f_vf%.6f_dtau%.6f", mach, vf, dtau);
+    else
+      std::snprintf(name, sizeof name, "/m%.4f_vf%.6f", mach, vf);
     const std::string dir = out_dir_ + name;
     std::filesystem::create_directories(dir);
     st::write_response_csv(dir + "/response.csv", e.response);
@@ -205,8 +217,9 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
   if (!quiet_ && par::root()) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
-              << ", omega/omega_alpha " << a.frequency_ratio << ", " << run.steps_done()
-              << " steps, " << run.total_cycles() << " cycles, " << s << " s";
+              << ", omega/omega_alpha " << a.frequency_ratio << " (" << a.steps_per_period
+              << " steps per period, dtau " << run.dtau() << "), " << run.steps_done() << " steps, "
+              << run.total_cycles() << " cycles, " << s << " s";
     if (!e.stopped.empty())
       std::cout << " (diverged after the release: " << e.stopped << "; fitted up to there)";
     std::cout << std::endl;

@@ -29,6 +29,9 @@ class CfdAeroModel : public structure::AeroModel {
   ~CfdAeroModel() override;
   std::string name() const override { return "cfd:" + case_file_; }
   structure::StabilityEvaluation evaluate(double mach, double vf) override;
+  // dtau > 0 replaces the case's real time step (unsteady.dtau).
+  bool sets_time_step() const override { return true; }
+  structure::StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override;
   std::vector<structure::StabilityEvaluation> evaluate_all(
       const std::vector<structure::MachVf>& points) override;
   int groups() const;

@@ -37,10 +37,21 @@ class RecordingModel : public st::AeroModel {
   RecordingModel(st::AeroModel& inner, std::string dir) : inner_(inner), dir_(std::move(dir)) {}
   std::string name() const override { return inner_.name(); }
   st::StabilityEvaluation evaluate(double mach, double vf) override {
-    st::StabilityEvaluation e = inner_.evaluate(mach, vf);
+    return record(inner_.evaluate(mach, vf), 0.0);
+  }
+  bool sets_time_step() const override { return inner_.sets_time_step(); }
+  st::StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override {
+    return record(inner_.evaluate_at_step(mach, vf, dtau), dtau);
+  }
+
+ private:
+  st::StabilityEvaluation record(st::StabilityEvaluation e, double dtau) {
     if (e.has_response) {
-      char name[96];
-      std::snprintf(name, sizeof name, "/m%.4f_vf%.10f.csv", mach, vf);
+      char name[128];
+      if (dtau > 0)
+        std::snprintf(name, sizeof name, "/m%.4f_vf%.10f_dtau%.6f.csv", e.mach, e.vf, dtau);
+      else
+        std::snprintf(name, sizeof name, "/m%.4f_vf%.10f.csv", e.mach, e.vf);
       st::write_response_csv(dir_ + name, e.response);
     }
     return e;
@@ -147,7 +158,8 @@ void run_flutter(const FlutterCliOptions& o) {
   std::ostringstream sweep, pts;
   sweep.precision(12);
   pts.precision(12);
-  sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid,diverged\n";
+  sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid,diverged,dtau,"
+           "steps_per_period,bdf2_damping,rerun,superseded\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
@@ -161,7 +173,9 @@ void run_flutter(const FlutterCliOptions& o) {
     for (auto& s : res.samples)
       sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
             << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
-            << (s.valid ? 1 : 0) << "," << (s.diverged ? 1 : 0) << "\n";
+            << (s.valid ? 1 : 0) << "," << (s.diverged ? 1 : 0) << "," << s.dtau << ","
+            << s.steps_per_period << "," << s.bdf2_damping << "," << (s.rerun ? 1 : 0) << ","
+            << (s.superseded ? 1 : 0) << "\n";
     for (auto& p : res.points) {
       pts << p.mach << "," << p.vf << "," << p.frequency_ratio << "," << p.kappa << ","
           << (p.onset ? "onset" : "recovery") << "," << p.vf_lo << "," << p.vf_hi << ","

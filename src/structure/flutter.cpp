@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "structure/modal_bdf2.hpp"
 
 namespace osprey::structure {
 namespace {
@@ -64,6 +65,9 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.classification = r.classification;
     s.r_squared = r.fit.r_squared;
     s.n_peaks = r.fit.n_peaks;
+    s.dtau = r.dtau;
+    s.steps_per_period = r.steps_per_period;
+    s.bdf2_damping = r.bdf2_damping;
     // A run that diverged in its free response counts by the peaks it reached;
     // with too few of them for a fit it is invalid and the search skips it.
     s.diverged = !e.stopped.empty();
@@ -76,10 +80,15 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
   return s;
 }
 
+StabilityEvaluation AeroModel::evaluate_at_step(double, double, double) {
+  throw std::logic_error("flutter search: model " + name() + " cannot set its time step");
+}
+
 std::vector<StabilityEvaluation> AeroModel::evaluate_all(const std::vector<MachVf>& points) {
   std::vector<StabilityEvaluation> out;
   out.reserve(points.size());
-  for (const MachVf& p : points) out.push_back(evaluate(p.mach, p.vf));
+  for (const MachVf& p : points)
+    out.push_back(p.dtau > 0 ? evaluate_at_step(p.mach, p.vf, p.dtau) : evaluate(p.mach, p.vf));
   return out;
 }
 
@@ -94,6 +103,10 @@ struct Bracket {
   double g_lo = 0.0, g_hi = 0.0, x_prev = 0.0, x = 0.0;
   int last = 0;  // -1: the low end moved last, +1: the high end
   bool open = true;
+  double dtau = 0.0;  // step of its evaluations: the smallest an end was rerun at (0: the model's)
+  void take_step(const StabilitySample& s) {
+    if (s.rerun && (dtau == 0.0 || s.dtau < dtau)) dtau = s.dtau;
+  }
   FlutterPoint p;
 };
 
@@ -109,6 +122,7 @@ double next_guess(const Bracket& b, RefineMethod refine) {
 bool update_bracket(Bracket& b, const StabilitySample& s, const FlutterSearchOptions& opt) {
   b.p.iterations += 1;
   if (!s.valid) return false;  // keep the last good bracket
+  b.take_step(s);
   if (is_stable(s) == is_stable(b.lo)) {
     b.lo = s, b.g_lo = s.growth_rate;
     if (b.last == -1) b.g_hi *= 0.5;
@@ -146,18 +160,48 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
     throw InputError("flutter search: flutter.vf_tolerance must be positive");
 
   std::vector<FlutterSearchResult> res(machs.size());
-  // Evaluates a batch and files each sample under its Mach number.
-  auto eval = [&](const std::vector<MachVf>& pts, const std::vector<size_t>& mach_of,
-                  bool refinement) {
+  auto run_batch = [&](const std::vector<MachVf>& pts, bool refinement) {
     std::vector<StabilityEvaluation> ev = model.evaluate_all(pts);
     if (ev.size() != pts.size())
       throw std::logic_error("flutter search: the model returned a wrong number of evaluations");
     std::vector<StabilitySample> out;
     for (size_t k = 0; k < ev.size(); ++k) {
-      StabilitySample s = assess_stability(ev[k], opt.mu, opt.analysis);
-      s.refinement = refinement;
-      res[mach_of[k]].samples.push_back(s);
-      out.push_back(s);
+      out.push_back(assess_stability(ev[k], opt.mu, opt.analysis));
+      out.back().refinement = refinement;
+      out.back().rerun = pts[k].dtau > 0;
+    }
+    return out;
+  };
+  // Evaluates a batch and files each sample under its Mach number. A response
+  // that the step does not resolve (fewer than min_steps_per_period steps per
+  // period: BDF2 damps it by ~omega (2 pi / N)^3 / 4 per tau, which moves the
+  // flutter points of fast modes) is run again, all such together, at the step
+  // that gives its frequency min_steps_per_period steps (the frequency first
+  // freed of BDF2's lag, so the rerun is not short of them again).
+  auto eval = [&](const std::vector<MachVf>& pts, const std::vector<size_t>& mach_of,
+                  bool refinement) {
+    std::vector<StabilitySample> out = run_batch(pts, refinement);
+    std::vector<MachVf> again;
+    std::vector<size_t> which;
+    if (opt.min_steps_per_period > 0 && model.sets_time_step())
+      for (size_t k = 0; k < out.size(); ++k) {
+        const StabilitySample& s = out[k];
+        if (!s.valid || s.source != "response" ||
+            !(s.steps_per_period < opt.min_steps_per_period) || !(s.frequency_ratio * s.dtau < 2.2))
+          continue;
+        const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
+        again.push_back({pts[k].mach, pts[k].vf, 2.0 * M_PI / (omega * opt.min_steps_per_period)});
+        which.push_back(k);
+      }
+    std::vector<StabilitySample> redo;
+    if (!again.empty()) redo = run_batch(again, refinement);
+    for (size_t k = 0, j = 0; k < out.size(); ++k) {
+      if (j < which.size() && which[j] == k) {
+        out[k].superseded = true;
+        res[mach_of[k]].samples.push_back(out[k]);
+        out[k] = redo[j++];
+      }
+      res[mach_of[k]].samples.push_back(out[k]);
     }
     return out;
   };
@@ -192,6 +236,7 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
       b.open = opt.refine != RefineMethod::Interpolate && opt.max_iterations > 0;
       b.p.mach = machs[m];
       b.p.onset = is_stable(lo);
+      b.take_step(lo), b.take_step(hi);
       brackets.push_back(b);
     }
 
@@ -202,7 +247,7 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
     for (Bracket& b : brackets)
       if (b.open) {
         b.x = next_guess(b, opt.refine);
-        pts.push_back({machs[b.mach_index], b.x});
+        pts.push_back({machs[b.mach_index], b.x, b.dtau});
         mach_of.push_back(b.mach_index);
         open.push_back(&b);
       }
@@ -270,12 +315,18 @@ double AnalyticAeroModel::free_from() const {
   return free_response_start(section_, excitation_);
 }
 
-long long AnalyticAeroModel::steps() const {
+long long AnalyticAeroModel::steps(double dtau) const {
   double t_end = free_from() + time_.periods * 2.0 * M_PI / section_.omega()(0);
-  return static_cast<long long>(std::ceil(t_end / dtau()));
+  return static_cast<long long>(std::ceil(t_end / dtau));
 }
 
 StabilityEvaluation AnalyticAeroModel::evaluate(double mach, double vf) {
+  return evaluate_at_step(mach, vf, 0.0);
+}
+
+StabilityEvaluation AnalyticAeroModel::evaluate_at_step(double mach, double vf, double dtau) {
+  if (!(dtau >= 0)) throw InputError("analytic aerodynamics: the time step must be positive");
+  if (dtau == 0.0) dtau = this->dtau();
   SectionParams p = params_;
   p.vf = vf;
   TypicalSection s(p);
@@ -286,11 +337,12 @@ StabilityEvaluation AnalyticAeroModel::evaluate(double mach, double vf) {
     e.eigenvalues = aeroelastic_eigenvalues(s, kind_, vf);
     return e;
   }
-  AnalyticCoupledRun run(s, vf, excitation_, kind_, dtau(), time_.start, time_.coupling);
-  run.run(steps());
+  AnalyticCoupledRun run(s, vf, excitation_, kind_, dtau, time_.start, time_.coupling);
+  run.run(steps(dtau));
   e.has_response = true;
   e.response = run.response();
   e.free_from = free_from();
+  e.dtau = dtau;
   return e;
 }
 

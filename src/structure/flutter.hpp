@@ -27,6 +27,7 @@ struct StabilityEvaluation {
   bool has_response = false;                      // time-domain models:
   ResponseSeries response;                        //   the coupled response
   double free_from = 0.0;                         //   end of the forced excitation
+  double dtau = 0.0;                              //   its real time step
   // Time-domain: why the run ended before its planned length (the flow diverged
   // during the free response); the response ends at its last good step.
   std::string stopped;
@@ -34,6 +35,7 @@ struct StabilityEvaluation {
 
 struct MachVf {
   double mach = 0.0, vf = 0.0;
+  double dtau = 0.0;  // time-domain models: the real time step (0: the model's own)
 };
 
 class AeroModel {
@@ -41,6 +43,10 @@ class AeroModel {
   virtual ~AeroModel() = default;
   virtual std::string name() const = 0;
   virtual StabilityEvaluation evaluate(double mach, double vf) = 0;
+  // Time-domain models that can march with a given step (the search asks for
+  // one to resolve a response faster than the model's own step does).
+  virtual bool sets_time_step() const { return false; }
+  virtual StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau);
   // Independent evaluations, results in the order of `points`. A model that can
   // run them concurrently (the CFD model over MPI groups) overrides this; the
   // default evaluates them one after another.
@@ -59,6 +65,14 @@ struct StabilitySample {
   std::string classification;  // response only
   double r_squared = std::numeric_limits<double>::quiet_NaN();
   int n_peaks = 0;
+  // Time-domain: the step, steps per period of the fitted frequency and BDF2's
+  // numerical damping at it (ResponseSummary); superseded: run again with a
+  // step that resolves its frequency (the rerun follows it in the samples).
+  double dtau = std::numeric_limits<double>::quiet_NaN();
+  double steps_per_period = std::numeric_limits<double>::quiet_NaN();
+  double bdf2_damping = std::numeric_limits<double>::quiet_NaN();
+  bool superseded = false;
+  bool rerun = false;       // evaluated at a step the search set
   bool diverged = false;    // fitted on the response up to a divergence (evaluation.stopped)
   bool refinement = false;  // evaluated while refining a bracket (not in the sweep)
 };
@@ -77,6 +91,11 @@ struct FlutterSearchOptions {
   int max_iterations = 50;     // per bracket
   double mu = 60.0;            // for kappa
   ResponseAnalysisOptions analysis;
+  // A time-domain evaluation whose fitted oscillation has fewer real steps per
+  // period than this is run again (once, by a model that sets_time_step()) with
+  // the step giving it this many; 0: never. BDF2's numerical damping of an
+  // oscillation at N steps per period is about omega (2 pi / N)^3 / 4 per tau.
+  int min_steps_per_period = 32;
 };
 
 struct FlutterPoint {
@@ -122,9 +141,12 @@ class AnalyticAeroModel : public AeroModel {
                     const TimeDomainSettings& time = {}, const MotionSpec& excitation = {});
   std::string name() const override;
   StabilityEvaluation evaluate(double mach, double vf) override;
-  // dtau and step count of a time-domain evaluation.
+  bool sets_time_step() const override { return method_ == Method::TimeDomain; }
+  StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override;
+  // dtau and step count of a time-domain evaluation (steps: at the step dtau).
   double dtau() const;
-  long long steps() const;
+  long long steps() const { return steps(dtau()); }
+  long long steps(double dtau) const;
   double free_from() const;
 
  private:

@@ -1,6 +1,8 @@
 #include "structure/modal_bdf2.hpp"
 
 #include <cmath>
+#include <complex>
+#include <string>
 
 #include "core/error.hpp"
 #include "structure/state_io.hpp"
@@ -17,6 +19,28 @@ const char* start_method_name(StartMethod s) {
       return "exact";
   }
   return "?";
+}
+
+Bdf2Image bdf2_image(double omega, double dtau) {
+  // z = (2 + sqrt(1 + 2x)) / (3 - 2x), x = i omega dtau: the root that tends to 1 as dtau -> 0.
+  const std::complex<double> x(0.0, omega * dtau);
+  const std::complex<double> z = (2.0 + std::sqrt(1.0 + 2.0 * x)) / (3.0 - 2.0 * x);
+  return {std::log(std::abs(z)) / dtau, std::arg(z) / dtau};
+}
+
+double bdf2_true_frequency(double observed, double dtau) {
+  // arg z rises monotonically from 0 to 3 pi / 4 as omega dtau goes from 0 to infinity.
+  const double target = observed * dtau;
+  if (!(dtau > 0) || !(target >= 0) || !(target < 2.2))
+    throw InputError("bdf2_true_frequency: observed frequency x dtau must lie in [0, 2.2), got " +
+                     std::to_string(target));
+  double lo = target, hi = target;  // the image lags: omega >= observed
+  while (bdf2_image(hi, 1.0).frequency < target) hi *= 2.0, lo = hi / 2.0;
+  for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (bdf2_image(mid, 1.0).frequency < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) / dtau;
 }
 
 Eigen::Matrix2d oscillator_propagator(double omega, double xi, double t) {

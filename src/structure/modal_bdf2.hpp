@@ -36,6 +36,20 @@ const char* start_method_name(StartMethod s);
 // exp(A t) for A = [[0, 1], [-omega^2, -2 xi omega]] (any sign of t; xi < 1, = 1, > 1).
 Eigen::Matrix2d oscillator_propagator(double omega, double xi, double t);
 
+// What BDF2 makes of an undamped oscillation y' = i omega y (per unit tau, step
+// dtau): its principal root z of (3/2 - i omega dtau) z^2 - 2 z + 1/2 = 0 gives
+// the growth rate ln|z| / dtau (negative: numerical damping, about
+// -omega^4 dtau^3 / 4 for small omega dtau) and the frequency arg z / dtau (a lag).
+// The same map applies to every eigenvalue of a linear system marched by BDF2,
+// e.g. the coupled aeroelastic modes (docs/unsteady.md, time step).
+struct Bdf2Image {
+  double growth_rate = 0.0, frequency = 0.0;
+};
+Bdf2Image bdf2_image(double omega, double dtau);
+// The frequency omega whose BDF2 image has the frequency `observed` (the
+// inverse of bdf2_image().frequency; omega dtau must stay below about 2.5).
+double bdf2_true_frequency(double observed, double dtau);
+
 class ModalBdf2 {
  public:
   ModalBdf2(const Eigen::Vector2d& omega, const Eigen::Vector2d& xi, double dtau,

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "core/error.hpp"
+#include "structure/modal_bdf2.hpp"
 
 namespace osprey::structure {
 namespace {
@@ -458,6 +460,22 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
   if (std::isnan(s.frequency_ratio)) s.frequency_ratio = s.frequency_ratio_spectrum;
   if (std::isfinite(opt.vf) && opt.vf > 0 && opt.mu > 0)
     s.kappa = s.frequency_ratio / (opt.vf * std::sqrt(opt.mu));
+  if (tau.size() >= 2 && std::isfinite(s.frequency_ratio) && s.frequency_ratio > 0) {
+    s.dtau = tau.back() - tau[tau.size() - 2];
+    s.steps_per_period = 2.0 * M_PI / (s.frequency_ratio * s.dtau);
+    if (s.frequency_ratio * s.dtau < 2.2) {
+      const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
+      s.bdf2_damping = bdf2_image(omega, s.dtau).growth_rate;
+    }
+    if (s.steps_per_period < 20.0) {
+      char b[200];
+      std::snprintf(b, sizeof b,
+                    "%.1f steps per period of the response: BDF2 damps it by %.3g per tau "
+                    "(a smaller unsteady.dtau resolves it)",
+                    s.steps_per_period, -s.bdf2_damping);
+      s.notes.push_back(b);
+    }
+  }
 
   // 4. Stability: the fitted growth rate, else the late amplitude against the early one.
   if (s.fit.ok) {

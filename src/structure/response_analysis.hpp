@@ -72,6 +72,13 @@ struct ResponseSummary {
   double frequency_ratio = std::numeric_limits<double>::quiet_NaN();  // omega/omega_alpha of h/b
   double frequency_ratio_spectrum = std::numeric_limits<double>::quiet_NaN();
   double kappa = std::numeric_limits<double>::quiet_NaN();
+  // Time resolution of the fitted oscillation (uniform records): the step, the
+  // steps per period of frequency_ratio, and the growth rate BDF2 at that step
+  // gives an undamped oscillation of this frequency (bdf2_image; negative, the
+  // numerical damping contained in growth_rate).
+  double dtau = std::numeric_limits<double>::quiet_NaN();
+  double steps_per_period = std::numeric_limits<double>::quiet_NaN();
+  double bdf2_damping = std::numeric_limits<double>::quiet_NaN();
   bool stable = true;
   bool new_equilibrium = false;
   std::string classification;       // stable|unstable + _about_original|_about_new

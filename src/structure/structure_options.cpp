@@ -129,6 +129,12 @@ void declare_flutter_options(Schema& s) {
   s.add("flutter.max_iterations", OptType::Int, "refinement evaluations per bracket")
       .def(50)
       .min(1);
+  s.add("flutter.min_steps_per_period", OptType::Int,
+        "a time-domain run with fewer real steps per period of its fitted oscillation is run "
+        "again at the step that gives it this many (BDF2 damps an oscillation by about "
+        "omega (2 pi / N)^3 / 4 per tau); 0: never")
+      .def(32)
+      .min(0);
   s.add("flutter.tau0", OptType::Real,
         "start of the growth fit (absolute tau); unset: automatic (skip_cycles after the release)")
       .optional();
@@ -245,6 +251,7 @@ FlutterSearchOptions flutter_search_from_config(const Config& c) {
                  : (r == "interpolate" ? RefineMethod::Interpolate : RefineMethod::Secant);
   o.vf_tolerance = c.real("flutter.vf_tolerance");
   o.max_iterations = static_cast<int>(c.integer("flutter.max_iterations"));
+  o.min_steps_per_period = static_cast<int>(c.integer("flutter.min_steps_per_period"));
   o.mu = c.real("structure.mu");
   if (c.has("flutter.tau0")) o.analysis.tau0 = c.real("flutter.tau0");
   o.analysis.skip_cycles = static_cast<int>(c.integer("flutter.skip_cycles"));

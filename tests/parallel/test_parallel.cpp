@@ -179,9 +179,20 @@ TEST(FlutterBoundary, TwoGroupsGiveTheSerialBoundary) {
   EXPECT_EQ(std::distance(fs::directory_iterator(two / "runs"), fs::directory_iterator{}),
             s2["evaluations"].get<long>());
   // flutter.periods = 4 replaced the case's 5 periods: 4 x 16 steps and the steady state.
+  // The case's 16 steps per period of omega_1 leave every response with fewer than
+  // flutter.min_steps_per_period (32) per period of its own frequency: each is run
+  // again at a finer step (folder m<M>_vf<V>_dtau<dtau>, over the same 4 periods).
+  int reruns = 0;
   for (const auto& d : fs::directory_iterator(two / "runs")) {
-    EXPECT_EQ(read_csv(d.path() / "response.csv").size(), 4u * 16u + 1u) << d.path();
+    const size_t rows = read_csv(d.path() / "response.csv").size();
+    if (d.path().filename().string().find("_dtau") == std::string::npos) {
+      EXPECT_EQ(rows, 4u * 16u + 1u) << d.path();
+    } else {
+      ++reruns;
+      EXPECT_GT(rows, 2u * 4u * 16u) << d.path();
+    }
   }
+  EXPECT_GE(reruns, 6);
 
   const fs::path bad = scratch("flutter_bad");
   EXPECT_EQ(

@@ -273,3 +273,70 @@ TEST(FlutterEndToEnd, LeePriceWongSectionTimeDomainMatchesEigenvalues) {
   EXPECT_LT(std::abs(rel), 0.005);
   EXPECT_NEAR(c.eigen * std::sqrt(p.mu), 6.2851, 1e-3);
 }
+
+// A time step too coarse for the flutter mode damps it (BDF2: about
+// omega (2 pi / N)^3 / 4 per tau at N steps per period) and moves the flutter
+// point; the search runs such responses again at a step that resolves them.
+// Isogai case A, Wagner aerodynamics (flutter at omega/omega_alpha 2.6), 8 steps
+// per period of omega_2 (about 16 per period of the flutter mode).
+TEST(FlutterSearch, RerunsResponsesTheStepDoesNotResolve) {
+  const SectionParams p = isogai_case_a();
+  TimeDomainSettings coarse;
+  coarse.steps_per_period = 8;
+  AnalyticAeroModel td(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::TimeDomain, coarse);
+  AnalyticAeroModel eig(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::Eigenvalues);
+  FlutterSearchOptions o;
+  o.vf_sweep = {1.0, 1.7, 2.4, 3.0};
+  o.mu = p.mu;
+  o.vf_tolerance = 1e-6;
+  const double exact = find_flutter_points(eig, 0.0, o).points.at(0).vf;
+  o.min_steps_per_period = 0;
+  const FlutterSearchResult as_is = find_flutter_points(td, 0.0, o);
+  o.min_steps_per_period = 64;
+  const FlutterSearchResult resolved = find_flutter_points(td, 0.0, o);
+  ASSERT_EQ(as_is.points.size(), 1u);
+  ASSERT_EQ(resolved.points.size(), 1u);
+  const double err_coarse = as_is.points[0].vf / exact - 1.0;
+  const double err_resolved = resolved.points[0].vf / exact - 1.0;
+  std::printf(
+      "Isogai A, 8 steps per period of omega_2: V_F %.6f (%.3f %%), rerun at 64 per "
+      "response period %.6f (%.3f %%), eigenvalues %.6f\n",
+      as_is.points[0].vf, 100 * err_coarse, resolved.points[0].vf, 100 * err_resolved, exact);
+  int superseded = 0, reruns = 0;
+  for (const StabilitySample& s : as_is.samples) EXPECT_FALSE(s.superseded || s.rerun);
+  for (size_t k = 0; k < resolved.samples.size(); ++k) {
+    const StabilitySample& s = resolved.samples[k];
+    if (s.superseded) {
+      ++superseded;
+      EXPECT_LT(s.steps_per_period, 64.0);
+      EXPECT_LT(s.bdf2_damping, 0.0);
+      // Its rerun follows it, at a step that gives the response 64 steps or more.
+      ASSERT_LT(k + 1, resolved.samples.size());
+      EXPECT_TRUE(resolved.samples[k + 1].rerun);
+      EXPECT_EQ(resolved.samples[k + 1].vf, s.vf);
+    }
+    if (s.rerun) {
+      ++reruns;
+      EXPECT_FALSE(s.superseded);
+      EXPECT_GE(s.steps_per_period, 64.0 * 0.99);
+      EXPECT_LT(s.dtau, td.dtau());
+    }
+  }
+  EXPECT_GE(superseded, 4);  // the whole sweep
+  EXPECT_GE(reruns, superseded);
+  // The error is BDF2's damping, ~N^-3: going from the coarse runs' N steps per
+  // period near the point to 64 shrinks it by (N / 64)^3 (within a factor 2 for
+  // the fit and the interpolation). The coarse set-up must be under-resolved
+  // for this to mean anything.
+  double n_coarse = 0.0, nearest = 1e300;
+  for (const StabilitySample& s : as_is.samples)
+    if (std::abs(s.vf - as_is.points[0].vf) < nearest)
+      nearest = std::abs(s.vf - as_is.points[0].vf), n_coarse = s.steps_per_period;
+  std::printf(
+      "coarse runs: %.1f steps per period near the point; predicted error ratio %.4f, "
+      "measured %.4f\n",
+      n_coarse, std::pow(n_coarse / 64.0, 3), err_resolved / err_coarse);
+  ASSERT_GT(std::abs(err_coarse), 0.002);
+  ASSERT_LT(n_coarse, 32.0);
+  EXPECT_LT(std::abs(err_resolved), 2.0 * std::pow(n_coarse / 64.0, 3) * std::abs(err_coarse));
+}

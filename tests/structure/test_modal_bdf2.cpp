@@ -242,3 +242,37 @@ TEST(StateIo, HexFloatsRoundTripExactly) {
   StateReader r2(w.str(), "test");
   EXPECT_THROW(r2.real("other"), osprey::InputError);
 }
+
+// bdf2_image is what the integrator does: with xi = 0 the BDF2 step is a
+// rational function of A, so the component eta - i eta'/omega along A's
+// eigenvector for +i omega is multiplied by exactly z each step once the
+// spurious root (|z| ~ 1/3) has died out.
+TEST(Bdf2Image, IsTheIntegratorsGrowthAndFrequencyPerStep) {
+  for (int steps : {6, 10, 32, 128}) {
+    const double w = 1.7, dt = 2.0 * M_PI / (w * steps);
+    ModalBdf2 in({w, 2.0 * w}, {0.0, 0.0}, dt, StartMethod::Exact);
+    in.initialize({1.0, 0.0}, {0.0, 0.0});
+    std::complex<double> q_prev;
+    for (int k = 0; k < 400; ++k) {
+      q_prev = {in.eta()(0), -in.etadot()(0) / w};
+      in.begin_step();
+      in.solve({0.0, 0.0});
+      in.accept();
+    }
+    const std::complex<double> z = std::complex<double>(in.eta()(0), -in.etadot()(0) / w) / q_prev;
+    const Bdf2Image img = bdf2_image(w, dt);
+    EXPECT_NEAR(std::log(std::abs(z)) / dt, img.growth_rate, 1e-11 * w) << steps;
+    EXPECT_NEAR(std::arg(z) / dt, img.frequency, 1e-11 * w) << steps;
+    EXPECT_LT(img.growth_rate, 0.0);
+    EXPECT_LT(img.frequency, w);
+    EXPECT_NEAR(bdf2_true_frequency(img.frequency, dt), w, 1e-12 * w) << steps;
+  }
+  // Small steps: the leading error terms, damping -omega^4 dt^3 / 4 and the lag
+  // omega (1 - (omega dt)^2 / 3), to O((omega dt)^2) relative.
+  const double w = 2.0, dt = 0.005;
+  const Bdf2Image img = bdf2_image(w, dt);
+  const double th = w * dt;
+  EXPECT_NEAR(img.growth_rate / (-std::pow(w, 4) * std::pow(dt, 3) / 4.0), 1.0, 5 * th * th);
+  EXPECT_NEAR((w - img.frequency) / (w * th * th / 3.0), 1.0, 5 * th * th);
+  EXPECT_THROW(bdf2_true_frequency(3.0, 1.0), osprey::InputError);
+}
