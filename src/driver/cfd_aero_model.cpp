@@ -52,6 +52,8 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   w.put("vf", e.vf);
   w.put("free_from", e.free_from);
   w.put("dtau", e.dtau);
+  w.put("steps", e.steps);
+  w.put("unconverged_steps", e.unconverged_steps);
   w.put("has_response", static_cast<long long>(e.has_response));
   st::write_response_state(w, e.response);
   return {{"index", index},
@@ -69,6 +71,8 @@ long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std
   e.vf = r.real("vf");
   e.free_from = r.real("free_from");
   e.dtau = r.real("dtau");
+  e.steps = r.integer("steps");
+  e.unconverged_steps = r.integer("unconverged_steps");
   e.has_response = r.integer("has_response") != 0;
   e.response = st::read_response_state(r);
   e.stopped = j.at("stopped").get<std::string>();
@@ -201,6 +205,8 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.response = run.response();
   e.free_from = run.free_from();
   e.dtau = run.dtau();
+  e.steps = run.steps_done();
+  e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!out_dir_.empty() && par::root()) {
     // A rerun at a step the search set keeps the first run's folder beside it.
@@ -218,7 +224,8 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
               << ", omega/omega_alpha " << a.frequency_ratio << " (" << a.steps_per_period
-              << " steps per period, dtau " << run.dtau() << "), " << run.steps_done() << " steps, "
+              << " steps per period, dtau " << run.dtau() << "), " << run.steps_done() << " steps ("
+              << run.unconverged_steps() << " with unconverged inner iterations), "
               << run.total_cycles() << " cycles, " << s << " s";
     if (!e.stopped.empty())
       std::cout << " (diverged after the release: " << e.stopped << "; fitted up to there)";

@@ -68,6 +68,7 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.dtau = r.dtau;
     s.steps_per_period = r.steps_per_period;
     s.bdf2_damping = r.bdf2_damping;
+    if (e.steps > 0) s.unconverged_fraction = static_cast<double>(e.unconverged_steps) / e.steps;
     // A run that diverged in its free response counts by the peaks it reached;
     // with too few of them for a fit it is invalid and the search skips it.
     s.diverged = !e.stopped.empty();

@@ -28,6 +28,9 @@ struct StabilityEvaluation {
   ResponseSeries response;                        //   the coupled response
   double free_from = 0.0;                         //   end of the forced excitation
   double dtau = 0.0;                              //   its real time step
+  // CFD: real steps marched and those whose inner iterations ended at their
+  // cap short of the drop (a flow the pseudo-time solver does not converge).
+  long long steps = 0, unconverged_steps = 0;
   // Time-domain: why the run ended before its planned length (the flow diverged
   // during the free response); the response ends at its last good step.
   std::string stopped;
@@ -72,7 +75,9 @@ struct StabilitySample {
   double steps_per_period = std::numeric_limits<double>::quiet_NaN();
   double bdf2_damping = std::numeric_limits<double>::quiet_NaN();
   bool superseded = false;
-  bool rerun = false;       // evaluated at a step the search set
+  bool rerun = false;  // evaluated at a step the search set
+  // Fraction of the real steps whose inner iterations did not converge (CFD).
+  double unconverged_fraction = std::numeric_limits<double>::quiet_NaN();
   bool diverged = false;    // fitted on the response up to a divergence (evaluation.stopped)
   bool refinement = false;  // evaluated while refining a bracket (not in the sweep)
 };

@@ -166,6 +166,10 @@ TEST(FlutterBoundary, TwoGroupsGiveTheSerialBoundary) {
     EXPECT_EQ(slurp(one / f), slurp(two / f)) << f;
   }
   EXPECT_GE(read_csv(two / "sweep.csv").size(), 7u);  // 2 x 3 sweep points + refinement
+  for (const auto& row : read_csv(two / "sweep.csv")) {
+    const double u = std::stod(row.at("unconverged"));  // fraction of the run's real steps
+    EXPECT_TRUE(u >= 0.0 && u <= 1.0) << u;
+  }
   const auto s1 = summary(one), s2 = summary(two);
   EXPECT_EQ(s1["groups"].get<int>(), 1);
   EXPECT_EQ(s2["groups"].get<int>(), 2);
