@@ -178,30 +178,37 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
   // period: BDF2 damps it by ~omega (2 pi / N)^3 / 4 per tau, which moves the
   // flutter points of fast modes) is run again, all such together, at the step
   // that gives its frequency min_steps_per_period steps (the frequency first
-  // freed of BDF2's lag, so the rerun is not short of them again).
+  // freed of BDF2's lag). A rerun whose frequency moved with the step (a fast
+  // mode the coarse step had damped away) and left it with fewer than 3/4 of
+  // them is run once more the same way.
   auto eval = [&](const std::vector<MachVf>& pts, const std::vector<size_t>& mach_of,
                   bool refinement) {
     std::vector<StabilitySample> out = run_batch(pts, refinement);
-    std::vector<MachVf> again;
-    std::vector<size_t> which;
-    if (opt.min_steps_per_period > 0 && model.sets_time_step())
+    std::vector<std::vector<StabilitySample>> superseded(out.size());
+    const double n = opt.min_steps_per_period;
+    for (int pass = 0; pass < 2 && n > 0 && model.sets_time_step(); ++pass) {
+      std::vector<MachVf> again;
+      std::vector<size_t> which;
       for (size_t k = 0; k < out.size(); ++k) {
         const StabilitySample& s = out[k];
-        if (!s.valid || s.source != "response" ||
-            !(s.steps_per_period < opt.min_steps_per_period) || !(s.frequency_ratio * s.dtau < 2.2))
+        const double enough = pass == 0 ? n : 0.75 * n;
+        if (!s.valid || s.source != "response" || (pass > 0 && !s.rerun) ||
+            !(s.steps_per_period < enough) || !(s.frequency_ratio * s.dtau < 2.2))
           continue;
         const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
-        again.push_back({pts[k].mach, pts[k].vf, 2.0 * M_PI / (omega * opt.min_steps_per_period)});
+        again.push_back({pts[k].mach, pts[k].vf, 2.0 * M_PI / (omega * n)});
         which.push_back(k);
       }
-    std::vector<StabilitySample> redo;
-    if (!again.empty()) redo = run_batch(again, refinement);
-    for (size_t k = 0, j = 0; k < out.size(); ++k) {
-      if (j < which.size() && which[j] == k) {
-        out[k].superseded = true;
-        res[mach_of[k]].samples.push_back(out[k]);
-        out[k] = redo[j++];
+      if (again.empty()) break;
+      const std::vector<StabilitySample> redo = run_batch(again, refinement);
+      for (size_t j = 0; j < which.size(); ++j) {
+        superseded[which[j]].push_back(out[which[j]]);
+        superseded[which[j]].back().superseded = true;
+        out[which[j]] = redo[j];
       }
+    }
+    for (size_t k = 0; k < out.size(); ++k) {
+      for (const StabilitySample& s : superseded[k]) res[mach_of[k]].samples.push_back(s);
       res[mach_of[k]].samples.push_back(out[k]);
     }
     return out;

@@ -97,8 +97,9 @@ struct FlutterSearchOptions {
   double mu = 60.0;            // for kappa
   ResponseAnalysisOptions analysis;
   // A time-domain evaluation whose fitted oscillation has fewer real steps per
-  // period than this is run again (once, by a model that sets_time_step()) with
-  // the step giving it this many; 0: never. BDF2's numerical damping of an
+  // period than this is run again (by a model that sets_time_step()) with the
+  // step giving it this many, and once more if the rerun's frequency moved and
+  // left it below 3/4 of them; 0: never. BDF2's numerical damping of an
   // oscillation at N steps per period is about omega (2 pi / N)^3 / 4 per tau.
   int min_steps_per_period = 32;
 };

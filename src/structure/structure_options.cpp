@@ -131,8 +131,8 @@ void declare_flutter_options(Schema& s) {
       .min(1);
   s.add("flutter.min_steps_per_period", OptType::Int,
         "a time-domain run with fewer real steps per period of its fitted oscillation is run "
-        "again at the step that gives it this many (BDF2 damps an oscillation by about "
-        "omega (2 pi / N)^3 / 4 per tau); 0: never")
+        "again at the step that gives it this many, once more if that left it below 3/4 of "
+        "them (BDF2 damps an oscillation by about omega (2 pi / N)^3 / 4 per tau); 0: never")
       .def(32)
       .min(0);
   s.add("flutter.tau0", OptType::Real,

@@ -340,3 +340,57 @@ TEST(FlutterSearch, RerunsResponsesTheStepDoesNotResolve) {
   ASSERT_LT(n_coarse, 32.0);
   EXPECT_LT(std::abs(err_resolved), 2.0 * std::pow(n_coarse / 64.0, 3) * std::abs(err_coarse));
 }
+
+namespace {
+
+// A model whose fast mode shows only at a fine step (as a coarse BDF2 step
+// damps it away): the response oscillates at 2 for dtau >= 0.1 and at 4 below.
+class FastModeModel : public AeroModel {
+ public:
+  std::string name() const override { return "fast mode"; }
+  bool sets_time_step() const override { return true; }
+  StabilityEvaluation evaluate(double mach, double vf) override {
+    return evaluate_at_step(mach, vf, 0.2);
+  }
+  StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override {
+    StabilityEvaluation e;
+    e.mach = mach, e.vf = vf, e.dtau = dtau, e.has_response = true;
+    const double g = 0.02 * (vf - 1.2), w = dtau >= 0.1 ? 2.0 : 4.0;
+    for (int k = 0; k * dtau < 200.0; ++k) {
+      const double t = k * dtau;
+      e.response.tau.push_back(t);
+      e.response.h_over_b.push_back(1e-3 * std::exp(g * t) * std::cos(w * t));
+      e.response.alpha_deg.push_back(0.0);
+    }
+    return e;
+  }
+};
+
+}  // namespace
+
+// The first rerun (at the step for 32 steps per period of omega 2, 0.098)
+// reveals the mode at 4 with 16 steps per period: it is run once more, at the
+// step for 32 of those, and no further.
+TEST(FlutterSearch, RerunsAgainWhenTheFrequencyMovesWithTheStep) {
+  FastModeModel model;
+  FlutterSearchOptions o;
+  o.vf_sweep = {1.0, 1.4};
+  o.refine = RefineMethod::Interpolate;
+  const FlutterSearchResult res = find_flutter_points(model, 0.0, o);
+  ASSERT_EQ(res.samples.size(), 6u);  // per V_F: the first run, the first rerun, the second
+  for (size_t v = 0; v < 2; ++v) {
+    const StabilitySample* s = &res.samples[3 * v];
+    EXPECT_TRUE(s[0].superseded && !s[0].rerun);
+    EXPECT_NEAR(s[0].frequency_ratio, 2.0, 0.05);
+    EXPECT_TRUE(s[1].superseded && s[1].rerun);
+    EXPECT_LT(s[1].dtau, 0.1);
+    EXPECT_NEAR(s[1].frequency_ratio, 4.0, 0.05);
+    EXPECT_LT(s[1].steps_per_period, 24.0);
+    EXPECT_TRUE(!s[2].superseded && s[2].rerun);
+    EXPECT_GE(s[2].steps_per_period, 24.0);
+    EXPECT_EQ(s[0].vf, s[2].vf);
+  }
+  ASSERT_EQ(res.points.size(), 1u);
+  EXPECT_NEAR(res.points[0].vf, 1.2, 1e-6);
+  EXPECT_NEAR(res.points[0].frequency_ratio, 4.0, 0.05);
+}
