@@ -28,23 +28,26 @@ class CubicEigenModel : public AeroModel {
   }
 };
 
+// h/b = 1e-3 e^{g tau} sin(w tau + phase), sampled every dt for tau < t_end.
+StabilityEvaluation synthetic_response(double mach, double vf, double g, double w, double phase,
+                                       double dt, double t_end) {
+  StabilityEvaluation e;
+  e.mach = mach, e.vf = vf, e.dtau = dt, e.has_response = true;
+  for (int k = 0; k * dt < t_end; ++k) {
+    const double t = k * dt;
+    e.response.tau.push_back(t);
+    e.response.h_over_b.push_back(1e-3 * std::exp(g * t) * std::sin(w * t + phase));
+    e.response.alpha_deg.push_back(0.0);
+  }
+  return e;
+}
+
 // A time-domain model whose response grows at 0.02 (vf - 1.2) per unit tau.
 class SyntheticResponseModel : public AeroModel {
  public:
   std::string name() const override { return "synthetic response"; }
   StabilityEvaluation evaluate(double mach, double vf) override {
-    StabilityEvaluation e;
-    e.mach = mach;
-    e.vf = vf;
-    e.has_response = true;
-    double g = 0.02 * (vf - 1.2), w = 0.6 + 0.1 * vf, dt = 0.05;
-    for (int k = 0; k < 8000; ++k) {
-      double t = k * dt;
-      e.response.tau.push_back(t);
-      e.response.h_over_b.push_back(1e-3 * std::exp(g * t) * std::sin(w * t));
-      e.response.alpha_deg.push_back(0.0);
-    }
-    return e;
+    return synthetic_response(mach, vf, 0.02 * (vf - 1.2), 0.6 + 0.1 * vf, 0.0, 0.05, 400.0);
   }
 };
 
@@ -353,16 +356,8 @@ class FastModeModel : public AeroModel {
     return evaluate_at_step(mach, vf, 0.2);
   }
   StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override {
-    StabilityEvaluation e;
-    e.mach = mach, e.vf = vf, e.dtau = dtau, e.has_response = true;
-    const double g = 0.02 * (vf - 1.2), w = dtau >= 0.1 ? 2.0 : 4.0;
-    for (int k = 0; k * dtau < 200.0; ++k) {
-      const double t = k * dtau;
-      e.response.tau.push_back(t);
-      e.response.h_over_b.push_back(1e-3 * std::exp(g * t) * std::cos(w * t));
-      e.response.alpha_deg.push_back(0.0);
-    }
-    return e;
+    return synthetic_response(mach, vf, 0.02 * (vf - 1.2), dtau >= 0.1 ? 2.0 : 4.0, M_PI / 2, dtau,
+                              200.0);
   }
 };
 
