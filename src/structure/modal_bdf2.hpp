@@ -47,7 +47,8 @@ struct Bdf2Image {
 };
 Bdf2Image bdf2_image(double omega, double dtau);
 // The frequency omega whose BDF2 image has the frequency `observed` (the
-// inverse of bdf2_image().frequency; omega dtau must stay below about 2.5).
+// inverse of bdf2_image().frequency; observed x dtau must lie below 2.2, as
+// arg z never exceeds 3 pi / 4; InputError otherwise).
 double bdf2_true_frequency(double observed, double dtau);
 
 class ModalBdf2 {
