@@ -51,7 +51,6 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   w.put("mach", e.mach);
   w.put("vf", e.vf);
   w.put("free_from", e.free_from);
-  w.put("dtau", e.dtau);
   w.put("steps", e.steps);
   w.put("unconverged_steps", e.unconverged_steps);
   w.put("has_response", static_cast<long long>(e.has_response));
@@ -70,7 +69,6 @@ long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std
   e.mach = r.real("mach");
   e.vf = r.real("vf");
   e.free_from = r.real("free_from");
-  e.dtau = r.real("dtau");
   e.steps = r.integer("steps");
   e.unconverged_steps = r.integer("unconverged_steps");
   e.has_response = r.integer("has_response") != 0;
@@ -204,7 +202,6 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.has_response = true;
   e.response = run.response();
   e.free_from = run.free_from();
-  e.dtau = run.dtau();
   e.steps = run.steps_done();
   e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -350,7 +350,6 @@ StabilityEvaluation AnalyticAeroModel::evaluate_at_step(double mach, double vf, 
   e.has_response = true;
   e.response = run.response();
   e.free_from = free_from();
-  e.dtau = dtau;
   return e;
 }
 

@@ -27,7 +27,6 @@ struct StabilityEvaluation {
   bool has_response = false;                      // time-domain models:
   ResponseSeries response;                        //   the coupled response
   double free_from = 0.0;                         //   end of the forced excitation
-  double dtau = 0.0;                              //   its real time step
   // CFD: real steps marched and those whose inner iterations ended at their
   // cap short of the drop (a flow the pseudo-time solver does not converge).
   long long steps = 0, unconverged_steps = 0;

@@ -32,7 +32,7 @@ class CubicEigenModel : public AeroModel {
 StabilityEvaluation synthetic_response(double mach, double vf, double g, double w, double phase,
                                        double dt, double t_end) {
   StabilityEvaluation e;
-  e.mach = mach, e.vf = vf, e.dtau = dt, e.has_response = true;
+  e.mach = mach, e.vf = vf, e.has_response = true;
   for (int k = 0; k * dt < t_end; ++k) {
     const double t = k * dt;
     e.response.tau.push_back(t);
