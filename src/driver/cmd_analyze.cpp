@@ -85,8 +85,12 @@ void run_analyze(const AnalyzeOptions& o) {
   std::cout << "growth rate " << s.growth_rate << " per unit tau (tau0 " << s.fit.tau0 << ", "
             << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << "), omega/omega_alpha "
             << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "")
-            << (s.saturated ? ", saturated" : "") << "\n"
-            << "wrote " << out << "/summary.json\n";
+            << (s.saturated ? ", saturated" : "") << "\n";
+  if (std::isfinite(s.growth_rate_dt0))
+    std::cout << "  with BDF2's error at dtau " << s.dtau << " removed: growth rate "
+              << s.growth_rate_dt0 << ", omega/omega_alpha " << s.frequency_ratio_dt0 << " ("
+              << s.steps_per_period << " steps per period)\n";
+  std::cout << "wrote " << out << "/summary.json\n";
   if (!o.no_plots)
     run_plot_script("plot_response.py",
                     {out + "/response.csv", out + "/summary.json", out + "/peaks.csv", out});

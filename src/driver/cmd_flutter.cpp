@@ -159,7 +159,7 @@ void run_flutter(const FlutterCliOptions& o) {
   sweep.precision(12);
   pts.precision(12);
   sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid,diverged,dtau,"
-           "steps_per_period,bdf2_damping,rerun,superseded,unconverged\n";
+           "steps_per_period,bdf2_damping,rerun,superseded,unconverged,growth_rate_dt0\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
@@ -175,7 +175,8 @@ void run_flutter(const FlutterCliOptions& o) {
             << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
             << (s.valid ? 1 : 0) << "," << (s.diverged ? 1 : 0) << "," << s.dtau << ","
             << s.steps_per_period << "," << s.bdf2_damping << "," << (s.rerun ? 1 : 0) << ","
-            << (s.superseded ? 1 : 0) << "," << s.unconverged_fraction << "\n";
+            << (s.superseded ? 1 : 0) << "," << s.unconverged_fraction << "," << s.growth_rate_dt0
+            << "\n";
     for (auto& p : res.points) {
       pts << p.mach << "," << p.vf << "," << p.frequency_ratio << "," << p.kappa << ","
           << (p.onset ? "onset" : "recovery") << "," << p.vf_lo << "," << p.vf_hi << ","

@@ -24,6 +24,8 @@ inline void add_response_summary(nlohmann::json& j, const structure::ResponseSum
   j["kappa"] = json_number(s.kappa);
   j["response_steps_per_period"] = json_number(s.steps_per_period);
   j["bdf2_damping"] = json_number(s.bdf2_damping);
+  j["growth_rate_dt0"] = json_number(s.growth_rate_dt0);
+  j["frequency_ratio_dt0"] = json_number(s.frequency_ratio_dt0);
   j["classification"] = s.classification;
   j["stable"] = s.stable;
   j["mean_h_over_b"] = json_number(s.mean_h_over_b);

@@ -68,6 +68,8 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.dtau = r.dtau;
     s.steps_per_period = r.steps_per_period;
     s.bdf2_damping = r.bdf2_damping;
+    s.growth_rate_dt0 = r.growth_rate_dt0;
+    s.frequency_ratio_dt0 = r.frequency_ratio_dt0;
     if (e.steps > 0) s.unconverged_fraction = static_cast<double>(e.unconverged_steps) / e.steps;
     // A run that diverged in its free response counts by the peaks it reached;
     // with too few of them for a fit it is invalid and the search skips it.
@@ -168,6 +170,14 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
     std::vector<StabilitySample> out;
     for (size_t k = 0; k < ev.size(); ++k) {
       out.push_back(assess_stability(ev[k], opt.mu, opt.analysis));
+      StabilitySample& smp = out.back();
+      if (opt.bdf2_correction && std::isfinite(smp.growth_rate_dt0)) {
+        // Decide by the dtau -> 0 eigenvalue of the fitted mode (bdf2_preimage).
+        smp.growth_rate = smp.growth_rate_dt0;
+        smp.frequency_ratio = smp.frequency_ratio_dt0;
+        if (ev[k].vf > 0 && opt.mu > 0)
+          smp.kappa = smp.frequency_ratio / (ev[k].vf * std::sqrt(opt.mu));
+      }
       out.back().refinement = refinement;
       out.back().rerun = pts[k].dtau > 0;
     }

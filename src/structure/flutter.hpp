@@ -73,6 +73,9 @@ struct StabilitySample {
   double dtau = std::numeric_limits<double>::quiet_NaN();
   double steps_per_period = std::numeric_limits<double>::quiet_NaN();
   double bdf2_damping = std::numeric_limits<double>::quiet_NaN();
+  // The fit with BDF2's error at dtau removed (ResponseSummary::growth_rate_dt0).
+  double growth_rate_dt0 = std::numeric_limits<double>::quiet_NaN();
+  double frequency_ratio_dt0 = std::numeric_limits<double>::quiet_NaN();
   bool superseded = false;
   bool rerun = false;  // evaluated at a step the search set
   // Fraction of the real steps whose inner iterations did not converge (CFD).
@@ -101,6 +104,10 @@ struct FlutterSearchOptions {
   // left it below 3/4 of them; 0: never. BDF2's numerical damping of an
   // oscillation at N steps per period is about omega (2 pi / N)^3 / 4 per tau.
   int min_steps_per_period = 32;
+  // Decide stability and interpolate by the fitted mode's dtau -> 0 growth rate
+  // and frequency (bdf2_preimage: exact for a linear response marched by BDF2)
+  // instead of the fitted ones.
+  bool bdf2_correction = false;
 };
 
 struct FlutterPoint {

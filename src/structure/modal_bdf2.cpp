@@ -43,6 +43,18 @@ double bdf2_true_frequency(double observed, double dtau) {
   return 0.5 * (lo + hi) / dtau;
 }
 
+Bdf2Image bdf2_preimage(double growth_rate, double frequency, double dtau) {
+  if (!(dtau > 0) || !std::isfinite(growth_rate) || !(frequency * dtau >= 0) ||
+      !(frequency * dtau < 2.2))
+    throw InputError(
+        "bdf2_preimage: needs dtau > 0, a finite growth rate and frequency x dtau "
+        "in [0, 2.2), got growth " +
+        std::to_string(growth_rate) + ", frequency x dtau " + std::to_string(frequency * dtau));
+  const std::complex<double> zi = std::exp(-std::complex<double>(growth_rate, frequency) * dtau);
+  const std::complex<double> s = (3.0 - 4.0 * zi + zi * zi) / (2.0 * dtau);
+  return {s.real(), s.imag()};
+}
+
 Eigen::Matrix2d oscillator_propagator(double omega, double xi, double t) {
   // A - sI (s = tr A / 2 = -xi omega) squares to d^2 I with d^2 = omega^2 (xi^2 - 1), so
   // exp(A t) = e^{s t} [g0 I + g1 (A - s I)], g0 = cosh(d t), g1 = sinh(d t)/d, which

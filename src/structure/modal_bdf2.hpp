@@ -50,6 +50,14 @@ Bdf2Image bdf2_image(double omega, double dtau);
 // inverse of bdf2_image().frequency; observed x dtau must lie below 2.2, as
 // arg z never exceeds 3 pi / 4; InputError otherwise).
 double bdf2_true_frequency(double observed, double dtau);
+// The eigenvalue s = growth_rate + i frequency of y' = s y whose BDF2 principal
+// root is z = exp((growth + i frequency) dtau), the per-step factor a fit of a
+// BDF2 response measures: s = (3 - 4/z + 1/z^2) / (2 dtau), BDF2's own formula,
+// so the inverse is exact. For a linear system marched by BDF2 (flow and
+// structure in the coupled runs) it is the time-continuous (dtau -> 0)
+// eigenvalue of the fitted mode. frequency x dtau must lie in [0, 2.2) as for
+// bdf2_true_frequency (InputError otherwise).
+Bdf2Image bdf2_preimage(double growth_rate, double frequency, double dtau);
 
 class ModalBdf2 {
  public:

@@ -466,6 +466,11 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     if (s.frequency_ratio * s.dtau < 2.2) {
       const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
       s.bdf2_damping = bdf2_image(omega, s.dtau).growth_rate;
+      if (s.fit.ok) {
+        const Bdf2Image c = bdf2_preimage(s.growth_rate, s.frequency_ratio, s.dtau);
+        s.growth_rate_dt0 = c.growth_rate;
+        s.frequency_ratio_dt0 = c.frequency;
+      }
     }
     if (s.steps_per_period < 20.0) {
       char b[200];

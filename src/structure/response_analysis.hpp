@@ -79,6 +79,10 @@ struct ResponseSummary {
   double dtau = std::numeric_limits<double>::quiet_NaN();
   double steps_per_period = std::numeric_limits<double>::quiet_NaN();
   double bdf2_damping = std::numeric_limits<double>::quiet_NaN();
+  // The fitted growth rate and frequency with BDF2's error at dtau removed
+  // (bdf2_preimage): the dtau -> 0 values of a linear response, NaN without a fit.
+  double growth_rate_dt0 = std::numeric_limits<double>::quiet_NaN();
+  double frequency_ratio_dt0 = std::numeric_limits<double>::quiet_NaN();
   bool stable = true;
   bool new_equilibrium = false;
   std::string classification;       // stable|unstable + _about_original|_about_new

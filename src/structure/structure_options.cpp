@@ -135,6 +135,11 @@ void declare_flutter_options(Schema& s) {
         "them (BDF2 damps an oscillation by about omega (2 pi / N)^3 / 4 per tau); 0: never")
       .def(32)
       .min(0);
+  s.add("flutter.bdf2_correction", OptType::Bool,
+        "decide by each time-domain response's growth rate and frequency with BDF2's error at "
+        "its step removed (the fitted per-step factor z mapped back by s = (3 - 4/z + 1/z^2) / "
+        "(2 dtau), exact for a linear response; sweep.csv growth_rate_dt0)")
+      .def(false);
   s.add("flutter.tau0", OptType::Real,
         "start of the growth fit (absolute tau); unset: automatic (skip_cycles after the release)")
       .optional();
@@ -252,6 +257,7 @@ FlutterSearchOptions flutter_search_from_config(const Config& c) {
   o.vf_tolerance = c.real("flutter.vf_tolerance");
   o.max_iterations = static_cast<int>(c.integer("flutter.max_iterations"));
   o.min_steps_per_period = static_cast<int>(c.integer("flutter.min_steps_per_period"));
+  o.bdf2_correction = c.boolean("flutter.bdf2_correction");
   o.mu = c.real("structure.mu");
   if (c.has("flutter.tau0")) o.analysis.tau0 = c.real("flutter.tau0");
   o.analysis.skip_cycles = static_cast<int>(c.integer("flutter.skip_cycles"));

@@ -276,3 +276,44 @@ TEST(Bdf2Image, IsTheIntegratorsGrowthAndFrequencyPerStep) {
   EXPECT_NEAR((w - img.frequency) / (w * th * th / 3.0), 1.0, 5 * th * th);
   EXPECT_THROW(bdf2_true_frequency(3.0, 1.0), osprey::InputError);
 }
+
+// bdf2_preimage undoes the map: for a damped mode (xi = 0.05) marched by the
+// integrator, the per-step factor z of the component along the eigenvector of
+// lambda = -xi omega + i omega sqrt(1 - xi^2) gives back lambda itself, however
+// coarse the step, while ln z / dt carries BDF2's damping and lag.
+TEST(Bdf2Preimage, RecoversTheEigenvalueFromTheMarchedFactor) {
+  const double w = 1.7, xi = 0.05;
+  const std::complex<double> lam(-xi * w, w * std::sqrt(1.0 - xi * xi));
+  for (int steps : {6, 10, 32, 128}) {
+    const double dt = 2.0 * M_PI / (w * steps);
+    ModalBdf2 in({w, 2.0 * w}, {xi, 0.0}, dt, StartMethod::Exact);
+    in.initialize({1.0, 0.0}, {0.0, 0.0});
+    // X = c v + conj(c) conj(v), v = (1, lambda):
+    // c = (eta' - conj(lambda) eta) / (lambda - conj(lambda)).
+    auto component = [&] {
+      return (in.etadot()(0) - std::conj(lam) * in.eta()(0)) / (lam - std::conj(lam));
+    };
+    std::complex<double> c_prev;
+    for (int k = 0; k < 200; ++k) {
+      c_prev = component();
+      in.begin_step();
+      in.solve({0.0, 0.0});
+      in.accept();
+    }
+    const std::complex<double> z = component() / c_prev;
+    const double g = std::log(std::abs(z)) / dt, f = std::arg(z) / dt;
+    const Bdf2Image s = bdf2_preimage(g, f, dt);
+    EXPECT_NEAR(s.growth_rate, lam.real(), 1e-10 * w) << steps;
+    EXPECT_NEAR(s.frequency, lam.imag(), 1e-10 * w) << steps;
+    if (steps <= 10) {
+      EXPECT_GT(std::abs(g - lam.real()), 0.01 * w) << steps;  // what it removes
+    }
+  }
+  // The undamped image maps back to (0, omega).
+  const double w2 = 3.0, dt2 = 0.2;
+  const Bdf2Image img = bdf2_image(w2, dt2);
+  const Bdf2Image back = bdf2_preimage(img.growth_rate, img.frequency, dt2);
+  EXPECT_NEAR(back.growth_rate, 0.0, 1e-12 * w2);
+  EXPECT_NEAR(back.frequency, w2, 1e-12 * w2);
+  EXPECT_THROW(bdf2_preimage(0.0, 3.0, 1.0), osprey::InputError);
+}
