@@ -277,59 +277,43 @@ TEST(FlutterEndToEnd, LeePriceWongSectionTimeDomainMatchesEigenvalues) {
   EXPECT_NEAR(c.eigen * std::sqrt(p.mu), 6.2851, 1e-3);
 }
 
+// Isogai case A, Wagner aerodynamics (flutter at omega/omega_alpha 2.6): the
+// time-domain model marched at 8 steps per period of omega_2 (about 16 per
+// period of the flutter mode), the eigenvalue analysis of the same system, and
+// a sweep around the flutter point.
+namespace {
+TimeDomainSettings eight_steps_per_period() {
+  TimeDomainSettings t;
+  t.steps_per_period = 8;
+  return t;
+}
+struct CoarseWagnerSearch {
+  SectionParams p = isogai_case_a();
+  AnalyticAeroModel td{p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::TimeDomain,
+                       eight_steps_per_period()};
+  AnalyticAeroModel eig{p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::Eigenvalues};
+  FlutterSearchOptions o;
+  CoarseWagnerSearch() {
+    o.vf_sweep = {1.0, 1.7, 2.4, 3.0};
+    o.mu = p.mu;
+    o.vf_tolerance = 1e-6;
+  }
+};
+// Relative error of a search's only flutter point (a failure and NaN without exactly one).
+double single_point_error(const FlutterSearchResult& r, double exact) {
+  EXPECT_EQ(r.points.size(), 1u);
+  return r.points.size() == 1 ? r.points[0].vf / exact - 1.0 : std::nan("");
+}
+}  // namespace
+
 // A time step too coarse for the flutter mode damps it (BDF2: about
 // omega (2 pi / N)^3 / 4 per tau at N steps per period) and moves the flutter
 // point; the search runs such responses again at a step that resolves them.
-// Isogai case A, Wagner aerodynamics (flutter at omega/omega_alpha 2.6), 8 steps
-// per period of omega_2 (about 16 per period of the flutter mode).
-// The same under-resolved runs, no reruns, deciding by each response's
-// dtau -> 0 eigenvalue (bdf2_preimage of the fitted per-step factor): the
-// analytic model marches the section and the Wagner states by BDF2, so the
-// map removes BDF2's error; what remains is the peak fit's own.
-TEST(FlutterSearch, Bdf2CorrectionRemovesTheStepError) {
-  const SectionParams p = isogai_case_a();
-  TimeDomainSettings coarse;
-  coarse.steps_per_period = 8;
-  AnalyticAeroModel td(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::TimeDomain, coarse);
-  AnalyticAeroModel eig(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::Eigenvalues);
-  FlutterSearchOptions o;
-  o.vf_sweep = {1.0, 1.7, 2.4, 3.0};
-  o.mu = p.mu;
-  o.vf_tolerance = 1e-6;
-  o.min_steps_per_period = 0;
-  const double exact = find_flutter_points(eig, 0.0, o).points.at(0).vf;
-  const FlutterSearchResult as_is = find_flutter_points(td, 0.0, o);
-  o.bdf2_correction = true;
-  const FlutterSearchResult corrected = find_flutter_points(td, 0.0, o);
-  ASSERT_EQ(as_is.points.size(), 1u);
-  ASSERT_EQ(corrected.points.size(), 1u);
-  const double err_coarse = as_is.points[0].vf / exact - 1.0;
-  const double err_corr = corrected.points[0].vf / exact - 1.0;
-  std::printf(
-      "Isogai A, 8 steps per period of omega_2: V_F %.3f %% from the eigenvalues as is, "
-      "%.6f %% with the BDF2 correction\n",
-      100 * err_coarse, 100 * err_corr);
-  for (const StabilitySample& s : corrected.samples) {
-    EXPECT_TRUE(std::isfinite(s.growth_rate_dt0));
-    EXPECT_EQ(s.growth_rate, s.growth_rate_dt0);
-  }
-  // Better than running every response again at 64 steps per period of its own
-  // frequency (RerunsResponsesTheStepDoesNotResolve: error ratio 0.0192), at no extra run.
-  ASSERT_GT(std::abs(err_coarse), 0.002);
-  EXPECT_LT(std::abs(err_corr), 0.01 * std::abs(err_coarse));
-}
-
 TEST(FlutterSearch, RerunsResponsesTheStepDoesNotResolve) {
-  const SectionParams p = isogai_case_a();
-  TimeDomainSettings coarse;
-  coarse.steps_per_period = 8;
-  AnalyticAeroModel td(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::TimeDomain, coarse);
-  AnalyticAeroModel eig(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::Eigenvalues);
-  FlutterSearchOptions o;
-  o.vf_sweep = {1.0, 1.7, 2.4, 3.0};
-  o.mu = p.mu;
-  o.vf_tolerance = 1e-6;
-  const double exact = find_flutter_points(eig, 0.0, o).points.at(0).vf;
+  CoarseWagnerSearch c;
+  AnalyticAeroModel& td = c.td;
+  FlutterSearchOptions& o = c.o;
+  const double exact = find_flutter_points(c.eig, 0.0, o).points.at(0).vf;
   o.min_steps_per_period = 0;
   const FlutterSearchResult as_is = find_flutter_points(td, 0.0, o);
   o.min_steps_per_period = 64;
@@ -379,6 +363,35 @@ TEST(FlutterSearch, RerunsResponsesTheStepDoesNotResolve) {
   ASSERT_GT(std::abs(err_coarse), 0.002);
   ASSERT_LT(n_coarse, 32.0);
   EXPECT_LT(std::abs(err_resolved), 2.0 * std::pow(n_coarse / 64.0, 3) * std::abs(err_coarse));
+}
+
+// The same under-resolved runs, no reruns, deciding by each response's
+// dtau -> 0 eigenvalue (bdf2_preimage of the fitted per-step factor): the
+// analytic model marches the section and the Wagner states by BDF2, so the
+// map removes BDF2's error; what remains is the peak fit's own.
+TEST(FlutterSearch, Bdf2CorrectionRemovesTheStepError) {
+  CoarseWagnerSearch c;
+  AnalyticAeroModel& td = c.td;
+  FlutterSearchOptions& o = c.o;
+  o.min_steps_per_period = 0;
+  const double exact = find_flutter_points(c.eig, 0.0, o).points.at(0).vf;
+  const FlutterSearchResult as_is = find_flutter_points(td, 0.0, o);
+  o.bdf2_correction = true;
+  const FlutterSearchResult corrected = find_flutter_points(td, 0.0, o);
+  const double err_coarse = single_point_error(as_is, exact);
+  const double err_corr = single_point_error(corrected, exact);
+  std::printf(
+      "Isogai A, 8 steps per period of omega_2: V_F %.3f %% from the eigenvalues as is, "
+      "%.6f %% with the BDF2 correction\n",
+      100 * err_coarse, 100 * err_corr);
+  for (const StabilitySample& s : corrected.samples) {
+    EXPECT_TRUE(std::isfinite(s.growth_rate_dt0));
+    EXPECT_EQ(s.growth_rate, s.growth_rate_dt0);
+  }
+  // Better than running every response again at 64 steps per period of its own
+  // frequency (RerunsResponsesTheStepDoesNotResolve: error ratio 0.0192), at no extra run.
+  ASSERT_GT(std::abs(err_coarse), 0.002);  // false for NaN too
+  EXPECT_LT(std::abs(err_corr), 0.01 * std::abs(err_coarse));
 }
 
 namespace {
