@@ -205,7 +205,10 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
         if (!s.valid || s.source != "response" || (pass > 0 && !s.rerun) ||
             !(s.steps_per_period < enough) || !(s.frequency_ratio * s.dtau < 2.2))
           continue;
-        const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
+        // With bdf2_correction the sample's frequency is already freed of the lag.
+        const double omega = opt.bdf2_correction && std::isfinite(s.frequency_ratio_dt0)
+                                 ? s.frequency_ratio
+                                 : bdf2_true_frequency(s.frequency_ratio, s.dtau);
         again.push_back({pts[k].mach, pts[k].vf, 2.0 * M_PI / (omega * n)});
         which.push_back(k);
       }

@@ -392,6 +392,21 @@ TEST(FlutterSearch, Bdf2CorrectionRemovesTheStepError) {
   // frequency (RerunsResponsesTheStepDoesNotResolve: error ratio 0.0192), at no extra run.
   ASSERT_GT(std::abs(err_coarse), 0.002);  // false for NaN too
   EXPECT_LT(std::abs(err_corr), 0.01 * std::abs(err_coarse));
+  // With the reruns as well: each at the step that gives the superseded run's
+  // (already lag-free) dtau -> 0 frequency 64 steps per period.
+  o.min_steps_per_period = 64;
+  const FlutterSearchResult both = find_flutter_points(td, 0.0, o);
+  EXPECT_LT(std::abs(single_point_error(both, exact)), 0.01 * std::abs(err_coarse));
+  int reruns = 0;
+  for (size_t k = 0; k + 1 < both.samples.size(); ++k) {
+    const StabilitySample &a = both.samples[k], &b = both.samples[k + 1];
+    if (!a.superseded) continue;
+    ++reruns;
+    EXPECT_TRUE(b.rerun);
+    const double dtau = 2.0 * M_PI / (a.frequency_ratio * 64.0);
+    EXPECT_NEAR(b.dtau, dtau, 1e-9 * dtau) << a.vf;
+  }
+  EXPECT_GE(reruns, 4);
 }
 
 namespace {
