@@ -40,7 +40,7 @@ const char* refine_method_name(RefineMethod m) {
 }
 
 StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
-                                 const ResponseAnalysisOptions& analysis) {
+                                 const ResponseAnalysisOptions& analysis, bool bdf2_correction) {
   StabilitySample s;
   s.mach = e.mach;
   s.vf = e.vf;
@@ -60,8 +60,10 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     a.mu = mu;
     a.modal = false;  // the search needs only the peak fit
     ResponseSummary r = analyze_response(e.response, a);
-    s.growth_rate = r.growth_rate;
-    s.frequency_ratio = r.frequency_ratio;
+    // The dtau -> 0 eigenvalue of the fitted mode (bdf2_preimage) where asked and known.
+    const bool dt0 = bdf2_correction && std::isfinite(r.growth_rate_dt0);
+    s.growth_rate = dt0 ? r.growth_rate_dt0 : r.growth_rate;
+    s.frequency_ratio = dt0 ? r.frequency_ratio_dt0 : r.frequency_ratio;
     s.classification = r.classification;
     s.r_squared = r.fit.r_squared;
     s.n_peaks = r.fit.n_peaks;
@@ -169,15 +171,7 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
       throw std::logic_error("flutter search: the model returned a wrong number of evaluations");
     std::vector<StabilitySample> out;
     for (size_t k = 0; k < ev.size(); ++k) {
-      out.push_back(assess_stability(ev[k], opt.mu, opt.analysis));
-      StabilitySample& smp = out.back();
-      if (opt.bdf2_correction && std::isfinite(smp.growth_rate_dt0)) {
-        // Decide by the dtau -> 0 eigenvalue of the fitted mode (bdf2_preimage).
-        smp.growth_rate = smp.growth_rate_dt0;
-        smp.frequency_ratio = smp.frequency_ratio_dt0;
-        if (ev[k].vf > 0 && opt.mu > 0)
-          smp.kappa = smp.frequency_ratio / (ev[k].vf * std::sqrt(opt.mu));
-      }
+      out.push_back(assess_stability(ev[k], opt.mu, opt.analysis, opt.bdf2_correction));
       out.back().refinement = refinement;
       out.back().rerun = pts[k].dtau > 0;
     }

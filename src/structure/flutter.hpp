@@ -83,8 +83,11 @@ struct StabilitySample {
   bool diverged = false;    // fitted on the response up to a divergence (evaluation.stopped)
   bool refinement = false;  // evaluated while refining a bracket (not in the sweep)
 };
+// bdf2_correction: a response's sample takes the fit's dtau -> 0 growth rate
+// and frequency (growth_rate_dt0) where they exist, instead of the fitted ones.
 StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
-                                 const ResponseAnalysisOptions& analysis = {});
+                                 const ResponseAnalysisOptions& analysis = {},
+                                 bool bdf2_correction = false);
 
 enum class RefineMethod { Interpolate, Secant, Bisection };
 const char* refine_method_name(RefineMethod m);
