@@ -13,7 +13,7 @@ if(GIT_FOUND)
 endif()
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/osprey/version.hpp @ONLY)
 
-add_library(osprey_core config.cpp atomic_file.cpp)
+add_library(osprey_core config.cpp atomic_file.cpp checksum.cpp)
 target_include_directories(osprey_core PUBLIC ${PROJECT_SOURCE_DIR}/src
                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(osprey_core PUBLIC tomlplusplus::tomlplusplus PRIVATE osprey_build_flags)

@@ -25,4 +25,15 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run stopped by SIGTERM or SIGINT after writing its checkpoint and outputs
+// (driver/interrupt.hpp); the process exits with 128 + signal.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int sig, const std::string& what) : std::runtime_error(what), sig_(sig) {}
+  int signal() const { return sig_; }
+
+ private:
+  int sig_ = 0;
+};
+
 }  // namespace osprey

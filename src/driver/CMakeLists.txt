@@ -1,7 +1,7 @@
 # osprey_driver: case set-up, the steady/unsteady time loops and multigrid
 # cycle, the coupling to the host libraries, and the command-line interface.
 add_library(osprey_driver
-  environment.cpp plotting.cpp flow_solver.cpp viscous_model.cpp viscous_options.cpp
+  environment.cpp interrupt.cpp plotting.cpp flow_solver.cpp viscous_model.cpp viscous_options.cpp
   viscous_outputs.cpp steady_run.cpp case_options.cpp run_outputs.cpp
   unsteady_options.cpp unsteady_run.cpp cmd_run_unsteady.cpp cfd_aero_model.cpp
   cmd_info.cpp cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_run.cpp cmd_options.cpp cmd_grid.cpp

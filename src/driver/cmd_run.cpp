@@ -17,12 +17,15 @@
 #include "driver/case_options.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/interrupt.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
+#include "driver/steady_run.hpp"
 #include "driver/unsteady_run.hpp"
 #include "driver/viscous_outputs.hpp"
 #include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
 #include "mesh/grid_options.hpp"
 
 namespace osprey::driver {
@@ -52,6 +55,22 @@ std::string hms(double s) {
   return b;
 }
 
+// The inputs of a case (its file and every file option) and the outputs of
+// `osprey run` in its folder, for refuse_overwriting_inputs.
+std::vector<std::string> case_inputs(const Schema& schema, const Config& cfg,
+                                     const std::string& case_file) {
+  std::vector<std::string> in{case_file};
+  for (const OptionSpec& o : schema.options())
+    if (o.type == OptType::File && cfg.has(o.key) && o.key != "run.restart" &&
+        o.key != "unsteady.restart")  // continuing in place replaces the checkpoint read
+      in.push_back(cfg.file(o.key));
+  return in;
+}
+const std::vector<std::string> kRunOutputs = {
+    "case.toml",   "summary.json",   "history.csv",   "surface.csv",   "flow.h5",
+    "flow.xdmf",   "checkpoint.h5",  "diverged.h5",   "diverged.xdmf", "cp.png",
+    "convergence.png", "response.csv", "steps.csv",   "peaks.csv",     "checkpoint.bin"};
+
 int run_case(const RunArgs& a) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -63,7 +82,12 @@ int run_case(const RunArgs& a) {
   std::string out = a.out_dir;
   if (out.empty()) out = cfg.string("output.directory");
   if (out.empty()) out = "out/" + name;
-  std::filesystem::create_directories(out);
+  refuse_overwriting_inputs(out, kRunOutputs, case_inputs(schema, cfg, a.case_file));
+  par::root_only([&] {
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
+  });
   const bool root = Environment::root();
   const bool tty = !a.quiet && isatty(fileno(stdout));
   auto say = [&](const std::string& m) {
@@ -80,72 +104,104 @@ int run_case(const RunArgs& a) {
       std::to_string(solver.levels()) + " grid level(s), M " + fmt(opt.bc.far.fs.mach) +
       ", alpha " + fmt(cfg.real("flow.alpha_deg")) + " deg");
   if (const Decomposition* d = solver.decomposition()) say("decomposition: " + d->part.describe());
-  if (root) write_file_atomic(out + "/case.toml", cfg.dump());
+  par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
 
   long it0 = 0;
   double r0 = 0;  // density residual of the first iteration (the reference of the drop)
+  std::ostringstream hist;
+  hist.precision(10);
+  const std::string hist_header = std::string("iteration,work_units,wall_s,res_rho,res_rhou,") +
+                                  "res_rhov,res_rhoE,drop,cl,cd,cm" +
+                                  (solver.turbulent() ? ",res_nut" : "") + "\n";
   if (!rc.restart_file.empty()) {
     const SteadyRestart rs = restart_steady(solver, rc.restart_file);
     it0 = rs.iteration;
     r0 = rs.residual_reference;
-    say("restarted from " + rc.restart_file + " at iteration " + std::to_string(it0));
+    // The history continues the checkpoint's, so history.csv covers the whole run.
+    hist << (rs.history.compare(0, hist_header.size(), hist_header) == 0 ? rs.history
+                                                                         : hist_header);
+    say("restarted from " + rc.restart_file + " at iteration " + std::to_string(it0) +
+        (rs.verified ? "" : " (the file has no checksum: written by an older osprey)"));
   } else {
+    hist << hist_header;
     solver.full_multigrid_start();
   }
-
-  std::ostringstream hist;
-  hist.precision(10);
-  hist << "iteration,work_units,wall_s,res_rho,res_rhou,res_rhov,res_rhoE,drop,cl,cd,cm"
-       << (solver.turbulent() ? ",res_nut" : "") << "\n";
   const std::string ckpt = out + "/checkpoint.h5";
-  auto write_checkpoint = [&](long it) { write_steady_checkpoint(solver, ckpt, it, r0); };
+  const bool decomposed = solver.decomposition() != nullptr;
 
+  SteadyIterator iter(solver, it0, r0);
   long it = it0;
   double drop = 0;
   Coefficients co;
   auto last_print = clock::now();
   const double t_loop0 = std::chrono::duration<double>(clock::now() - t0).count();
+  auto write_history = [&] { par::root_only([&] { write_file_atomic(out + "/history.csv", hist.str()); }); };
+  auto write_checkpoint = [&] {
+    write_steady_checkpoint(solver, ckpt, it, iter.reference(), hist.str());
+    write_history();  // a kill loses no more of history.csv than of the run
+  };
+  // summary.json; `status`: completed, interrupted (signal) or diverged.
+  auto write_summary = [&](const std::string& status, const std::string& why) {
+    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    const long iters = it - it0;
+    nlohmann::json j;
+    j["case"] = name;
+    j["status"] = status;
+    if (!why.empty()) j["stopped_by"] = why;
+    j["cells"] = solver.cells();
+    j["iterations"] = it;
+    j["cycles"] = iters;
+    j["first_iteration"] = it0;
+    j["multigrid_levels"] = solver.levels();
+    j["work_units"] = solver.work_units();
+    j["residual_drop"] = drop;
+    j["rate_per_cycle"] = iters > 0 ? std::pow(10.0, -drop / static_cast<double>(iters)) : 1.0;
+    j["converged"] = drop >= rc.target_drop;
+    j["cl"] = co.cl;
+    j["cd"] = co.cd;
+    j["cm"] = co.cm;
+    j["cd_pressure"] = co.cd_pressure;
+    j["cd_friction"] = co.cd_friction;
+    if (solver.viscous()) {
+      j["flow_model"] = cfg.string("flow.model");
+      j["reynolds"] = opt.viscous.reynolds;
+      // NASA TMR flat plate: C_f at x = 0.97 (TMR reports x = 0.97008).
+      if (cfg.string("grid.source") == "flatplate")
+        if (auto cf = skin_friction_at(solver, 0.97)) j["cf_x097"] = *cf;
+    }
+    j["mach"] = opt.bc.far.fs.mach;
+    j["alpha_deg"] = cfg.real("flow.alpha_deg");
+    j["wall_seconds"] = wall;
+    j["ranks"] = Environment::size();
+    j["threads"] = compat::concurrency<ExecSpace>();
+    par::root_only([&] { write_file_atomic(out + "/summary.json", j.dump(2) + "\n"); });
+  };
   while (it < it0 + rc.max_iterations) {
-    const ResidualNorms n = solver.iterate();
-    ++it;
-    const BadCell bad = solver.check_state();
-    if (bad.found || !std::isfinite(n.rms[0])) {
+    SteadyIterator::Step st;
+    try {
+      st = iter.next();
+    } catch (const DivergenceError& e) {
+      it = iter.iteration();
       std::ostringstream m;
-      if (bad.found) {
-        m << "iteration " << it << ": non-physical state in block " << bad.block
-          << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
-          << bad.p;
-      } else {
-        m << "iteration " << it << ": the residual is not finite";
-      }
-      m << "; last good checkpoint: "
+      m << e.what() << "; last good checkpoint: "
         << (std::filesystem::exists(ckpt) ? ckpt : std::string("none written"));
-      // The broken state, for a look in ParaView; the checkpoint stays untouched.
-      write_flow_file(solver, out + "/diverged.h5", flow_file_data(solver, true), true);
-      if (root) {
-        write_file_atomic(out + "/history.csv", hist.str());
-        m << "; state at failure: " << out << "/diverged.xdmf";
-      }
+      // The state the failing cycle started from, its broken cells marked, for
+      // a look in ParaView; the checkpoint stays untouched.
+      write_diverged_state(solver, out + "/diverged.h5", iter.fault());
+      m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
+      write_history();
+      write_summary("diverged", e.what());
       throw DivergenceError(m.str());
     }
-    if (r0 <= 0) r0 = n.rms[0];
-    // Viscous flow from a uniform start has no density residual in the first
-    // cycle (only the wall shear acts): the reference is the largest of the
-    // first ten cycles instead.
-    if (solver.viscous() && rc.restart_file.empty() && it - it0 <= 10) r0 = std::max(r0, n.rms[0]);
-    drop = std::log10(r0 / n.rms[0]);
+    it = st.iteration;
+    drop = st.drop;
+    const ResidualNorms& n = st.norms;
     const bool done = drop >= rc.target_drop || it == it0 + rc.max_iterations;
     const bool hist_row = (it - it0) % rc.history_interval == 0 || done;
     const auto now = clock::now();
     const bool print = tty ? std::chrono::duration<double>(now - last_print).count() > 0.25
                            : ((it - it0) % 100 == 0);
-    if (hist_row || print || opt.bc.far.vortex) {
-      co = solver.coefficients();
-      if (opt.bc.far.vortex) {
-        // The far-field circulation follows the lift as it converges.
-        solver.set_circulation_from_lift(co.cl);
-      }
-    }
+    if (hist_row || print) co = iter.coefficients();
     const double wall = std::chrono::duration<double>(now - t0).count();
     if (hist_row) {
       hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << "," << n.rms[1]
@@ -169,56 +225,37 @@ int run_case(const RunArgs& a) {
         std::cout << l.str() << "\n";
       last_print = now;
     }
-    if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0)
-      write_checkpoint(it);
     if (drop >= rc.target_drop) break;
+    if (const int sig = stop_signal(decomposed)) {
+      if (tty && root) std::cout << "\n";
+      co = solver.coefficients();
+      write_checkpoint();
+      write_summary("interrupted", signal_name(sig));
+      throw Interrupted(sig, signal_name(sig) + " at iteration " + std::to_string(it) +
+                                 ": wrote " + ckpt + ", history.csv and summary.json; continue with "
+                                 "--set run.restart=" + ckpt);
+    }
+    if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0) write_checkpoint();
   }
   if (tty && root) std::cout << "\n";
-  write_checkpoint(it);
   co = solver.coefficients();
-  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-  const long iters = it - it0;
+  write_checkpoint();
   if (cfg.boolean("output.flow_file"))
     write_flow_file(solver, out + "/flow.h5", flow_file_data(solver, true), true);
   write_surface_csv(solver, out + "/surface.csv");  // every rank (decomposed: gathered)
-  if (root) {
-    write_file_atomic(out + "/history.csv", hist.str());
-    nlohmann::json j;
-    j["case"] = name;
-    j["cells"] = solver.cells();
-    j["iterations"] = it;
-    j["cycles"] = iters;
-    j["multigrid_levels"] = solver.levels();
-    j["work_units"] = solver.work_units();
-    j["residual_drop"] = drop;
-    j["rate_per_cycle"] = iters > 0 ? std::pow(10.0, -drop / static_cast<double>(iters)) : 1.0;
-    j["converged"] = drop >= rc.target_drop;
-    j["cl"] = co.cl;
-    j["cd"] = co.cd;
-    j["cm"] = co.cm;
-    j["cd_pressure"] = co.cd_pressure;
-    j["cd_friction"] = co.cd_friction;
-    if (solver.viscous()) {
-      j["flow_model"] = cfg.string("flow.model");
-      j["reynolds"] = opt.viscous.reynolds;
-      // NASA TMR flat plate: C_f at x = 0.97 (TMR reports x = 0.97008).
-      if (cfg.string("grid.source") == "flatplate")
-        if (auto cf = skin_friction_at(solver, 0.97)) j["cf_x097"] = *cf;
-    }
-    j["mach"] = opt.bc.far.fs.mach;
-    j["alpha_deg"] = cfg.real("flow.alpha_deg");
-    j["wall_seconds"] = wall;
-    j["ranks"] = Environment::size();
-    j["threads"] = compat::concurrency<ExecSpace>();
-    write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
-  }
+  write_summary("completed", "");
+  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   bool plots = false;
   if (root && cfg.boolean("output.plots"))
     plots =
         run_plot_script("plot_case.py", {out + "/surface.csv", out + "/history.csv", out}, a.quiet);
-  say("done: " + std::to_string(iters) + " iterations, residual drop " + fmt(drop, 3) +
-      " orders, cl " + fmt(co.cl, 6) + ", cd " + fmt(co.cd, 6) + ", cm " + fmt(co.cm, 6) + ", " +
-      fmt(wall, 3) + " s");
+  // The same counts as summary.json: iterations (of the whole run), cycles (of this process).
+  say("done: " + std::to_string(it) + " iterations" +
+      (it0 > 0 ? " (" + std::to_string(it - it0) + " in this run, restarted at " +
+                     std::to_string(it0) + ")"
+               : "") +
+      ", residual drop " + fmt(drop, 3) + " orders, cl " + fmt(co.cl, 6) + ", cd " +
+      fmt(co.cd, 6) + ", cm " + fmt(co.cm, 6) + ", " + fmt(wall, 3) + " s");
   say("outputs in " + out + ": summary.json history.csv surface.csv" +
       std::string(cfg.boolean("output.flow_file") ? " flow.h5 flow.xdmf" : "") +
       (plots ? " cp.png convergence.png" : ""));

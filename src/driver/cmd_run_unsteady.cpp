@@ -22,10 +22,12 @@
 #include "core/error.hpp"
 #include "driver/case_options.hpp"
 #include "driver/environment.hpp"
+#include "driver/interrupt.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
 #include "driver/run_outputs.hpp"
 #include "driver/unsteady_run.hpp"
+#include "kernels/parallel.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
 
@@ -72,7 +74,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
       std::to_string(solver.options().bc.far.fs.mach) + ", dtau " + std::to_string(run.dtau()) +
       " (" + std::to_string(run.total_steps()) + " real steps), reference omega/omega_alpha " +
       std::to_string(run.reference_omega()));
-  if (root) write_file_atomic(out + "/case.toml", cfg.dump());
+  par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
 
   json steady;
   if (!u.restart.empty()) {
@@ -80,7 +82,21 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
     say("restarted from " + u.restart + " at real step " + std::to_string(run.steps_done()));
   } else {
     solver.full_multigrid_start();
-    const SteadyResult sr = run.start(rc.max_iterations, rc.target_drop);
+    SteadyResult sr;
+    try {
+      sr = run.start(rc.max_iterations, rc.target_drop);
+    } catch (const Interrupted& e) {
+      par::root_only([&] {
+        write_file_atomic(out + "/summary.json",
+                          json{{"status", "interrupted"},
+                               {"stopped_by", signal_name(e.signal())},
+                               {"note", "stopped in the steady start: no checkpoint"}}
+                                  .dump(2) +
+                              "\n");
+      });
+      throw Interrupted(e.signal(), std::string(e.what()) +
+                                        ": no checkpoint (the real-time part had not started)");
+    }
     steady = {{"iterations", sr.iterations}, {"residual_drop", sr.drop},
               {"converged", sr.converged},   {"cl", run.loads().cl},
               {"cm_ea", run.loads().cm_ea},  {"cd", run.loads().cd}};
@@ -90,15 +106,39 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
   const std::string ckpt = out + "/checkpoint.bin";
   const auto t_loop = clock::now();
   const long first = run.steps_done();
+  const bool decomposed = solver.decomposition() != nullptr;
   auto last_print = clock::now();
+  // The checkpoint and the records of the steps so far, together: a kill
+  // loses no more of response.csv and steps.csv than of the run.
+  auto write_checkpoint = [&] {
+    run.write_checkpoint(ckpt);
+    par::root_only([&] {
+      st::write_response_csv(out + "/response.csv", run.response());
+      write_file_atomic(out + "/steps.csv", run.steps_csv());
+    });
+  };
+  int stopped_by = 0;
   while (!run.done()) {
-    const StepReport r = run.step();
-    if (u.checkpoint_interval > 0 && r.step % u.checkpoint_interval == 0 && root)
-      run.write_checkpoint(ckpt);
-    if (u.surface_interval > 0 && r.step % u.surface_interval == 0 && root) {
+    StepReport r;
+    try {
+      r = run.step();
+    } catch (const DivergenceError& e) {
+      std::ostringstream m;
+      m << e.what() << "; last good checkpoint: "
+        << (std::filesystem::exists(ckpt) ? ckpt : std::string("none written"));
+      write_diverged_state(solver, out + "/diverged.h5", run.fault());
+      m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
+      par::root_only([&] {
+        st::write_response_csv(out + "/response.csv", run.response());
+        write_file_atomic(out + "/steps.csv", run.steps_csv());
+      });
+      throw DivergenceError(m.str());
+    }
+    if (u.checkpoint_interval > 0 && r.step % u.checkpoint_interval == 0) write_checkpoint();
+    if (u.surface_interval > 0 && r.step % u.surface_interval == 0) {
       char name[64];
       std::snprintf(name, sizeof name, "/surface_%06ld.csv", r.step);
-      write_surface_csv(solver, out + name);  // the wall C_p of the moving section
+      write_surface_csv(solver, out + name);  // the wall C_p of the moving section (collective)
     }
     const auto now = clock::now();
     const bool print =
@@ -118,78 +158,91 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
         std::cout << l.str() << "\n";
       last_print = now;
     }
+    if (!run.done() && (stopped_by = stop_signal(decomposed)) != 0) break;
   }
   if (tty && root) std::cout << "\n";
   const double loop_s = std::chrono::duration<double>(clock::now() - t_loop).count();
-  if (!root) return 0;
-  run.write_checkpoint(ckpt);
-  st::write_response_csv(out + "/response.csv", run.response());
-  write_file_atomic(out + "/steps.csv", run.steps_csv());
-  write_surface_csv(solver, out + "/surface.csv");
-
-  json j;
-  j["case"] = cfg.string("case.name").empty() ? std::filesystem::path(case_file).stem().string()
-                                              : cfg.string("case.name");
-  j["type"] = type;
-  j["cells"] = solver.cells();
-  j["multigrid_levels"] = solver.levels();
-  j["mach"] = solver.options().bc.far.fs.mach;
-  j["vf"] = section.params().vf;
-  j["mu"] = section.params().mu;
-  j["elastic_axis_a"] = section.params().a;
-  j["dtau"] = run.dtau();
-  j["dt_flow"] = run.dt_flow();
-  j["real_steps"] = run.steps_done();
-  j["planned_steps"] = run.total_steps();
-  j["stopped_at_lco"] = run.stopped_at_lco();
-  j["reference_omega"] = run.reference_omega();
-  j["inner_cycles_total"] = run.total_cycles();
-  j["inner_cycles_mean"] =
-      run.steps_done() > 0 ? static_cast<double>(run.total_cycles()) / run.steps_done() : 0.0;
-  j["unconverged_steps"] = run.unconverged_steps();
-  j["inner_drop_target"] = u.inner_drop;
-  j["inner_max"] = u.inner_max;
-  j["first_step"] = u.first_step_bdf2 ? "bdf2" : "backward_euler";
-  if (!steady.is_null()) j["steady_start"] = steady;
-  j["free_from"] = json_number(run.free_from());
-  if (type == "aeroelastic") {
-    st::ResponseSummary s;
-    try {
-      s = run.analyze();
-    } catch (const InputError& e) {  // e.g. a record that ends before the release
-      s.notes.push_back(e.what());
-      s.classification = "undetermined";
+  write_checkpoint();
+  write_surface_csv(solver, out + "/surface.csv");  // collective (decomposed: gathered)
+  if (stopped_by != 0) {
+    par::root_only([&] {
+      json j{{"status", "interrupted"},     {"stopped_by", signal_name(stopped_by)},
+             {"real_steps", run.steps_done()}, {"planned_steps", run.total_steps()},
+             {"checkpoint", ckpt}};
+      write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
+    });
+    throw Interrupted(stopped_by, signal_name(stopped_by) + " after real step " +
+                                      std::to_string(run.steps_done()) + ": wrote " + ckpt +
+                                      ", response.csv, steps.csv and summary.json; continue with "
+                                      "--set unsteady.restart=" + ckpt);
+  }
+  // summary.json, peaks.csv and the plots on rank 0; its errors reach every rank.
+  par::root_only([&] {
+    json j;
+    j["case"] = cfg.string("case.name").empty() ? std::filesystem::path(case_file).stem().string()
+                                                : cfg.string("case.name");
+    j["status"] = "completed";
+    j["type"] = type;
+    j["cells"] = solver.cells();
+    j["multigrid_levels"] = solver.levels();
+    j["mach"] = solver.options().bc.far.fs.mach;
+    j["vf"] = section.params().vf;
+    j["mu"] = section.params().mu;
+    j["elastic_axis_a"] = section.params().a;
+    j["dtau"] = run.dtau();
+    j["dt_flow"] = run.dt_flow();
+    j["real_steps"] = run.steps_done();
+    j["planned_steps"] = run.total_steps();
+    j["stopped_at_lco"] = run.stopped_at_lco();
+    j["reference_omega"] = run.reference_omega();
+    j["inner_cycles_total"] = run.total_cycles();
+    j["inner_cycles_mean"] =
+        run.steps_done() > 0 ? static_cast<double>(run.total_cycles()) / run.steps_done() : 0.0;
+    j["unconverged_steps"] = run.unconverged_steps();
+    j["inner_drop_target"] = u.inner_drop;
+    j["inner_max"] = u.inner_max;
+    j["first_step"] = u.first_step_bdf2 ? "bdf2" : "backward_euler";
+    if (!steady.is_null()) j["steady_start"] = steady;
+    j["free_from"] = json_number(run.free_from());
+    if (type == "aeroelastic") {
+      st::ResponseSummary s;
+      try {
+        s = run.analyze();
+      } catch (const InputError& e) {  // e.g. a record that ends before the release
+        s.notes.push_back(e.what());
+        s.classification = "undetermined";
+      }
+      add_response_summary(j, s);
+      write_file_atomic(out + "/peaks.csv", response_peaks_csv(s));
+    } else {
+      double dcl, dcm;
+      const long spp = std::lround(2.0 * M_PI / run.reference_omega() / run.dtau());
+      periodicity(run.response(), spp, dcl, dcm);
+      j["steps_per_period"] = spp;
+      j["periodicity_dcl"] = json_number(dcl);
+      j["periodicity_dcm"] = json_number(dcm);
+      j["reduced_frequency"] = motion.sinusoid.reduced_frequency;
     }
-    add_response_summary(j, s);
-    write_file_atomic(out + "/peaks.csv", response_peaks_csv(s));
-  } else {
-    double dcl, dcm;
-    const long spp = std::lround(2.0 * M_PI / run.reference_omega() / run.dtau());
-    periodicity(run.response(), spp, dcl, dcm);
-    j["steps_per_period"] = spp;
-    j["periodicity_dcl"] = json_number(dcl);
-    j["periodicity_dcm"] = json_number(dcm);
-    j["reduced_frequency"] = motion.sinusoid.reduced_frequency;
-  }
-  j["loop_seconds"] = loop_s;
-  j["seconds_per_step"] = run.steps_done() > first ? loop_s / (run.steps_done() - first) : 0.0;
-  j["wall_seconds"] = std::chrono::duration<double>(clock::now() - t0).count();
-  j["threads"] = compat::concurrency<ExecSpace>();
-  write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
-  if (cfg.boolean("output.plots")) {
-    if (type == "aeroelastic")
-      run_plot_script("plot_response.py",
-                      {out + "/response.csv", out + "/summary.json", out + "/peaks.csv", out},
-                      quiet);
-    else
-      run_plot_script("plot_loops.py", {out + "/response.csv", out}, quiet);
-  }
-  if (run.stopped_at_lco())
-    say("stopped at the limit cycle (unsteady.stop_at_lco) after " +
-        std::to_string(run.steps_done()) + " of " + std::to_string(run.total_steps()) + " steps");
-  say("done: " + std::to_string(run.steps_done()) + " real steps, " +
-      std::to_string(run.total_cycles()) + " cycles, " + std::to_string(loop_s) +
-      " s; outputs in " + out);
+    j["loop_seconds"] = loop_s;
+    j["seconds_per_step"] = run.steps_done() > first ? loop_s / (run.steps_done() - first) : 0.0;
+    j["wall_seconds"] = std::chrono::duration<double>(clock::now() - t0).count();
+    j["threads"] = compat::concurrency<ExecSpace>();
+    write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
+    if (cfg.boolean("output.plots")) {
+      if (type == "aeroelastic")
+        run_plot_script("plot_response.py",
+                        {out + "/response.csv", out + "/summary.json", out + "/peaks.csv", out},
+                        quiet);
+      else
+        run_plot_script("plot_loops.py", {out + "/response.csv", out}, quiet);
+    }
+    if (run.stopped_at_lco())
+      say("stopped at the limit cycle (unsteady.stop_at_lco) after " +
+          std::to_string(run.steps_done()) + " of " + std::to_string(run.total_steps()) + " steps");
+    say("done: " + std::to_string(run.steps_done()) + " real steps, " +
+        std::to_string(run.total_cycles()) + " cycles, " + std::to_string(loop_s) +
+        " s; outputs in " + out);
+  });
   return 0;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "kernels/halo.hpp"
@@ -125,6 +127,7 @@ void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   if (norms) *norms = residual_norms(L.g, L.f.res);
   osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss,
                      opt_.lusgs.cfl_at(iterations_ - 1));
+  if (probe_) probe(l, "LU-SGS step");
   count_work(l, 1);
 }
 
@@ -174,6 +177,7 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
     }
     prof::Scope t("update", l);
     rk_update(L.g, L.f, rk.alpha[m]);
+    if (probe_) probe(l, "Runge-Kutta stage " + std::to_string(m + 1));
   }
   count_work(l, static_cast<int>(rk.alpha.size()));
 }
@@ -223,11 +227,13 @@ void FlowSolver::cycle(int l, ResidualNorms* norms, bool ghosts_current) {
     smooth_residual(F.g, F.f, sp);
   }
   add_correction(F.g, F.f.res, F.f.w, opt_.gas);
+  if (probe_) probe(l, "correction from level " + std::to_string(l + 1));
   prolong_scope.stop();
   for (int k = 0; k < opt_.mg.post_smooth; ++k) rk_step(l, nullptr);
 }
 
 ResidualNorms FlowSolver::iterate() {
+  keep_cycle_start();
   const TransitionForcing& tf = opt_.viscous.transition;
   if (turbulent() && tf.active() && iterations_ > 0 && iterations_ % tf.interval == 0)
     update_transition();
@@ -247,6 +253,7 @@ void FlowSolver::full_multigrid_start() {
   // Solve each coarse level as the finest of a shorter hierarchy, from the
   // coarsest up; interpolate the solution to the next finer level.
   const int last = levels() - 1;
+  in_fmg_ = true;
   auto saved = std::move(levels_);
   for (int top = last; top >= 1; --top) {
     levels_.clear();
@@ -267,6 +274,7 @@ void FlowSolver::full_multigrid_start() {
     }
   }
   levels_ = std::move(saved);
+  in_fmg_ = false;
   aux_current_ = false;
   for (int l = 1; l < levels(); ++l) Kokkos::deep_copy(levels_[l]->f.forcing.view(), 0.0);
 }
@@ -304,9 +312,122 @@ Coefficients FlowSolver::coefficients() {
   return c;
 }
 
-BadCell FlowSolver::check_state() const {
+// --- fault location ---------------------------------------------------------
+
+namespace {
+// Thrown by the probe to leave the rerun cycle at the first fault.
+struct FaultFound {};
+}  // namespace
+
+std::string StateFault::describe() const {
+  std::ostringstream m;
+  m << "non-physical state";
+  if (!phase.empty()) m << " after the " << phase;
+  if (level > 0) m << " on grid level " << level;
+  m << " in block " << block;
+  if (i1 - i0 == 1 && j1 - j0 == 1)
+    m << " cell (i=" << i0 << ", j=" << j0 << ")";
+  else
+    m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1 << " (one cell of level "
+      << level << ")";
+  m << ": density " << rho << ", pressure " << p;
+  return m.str();
+}
+
+StateFault FlowSolver::locate(int l, const BadCell& b) const {
+  StateFault f;
+  if (!b.found) return f;
+  f.found = true;
+  f.level = l;
+  const int span = 1 << l;
+  // This rank's candidate in global fine-grid terms; the lowest (block, j, i) wins.
+  double key = std::numeric_limits<double>::infinity();
+  int gb = b.block, gi = b.i * span, gj = b.j * span;
+  if (b.block >= 0) {
+    if (decomp_) {
+      for (const auto& pc : decomp_->part.pieces)
+        if (pc.rank == decomp_->rank && pc.local == b.block) {
+          gb = pc.block, gi += pc.i0, gj += pc.j0;
+          break;
+        }
+    }
+    key = (static_cast<double>(gb) * 1e6 + gj) * 1e6 + gi;
+  }
+  const double best = -par::max(-key);
+  const bool mine = b.block >= 0 && key == best;
+  f.block = static_cast<int>(par::sum(mine ? static_cast<double>(gb) : 0.0));
+  f.i0 = static_cast<int>(par::sum(mine ? static_cast<double>(gi) : 0.0));
+  f.j0 = static_cast<int>(par::sum(mine ? static_cast<double>(gj) : 0.0));
+  f.rho = par::sum(mine ? b.rho : 0.0);
+  f.p = par::sum(mine ? b.p : 0.0);
+  f.i1 = f.i0 + span, f.j1 = f.j0 + span;
+  return f;
+}
+
+StateFault FlowSolver::check_state() const {
   prof::Scope t("check_state");
-  return find_bad_cell(levels_[0]->g, levels_[0]->f, opt_.gas);
+  return locate(0, find_bad_cell(levels_[0]->g, levels_[0]->f, opt_.gas));
+}
+
+void FlowSolver::keep_cycle_start() {
+  start_valid_ = !in_fmg_;
+  if (in_fmg_) return;  // levels_ is a truncated hierarchy there
+  const Field4& w = levels_[0]->f.w;
+  if (!start_w_.data())
+    start_w_ = Field4("w_cycle_start", {w.begin(0), w.end(0) - 1}, {w.begin(1), w.end(1) - 1},
+                      {w.begin(2), w.end(2) - 1}, {w.begin(3), w.end(3) - 1});
+  Kokkos::deep_copy(start_w_.view(), w.view());
+  if (turbulent()) {
+    const Field4& nt = levels_[0]->visc.t.nt;
+    if (!start_nt_.data())
+      start_nt_ = Field4("nt_cycle_start", {nt.begin(0), nt.end(0) - 1},
+                         {nt.begin(1), nt.end(1) - 1}, {nt.begin(2), nt.end(2) - 1},
+                         {nt.begin(3), nt.end(3) - 1});
+    Kokkos::deep_copy(start_nt_.view(), nt.view());
+  }
+  start_iterations_ = iterations_;
+  start_work_ = work_units_;
+  start_sa_residual_ = sa_residual_;
+}
+
+void FlowSolver::restore_cycle_start() {
+  Kokkos::deep_copy(levels_[0]->f.w.view(), start_w_.view());
+  if (turbulent()) Kokkos::deep_copy(levels_[0]->visc.t.nt.view(), start_nt_.view());
+  iterations_ = start_iterations_;
+  work_units_ = start_work_;
+  sa_residual_ = start_sa_residual_;
+  aux_current_ = false;
+  Kokkos::fence();
+}
+
+void FlowSolver::probe(int l, const std::string& phase) {
+  const BadCell b = find_bad_cell(levels_[l]->g, levels_[l]->f, opt_.gas);
+  if (!b.found) return;
+  *probe_ = locate(l, b);
+  probe_->phase = phase;
+  throw FaultFound{};
+}
+
+StateFault FlowSolver::diagnose_cycle() {
+  if (!start_valid_) return check_state();
+  const long it = iterations_;
+  const double wu = work_units_;
+  restore_cycle_start();
+  StateFault f;
+  probe_ = &f;
+  try {
+    iterate();
+  } catch (const FaultFound&) {
+  }
+  probe_ = nullptr;
+  // No fault in the rerun: the residual alone was not finite; the state it
+  // left (if any) is checked as usual.
+  if (!f.found) f = check_state();
+  restore_cycle_start();
+  // The cycle counts as run: the counters stay those after the failed cycle.
+  iterations_ = it;
+  work_units_ = wu;
+  return f;
 }
 
 // --- viscous hooks -------------------------------------------------------

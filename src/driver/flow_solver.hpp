@@ -11,6 +11,7 @@
 // through Q like any residual and the cycle stays as written.
 #pragma once
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "driver/viscous_model.hpp"
@@ -68,6 +69,18 @@ struct SolverOptions {
   ViscousOptions viscous;  // laminar / RANS-SA (viscous_model.hpp); Euler by default
 };
 
+// Where the state became non-physical (NaN, density or pressure <= 0), in
+// the cells of the undivided finest grid: block, and the cells [i0, i1) x
+// [j0, j1) that one cell of grid level `level` covers (one cell on level 0).
+struct StateFault {
+  bool found = false;
+  int level = 0;
+  int block = -1, i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  Real rho = 0, p = 0;
+  std::string phase;  // the step of the cycle that produced it (diagnose_cycle)
+  std::string describe() const;
+};
+
 struct Coefficients {
   Real cl = 0, cd = 0, cm = 0, cd_pressure = 0;
   Real cd_friction = 0;  // viscous flow: cd = cd_pressure + cd_friction (cl, cm include friction)
@@ -87,13 +100,22 @@ class FlowSolver {
   // Updates p on the finest level (boundary conditions applied) for outputs and forces.
   void update_auxiliary();
   Coefficients coefficients();
-  BadCell check_state() const;
+  // The first non-physical cell of the finest level's state (collective).
+  StateFault check_state() const;
+  // After a cycle left a non-physical state (check_state) or a non-finite
+  // residual: restores the state the cycle started from, reruns the cycle
+  // with a check after every update on every level and returns the first
+  // fault (on multigrid the coarse corrections spread one fault over the whole
+  // grid within the cycle). The state the cycle started from is restored again
+  // afterwards: the last good state, for the diverged-field dump.
+  StateFault diagnose_cycle();
 
   int levels() const { return static_cast<int>(levels_.size()); }
   // Null on one rank; else how the grid is cut over the ranks.
   const Decomposition* decomposition() const { return decomp_.get(); }
   long cells() const;
   double work_units() const { return work_units_; }
+  void set_work_units(double w) { work_units_ = w; }  // a restart continues the count
   const Geometry& geometry(int l = 0) const { return levels_[l]->g; }
   const FlowFields& fields(int l = 0) const { return levels_[l]->f; }
   FlowFields& fields(int l = 0) { return levels_[l]->f; }
@@ -155,6 +177,19 @@ class FlowSolver {
   void setup_viscous();
   void viscous_step_start(int l);
   void viscous_fluxes(int l);
+
+  // Fault location (diagnose_cycle): the state at the start of the latest
+  // cycle, and during the rerun the probe that checks every update.
+  void keep_cycle_start();
+  void restore_cycle_start();
+  void probe(int l, const std::string& phase);
+  StateFault locate(int l, const BadCell& b) const;
+  Field4 start_w_, start_nt_;
+  long start_iterations_ = 0;
+  double start_work_ = 0;
+  Real start_sa_residual_ = 0;
+  StateFault* probe_ = nullptr;
+  bool start_valid_ = false, in_fmg_ = false;
 
   long iterations_ = 0;
   Real sa_residual_ = 0;

@@ -5,10 +5,12 @@
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace osprey;
   driver::Environment env(argc, argv);
+  driver::install_stop_handlers();
   CLI::App app{"Osprey: transonic aeroelastic solver (JST/multigrid RANS, flutter, e^N transition)",
                "osprey"};
   app.set_version_flag("--version", driver::version_line());
@@ -35,6 +37,9 @@ int main(int argc, char** argv) {
   } catch (const IoError& e) {
     std::cerr << "osprey: i/o error: " << e.what() << "\n";
     return 4;
+  } catch (const Interrupted& e) {
+    if (driver::Environment::root()) std::cerr << "osprey: interrupted: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "osprey: error: " << e.what() << "\n";
     return 1;

@@ -1,6 +1,8 @@
 // Field files of runs on several ranks: one flow/checkpoint file in the serial
-// layout written collectively (io/parallel_file.hpp), and restarts of a
-// decomposed run from any such file, whatever rank count wrote it.
+// layout, the pieces of all ranks gathered to rank 0, which writes it (an
+// in-memory HDF5 image written atomically: one error path, the same on every
+// rank); and restarts of a decomposed run from any such file, whatever rank
+// count wrote it (rank 0 reads and checks the file, every rank gets its bytes).
 #pragma once
 #include <string>
 
@@ -10,9 +12,27 @@
 
 namespace osprey::driver {
 
-// Writes `d` (flow_file_data of this rank) to `path`: rank 0 alone on one
-// rank, collectively when decomposed. Every rank of the case calls it.
+// Writes `d` (flow_file_data of this rank) to `path`. Every rank of the case
+// calls it; a failure throws the same IoError on every rank.
 void write_flow_file(FlowSolver& s, const std::string& path, const io::FileData& d, bool xdmf);
+
+// The FileData of the undivided grid from every rank's pieces (on rank 0;
+// empty elsewhere).
+io::FileData gather_file_data(FlowSolver& s, const io::FileData& mine);
+
+// Interior values of a cell field of the finest level (nvar = f's variable
+// extent) in the layout of the undivided grid: block after block, then
+// variable, j, i. On rank 0 (empty elsewhere); on one rank, this rank's view.
+std::vector<double> gather_field(FlowSolver& s, const Field4& f);
+// Sets this rank's cells of `f` (interior; ghosts untouched) from values in
+// that layout (the whole grid, on every rank). Throws InputError naming
+// `what` when the count does not fit the grid.
+void scatter_field(FlowSolver& s, const Field4& f, const std::vector<double>& all,
+                   const std::string& what);
+
+// A field file on every rank of the case, its size and CRC-32 checked by rank
+// 0 (`verified`: false for a file written before the checksums).
+io::FileData read_field_file(const std::string& path, bool* verified = nullptr);
 
 // The wall faces of all ranks in the order and indexing of the undivided grid
 // (block, segment, t of its blocks), on every rank.

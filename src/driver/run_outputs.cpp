@@ -1,6 +1,7 @@
 #include "driver/run_outputs.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -8,6 +9,7 @@
 #include "driver/environment.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
+#include "kernels/halo.hpp"
 
 namespace osprey::driver {
 
@@ -64,7 +66,7 @@ io::FileData flow_file_data(FlowSolver& s, bool with_nodes) {
 }
 
 void load_state(FlowSolver& s, const std::string& file) {
-  load_state(s, io::read_file(file), file);
+  load_state(s, read_field_file(file), file);
 }
 
 void load_state(FlowSolver& s, const io::FileData& d, const std::string& file) {
@@ -98,19 +100,22 @@ void load_state(FlowSolver& s, const io::FileData& d, const std::string& file) {
 }
 
 void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iteration,
-                             double residual_reference) {
+                             double residual_reference, const std::string& history) {
   io::FileData d = flow_file_data(s, false);
+  if (!history.empty()) d.texts["history_csv"] = history;
   d.attributes["iteration"] = static_cast<double>(iteration);
   d.attributes["residual_reference"] = residual_reference;
   // The solver's own count includes the full-multigrid start's coarse cycles.
   d.attributes["solver_cycles"] = static_cast<double>(s.iterations());
+  d.attributes["work_units"] = s.work_units();
   write_flow_file(s, path, d, false);
 }
 
 SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
-  const io::FileData d = io::read_file(file);
-  load_state(s, d, file);
   SteadyRestart r;
+  const io::FileData d = read_field_file(file, &r.verified);
+  load_state(s, d, file);
+  if (d.texts.count("history_csv")) r.history = d.texts.at("history_csv");
   if (d.attributes.count("iteration"))
     r.iteration = static_cast<long>(d.attributes.at("iteration"));
   if (d.attributes.count("residual_reference"))
@@ -120,6 +125,7 @@ SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
   s.set_iterations(d.attributes.count("solver_cycles")
                        ? static_cast<long>(d.attributes.at("solver_cycles"))
                        : r.iteration);
+  if (d.attributes.count("work_units")) s.set_work_units(d.attributes.at("work_units"));
   if (s.options().bc.far.vortex) s.set_circulation_from_lift(s.coefficients().cl);
   return r;
 }
@@ -151,6 +157,41 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
     arc += 0.5 * len;
   }
   write_file_atomic(path, os.str());
+}
+
+void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateFault& f) {
+  io::FileData d = flow_file_data(s, true);
+  const Decomposition* dc = s.decomposition();
+  for (size_t b = 0; b < d.blocks.size(); ++b) {
+    io::BlockData& k = d.blocks[b];
+    int gb = static_cast<int>(b), i0 = 0, j0 = 0;  // where the local block lies
+    if (dc)
+      for (const auto& pc : dc->part.pieces)
+        if (pc.rank == dc->rank && pc.local == static_cast<int>(b)) gb = pc.block, i0 = pc.i0, j0 = pc.j0;
+    std::vector<double> mark(static_cast<size_t>(k.ni) * k.nj, 0.0);
+    if (f.found && gb == f.block)
+      for (int j = 0; j < k.nj; ++j)
+        for (int i = 0; i < k.ni; ++i)
+          if (i + i0 >= f.i0 && i + i0 < f.i1 && j + j0 >= f.j0 && j + j0 < f.j1)
+            mark[static_cast<size_t>(j) * k.ni + i] = 1.0;
+    k.cell_fields.emplace_back("diverged", std::move(mark));
+  }
+  write_flow_file(s, h5path, d, true);
+}
+
+void refuse_overwriting_inputs(const std::string& out, const std::vector<std::string>& outputs,
+                               const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  for (const std::string& name : outputs) {
+    const fs::path target = fs::path(out) / name;
+    std::error_code ec;
+    if (!fs::exists(target, ec)) continue;
+    for (const std::string& in : inputs) {
+      if (in.empty() || !fs::equivalent(target, in, ec)) continue;
+      throw InputError("-o " + out + ": the run writes " + target.string() + ", which is its input " +
+                       in + "; choose another output folder (osprey never overwrites its inputs)");
+    }
+  }
 }
 
 }  // namespace osprey::driver

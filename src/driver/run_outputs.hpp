@@ -2,6 +2,7 @@
 // finest level, surface.csv from the wall faces, and restart input.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "driver/flow_solver.hpp"
 #include "io/flow_file.hpp"
@@ -19,10 +20,10 @@ void load_state(FlowSolver& s, const std::string& file);
 void load_state(FlowSolver& s, const io::FileData& d, const std::string& file);
 
 // Checkpoint of a steady run (`osprey run`): the state of load_state with the
-// cycle count and the reference of the residual drop; written under a
-// temporary name and renamed (root, or all ranks collectively).
+// cycle count, the reference of the residual drop and the history so far
+// (history.csv's text); written atomically by rank 0 with its checksum.
 void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iteration,
-                             double residual_reference);
+                             double residual_reference, const std::string& history = "");
 
 // Continues a steady run from a checkpoint of write_steady_checkpoint: the
 // state (with rho nu~ and the forced-transition intermittency of RANS runs),
@@ -31,6 +32,8 @@ void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iterat
 struct SteadyRestart {
   long iteration = 0;
   double residual_reference = 0;  // 0: not in the file
+  std::string history;            // history.csv up to `iteration` (empty: not in the file)
+  bool verified = false;          // false: a file without a checksum (older osprey)
 };
 SteadyRestart restart_steady(FlowSolver& s, const std::string& file);
 
@@ -38,5 +41,16 @@ SteadyRestart restart_steady(FlowSolver& s, const std::string& file);
 // s the arc length along each wall segment from its first face; viscous runs
 // add cf, cf_edge, yplus, dstar, theta, ue (viscous_outputs.hpp).
 void write_surface_csv(FlowSolver& s, const std::string& path);
+
+// Dumps the state the failing cycle started from (FlowSolver::diagnose_cycle
+// left it in the solver) to `h5path` (+ .xdmf) with the cell field
+// "diverged" = 1 on the cells of `f`, 0 elsewhere. Collective.
+void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateFault& f);
+
+// Refuses (InputError) an output folder in which one of `outputs` (file
+// names) is one of the case's input files (the case file itself, its grid or
+// coordinate files): `osprey run case.toml -o .` must not overwrite case.toml.
+void refuse_overwriting_inputs(const std::string& out, const std::vector<std::string>& outputs,
+                               const std::vector<std::string>& inputs);
 
 }  // namespace osprey::driver

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "driver/interrupt.hpp"
 
 namespace osprey::driver {
 
@@ -16,16 +16,11 @@ SteadyIterator::Step SteadyIterator::next() {
   st.norms = s_.iterate();
   st.iteration = ++it_;
   co_valid_ = false;
-  const BadCell bad = s_.check_state();
+  const StateFault bad = s_.check_state();
   if (bad.found || !std::isfinite(st.norms.rms[0])) {
-    std::ostringstream m;
-    if (bad.found)
-      m << "iteration " << it_ << ": non-physical state in block " << bad.block
-        << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
-        << bad.p;
-    else
-      m << "iteration " << it_ << ": the residual is not finite";
-    throw DivergenceError(m.str());
+    fault_ = s_.diagnose_cycle();
+    throw DivergenceError("iteration " + std::to_string(it_) + ": " +
+                          (fault_.found ? fault_.describe() : "the residual is not finite"));
   }
   if (r0_ <= 0) r0_ = st.norms.rms[0];
   // Viscous flow from a uniform start has almost no density residual in the
@@ -49,7 +44,7 @@ Coefficients SteadyIterator::coefficients() {
   return co_;
 }
 
-SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop) {
+SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop, bool stoppable) {
   SteadyIterator it(s);
   SteadyResult r;
   for (long k = 0; k < max_iterations; ++k) {
@@ -59,6 +54,11 @@ SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop) {
     if (st.drop >= target_drop) {
       r.converged = true;
       break;
+    }
+    if (stoppable) {
+      if (const int sig = stop_signal(s.decomposition() != nullptr))
+        throw Interrupted(sig, signal_name(sig) + " in the steady start, cycle " +
+                                   std::to_string(st.iteration));
     }
   }
   r.co = s.coefficients();

@@ -1,7 +1,8 @@
 // The steady pseudo-time iteration with the bookkeeping every caller needs:
 // the residual-drop reference, the divergence stop with the cell location, and
 // the point-vortex circulation that follows the current lift. `osprey run`,
-// the regression tests and the benchmarks all iterate through it.
+// the steady start of unsteady runs, the regression tests and the benchmarks
+// all iterate through it.
 #pragma once
 #include <string>
 
@@ -19,13 +20,17 @@ class SteadyIterator {
     ResidualNorms norms;
     double drop = 0;  // orders of magnitude of the density residual below the reference
   };
-  // One cycle. Throws DivergenceError naming the iteration, block and cell when
-  // the state becomes non-physical or the residual is not finite.
+  // One cycle. Throws DivergenceError naming the iteration, grid level, block
+  // and cells when the state becomes non-physical or the residual is not
+  // finite (FlowSolver::diagnose_cycle: the solver then holds the state the
+  // cycle started from, and fault() says where it broke).
   Step next();
   // Force coefficients of the current state (after the latest circulation update).
   Coefficients coefficients();
   double reference() const { return r0_; }
   long iteration() const { return it_; }
+  long first_iteration() const { return it0_; }
+  const StateFault& fault() const { return fault_; }
 
  private:
   FlowSolver& s_;
@@ -34,6 +39,7 @@ class SteadyIterator {
   bool restarted_ = false;
   Coefficients co_;
   bool co_valid_ = false;
+  StateFault fault_;
 };
 
 struct SteadyResult {
@@ -44,7 +50,9 @@ struct SteadyResult {
 };
 
 // Iterates until the density residual has dropped `target_drop` orders or
-// `max_iterations` cycles have run.
-SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop);
+// `max_iterations` cycles have run. `stoppable`: a SIGTERM/SIGINT
+// (interrupt.hpp) ends it after the current cycle with osprey::Interrupted.
+SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop,
+                      bool stoppable = false);
 
 }  // namespace osprey::driver

@@ -11,6 +11,9 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/parallel_outputs.hpp"
+#include "io/record_file.hpp"
+#include "kernels/parallel.hpp"
 #include "structure/state_io.hpp"
 
 namespace osprey::driver {
@@ -165,7 +168,7 @@ SteadyResult UnsteadyRun::start(long max_iterations, double target_drop) {
   g.theta_dot = g.vx = g.vy = 0.0;  // the steady state is at rest in the initial position
   flow_.move(g);
   flow_.stop();
-  SteadyResult r = converge(s_, max_iterations, target_drop);
+  SteadyResult r = converge(s_, max_iterations, target_drop, true);
   flow_.reset_history();
   loads_ = current_loads();
   response_.clear();
@@ -189,9 +192,14 @@ StepReport UnsteadyRun::step() {
   for (int k = 1; k <= u_.inner_max; ++k) {
     const ResidualNorms n = s_.iterate();
     r.cycles = k;
-    if (!std::isfinite(n.rms[0]))
+    // Every cycle: on multigrid one broken cell spreads over the grid within a cycle or two.
+    const StateFault bad = s_.check_state();
+    if (bad.found || !std::isfinite(n.rms[0])) {
+      fault_ = s_.diagnose_cycle();
       throw DivergenceError("real step " + std::to_string(r.step) + ", cycle " + std::to_string(k) +
-                            ": the residual is not finite");
+                            ": " +
+                            (fault_.found ? fault_.describe() : "the residual is not finite"));
+    }
     if (k == 1) r0 = n.rms[0];
     r.residual = n.rms[0];
     r.drop = r0 > 0 && n.rms[0] > 0 ? std::log10(r0 / n.rms[0]) : 0.0;
@@ -208,14 +216,6 @@ StepReport UnsteadyRun::step() {
       r.converged = true;
       break;
     }
-  }
-  const BadCell bad = s_.check_state();
-  if (bad.found) {
-    std::ostringstream e;
-    e << "real step " << r.step << ": non-physical state in block " << bad.block
-      << " cell (i=" << bad.i << ", j=" << bad.j << "): density " << bad.rho << ", pressure "
-      << bad.p;
-    throw DivergenceError(e.str());
   }
   loads_ = current_loads();
   model_->update(loads_);
@@ -267,38 +267,39 @@ st::ResponseSummary UnsteadyRun::analyze() const {
 }
 
 // --- checkpoints ----------------------------------------------------------
-// A header line "OSPREY-UNSTEADY-CHECKPOINT-<format>", then a sequence of
-// records: name length, name, data length, data (64-bit little-endian
-// lengths). Doubles of the flow fields are raw bytes of the whole views
-// (ghosts included); everything else is exact hex-float text.
-// Format 2 adds the record "solver" (flow model, cycle count) and, for
-// RANS-SA, rho nu~ of the finest level with its two histories and gamma_tr.
-// Format 1 has neither; it is read for Euler and laminar cases (whose state it
-// holds completely), with the cycle count taken as 0 as before.
+// A record file (io/record_file.hpp) with the magic "OSPREY-UNSTEADY-CHECKPOINT-".
+// Scalars, the structure, the response and the step log are exact hex-float
+// text. Format 3 (this one) holds the flow fields as the interior cells of the
+// undivided grid (parallel_outputs.hpp: gather_field), so any rank count
+// restarts from it, and ends with a CRC-32 of the whole file; rank 0 writes it
+// from the gathered fields. Formats 1 and 2 (raw bytes of one process's views,
+// ghosts included, no checksum; 2 with the solver record and the SA state) are
+// still read on one rank: a file that a run on several ranks wrote in those
+// formats held rank 0's part only, so it is not read under mpiexec.
 
 namespace {
 
 const std::string kMagicPrefix = "OSPREY-UNSTEADY-CHECKPOINT-";
-constexpr int kFormat = 2;
+constexpr int kFormat = 3;
 
 std::string model_name(FlowModel m) {
   return m == FlowModel::RansSa ? "rans-sa" : (m == FlowModel::Laminar ? "laminar" : "euler");
 }
 
-void put_record(std::string& out, const std::string& name, const std::string& data) {
-  const uint64_t n = name.size(), d = data.size();
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out += name;
-  out.append(reinterpret_cast<const char*>(&d), sizeof d);
-  out += data;
+std::string doubles_bytes(const std::vector<double>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
 }
 
-std::string field_bytes(const Field4& f) {
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), f.view());
-  return std::string(reinterpret_cast<const char*>(h.data()), h.span() * sizeof(Real));
+std::vector<double> bytes_doubles(const std::string& b, const std::string& what) {
+  if (b.size() % sizeof(double) != 0)
+    throw IoError(what + ": damaged (a field of " + std::to_string(b.size()) + " bytes)");
+  std::vector<double> v(b.size() / sizeof(double));
+  std::memcpy(v.data(), b.data(), b.size());
+  return v;
 }
 
-void set_field(const Field4& f, const std::string& bytes, const std::string& what) {
+// Formats 1-2: the raw bytes of this process's whole view.
+void set_raw_field(const Field4& f, const std::string& bytes, const std::string& what) {
   auto h = Kokkos::create_mirror_view(f.view());
   if (bytes.size() != h.span() * sizeof(Real))
     throw InputError(what + ": its flow fields do not match this grid (" +
@@ -327,53 +328,42 @@ void UnsteadyRun::write_checkpoint(const std::string& path) const {
   st::StateWriter solver;
   solver.put("model", model_name(s_.options().viscous.model));
   solver.put("iterations", static_cast<long long>(s_.iterations()));
-  std::string out = kMagicPrefix + std::to_string(kFormat) + "\n";
-  put_record(out, "meta", meta.str());
-  put_record(out, "solver", solver.str());
-  put_record(out, "structure", model_->checkpoint());
-  put_record(out, "response", resp.str());
-  put_record(out, "steps_csv", steps_csv_);
-  put_record(out, "w", field_bytes(s_.fields(0).w));
-  put_record(out, "w_n", field_bytes(flow_.wn()));
-  put_record(out, "w_nm1", field_bytes(flow_.wnm1()));
+  // Every rank takes part in the gathers; rank 0 writes.
+  std::vector<std::pair<std::string, std::string>> rec = {
+      {"meta", meta.str()},
+      {"solver", solver.str()},
+      {"structure", model_->checkpoint()},
+      {"response", resp.str()},
+      {"steps_csv", steps_csv_},
+      {"w", doubles_bytes(gather_field(s_, s_.fields(0).w))},
+      {"w_n", doubles_bytes(gather_field(s_, flow_.wn()))},
+      {"w_nm1", doubles_bytes(gather_field(s_, flow_.wnm1()))}};
   if (s_.turbulent()) {
     const TurbulenceFields& t = s_.viscous_level(0).t;
-    put_record(out, "sa_nt", field_bytes(t.nt));
-    put_record(out, "sa_nt_n", field_bytes(flow_.sa_n()));
-    put_record(out, "sa_nt_nm1", field_bytes(flow_.sa_nm1()));
-    put_record(out, "sa_gamma", field_bytes(t.gamma));
+    rec.push_back({"sa_nt", doubles_bytes(gather_field(s_, t.nt))});
+    rec.push_back({"sa_nt_n", doubles_bytes(gather_field(s_, flow_.sa_n()))});
+    rec.push_back({"sa_nt_nm1", doubles_bytes(gather_field(s_, flow_.sa_nm1()))});
+    rec.push_back({"sa_gamma", doubles_bytes(gather_field(s_, t.gamma))});
   }
-  write_file_atomic(path, out);
+  par::root_only([&] { write_file_atomic(path, io::pack_records(kMagicPrefix, kFormat, rec)); });
 }
 
 void UnsteadyRun::read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the checkpoint");
-  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (all.compare(0, kMagicPrefix.size(), kMagicPrefix) != 0)
-    throw InputError(path + ": not an unsteady checkpoint of osprey (wrong header)");
-  const size_t eol = all.find('\n', kMagicPrefix.size());
-  const std::string fmt =
-      eol == std::string::npos ? "" : all.substr(kMagicPrefix.size(), eol - kMagicPrefix.size());
-  const int format = fmt == "1" ? 1 : (fmt == "2" ? 2 : 0);
-  if (format == 0)
-    throw InputError(path + ": checkpoint format '" + fmt + "' (this osprey reads formats 1 and " +
-                     std::to_string(kFormat) + ")");
-  std::map<std::string, std::string> rec;
-  size_t p = eol + 1;
-  auto take = [&](size_t n) {
-    if (p + n > all.size()) throw InputError(path + ": truncated checkpoint");
-    std::string s = all.substr(p, n);
-    p += n;
-    return s;
-  };
-  while (p < all.size()) {
-    uint64_t n, d;
-    std::memcpy(&n, take(sizeof n).data(), sizeof n);
-    const std::string name = take(n);
-    std::memcpy(&d, take(sizeof d).data(), sizeof d);
-    rec[name] = take(d);
-  }
+  // Rank 0 reads and checks the file; every rank parses the same bytes.
+  std::string all;
+  par::root_only([&] { all = read_file_bytes(path); });
+  par::broadcast(all);
+  io::RecordFile file;
+  par::every_rank([&] { file = io::parse_records(all, path, kMagicPrefix, kFormat); });
+  all.clear();
+  std::map<std::string, std::string>& rec = file.records;
+  const int format = file.format;
+  const bool decomposed = s_.decomposition() != nullptr;
+  if (format < 3 && decomposed)
+    throw InputError(path + ": format " + std::to_string(format) +
+                     " checkpoint (one process's fields; a run on several ranks wrote only rank "
+                     "0's part in it) cannot restart a run on " + std::to_string(par::size()) +
+                     " ranks; restart it on one rank");
   for (const char* k : {"meta", "structure", "response", "steps_csv", "w", "w_n", "w_nm1"})
     if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   // The flow model must be the case's: a RANS-SA restart needs rho nu~ and its history.
@@ -398,13 +388,30 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
         if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   }
   st::StateReader meta(rec["meta"], path);
-  step_ = static_cast<long>(meta.integer("step"));
-  total_cycles_ = static_cast<long>(meta.integer("total_cycles"));
-  unconverged_ = static_cast<long>(meta.integer("unconverged"));
+  const long step = static_cast<long>(meta.integer("step"));
+  const long total_cycles = static_cast<long>(meta.integer("total_cycles"));
+  const long unconverged = static_cast<long>(meta.integer("unconverged"));
+  if (step < 0 || total_cycles < 0 || unconverged < 0 || unconverged > step)
+    throw InputError(path + ": inconsistent step counts (step " + std::to_string(step) + ")");
   const double dt = meta.real("dtau");
   if (dt != dtau_)
     throw InputError(path + ": written with dtau " + hexf(dt) + ", this case has " + hexf(dtau_) +
                      " (unsteady.dtau / steps_per_period must match)");
+  // Everything is parsed and checked before the run's state changes.
+  auto set = [&](const Field4& f, const std::string& name) {
+    if (format >= 3)
+      scatter_field(s_, f, bytes_doubles(rec[name], path), path + ": record '" + name + "'");
+    else
+      set_raw_field(f, rec[name], path);
+  };
+  st::StateReader resp(rec["response"], path);
+  st::ResponseSeries response = st::read_response_state(resp);
+  if (static_cast<long>(response.size()) != step + 1)
+    throw InputError(path + ": the response holds " + std::to_string(response.size()) +
+                     " samples for step " + std::to_string(step));
+  step_ = step;
+  total_cycles_ = total_cycles;
+  unconverged_ = unconverged;
   s_.set_circulation(meta.real("circulation"));
   loads_.cl = meta.real("loads.cl");
   loads_.cm_ea = meta.real("loads.cm_ea");
@@ -418,22 +425,21 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   g.vy = meta.real("grid");
   flow_.move(g);
   model_->restore(rec["structure"]);
-  st::StateReader resp(rec["response"], path);
-  response_ = st::read_response_state(resp);
+  response_ = std::move(response);
   steps_csv_ = rec["steps_csv"];
   // The drop_sa column follows the restored header: a checkpoint written
   // before the column existed continues its steps.csv without it.
   sa_column_ = steps_csv_.substr(0, steps_csv_.find('\n')).find(",drop_sa,") != std::string::npos;
-  set_field(s_.fields(0).w, rec["w"], path);
-  set_field(flow_.wn(), rec["w_n"], path);
-  set_field(flow_.wnm1(), rec["w_nm1"], path);
+  set(s_.fields(0).w, "w");
+  set(flow_.wn(), "w_n");
+  set(flow_.wnm1(), "w_nm1");
   s_.set_iterations(iterations);
   if (s_.turbulent()) {
     const TurbulenceFields& t = s_.viscous_level(0).t;
-    set_field(t.nt, rec["sa_nt"], path);
-    set_field(flow_.sa_n(), rec["sa_nt_n"], path);
-    set_field(flow_.sa_nm1(), rec["sa_nt_nm1"], path);
-    set_field(t.gamma, rec["sa_gamma"], path);
+    set(t.nt, "sa_nt");
+    set(flow_.sa_n(), "sa_nt_n");
+    set(flow_.sa_nm1(), "sa_nt_nm1");
+    set(t.gamma, "sa_gamma");
     Kokkos::fence();
     s_.restrict_intermittency_levels();
   }

@@ -111,12 +111,16 @@ class UnsteadyRun {
   long total_cycles() const { return total_cycles_; }
   long unconverged_steps() const { return unconverged_; }
   structure::ResponseSummary analyze() const;
+  // Where the flow broke, after step() threw DivergenceError (the solver then
+  // holds the state the failing cycle started from).
+  const StateFault& fault() const { return fault_; }
 
   // Whole state (flow W, W^n, W^(n-1), for RANS-SA rho nu~ with its history
   // and gamma_tr, the cycle count, structure, response, step log) to a binary
-  // file, written to a temporary name and renamed; reading it back continues
-  // the run bit-identically. Format 1 checkpoints (before SA was part of
-  // them) are read for Euler and laminar cases.
+  // file with a checksum, the fields in the layout of the undivided grid,
+  // written atomically by rank 0; reading it back continues the run
+  // bit-identically on any rank count. Both are collective. Formats 1-2
+  // (one process's views) are read on one rank (unsteady_run.cpp).
   void write_checkpoint(const std::string& path) const;
   void read_checkpoint(const std::string& path);
 
@@ -143,6 +147,7 @@ class UnsteadyRun {
   bool sa_column_ = false;  // steps.csv has the drop_sa column (RANS-SA)
   long lco_interval_ = 1;   // real steps between limit-cycle checks (half a period)
   bool lco_reached_ = false;
+  StateFault fault_;
 };
 
 // `osprey run` of a case with case.type = forced | aeroelastic: writes

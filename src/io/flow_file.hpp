@@ -22,19 +22,35 @@ struct BlockData {
 struct FileData {
   std::vector<BlockData> blocks;
   std::map<std::string, double> attributes;
-  std::map<std::string, std::string> text_attributes;
+  std::map<std::string, std::string> text_attributes;  // short, informational (not read back)
+  // Longer texts that are read back (a checkpoint's history.csv): 1-D byte
+  // datasets "/texts/<name>" (attributes are limited to 64 KiB).
+  std::map<std::string, std::string> texts;
 };
 
-// Writes `h5path` and, when `xdmf` is set, `h5path` with the extension .xdmf.
-// Fields named "velocity_x"/"velocity_y" also appear as one XDMF vector "velocity".
+// Writes `h5path` and, when `xdmf` is set, `h5path` with the extension .xdmf,
+// each atomically (core/atomic_file.hpp). Fields named "velocity_x"/"velocity_y"
+// also appear as one XDMF vector "velocity". The HDF5 file carries its size and
+// CRC-32 in its user block (flow_file.cpp), checked by every read.
 void write_file(const std::string& h5path, const FileData& data, bool xdmf);
+
+// The bytes write_file writes (HDF5 built in memory, user block filled in).
+std::string file_image(const std::string& h5path, const FileData& data);
 
 // The XDMF description of `d` (block names, sizes and cell field names; the
 // values are not used) for the HDF5 file named `h5name`.
 std::string xdmf_text(const std::string& h5name, const FileData& d);
 
-// Reads a file written by write_file (all cell fields). Throws IoError naming the
-// file and the missing item.
+// Integrity of a file's bytes: Verified (size and CRC-32 of the user block
+// match), NoChecksum (a plain HDF5 file, as written before the checksums).
+// Throws IoError naming the file for a truncated, damaged or foreign file.
+enum class ImageCheck { Verified, NoChecksum };
+ImageCheck check_image(const std::string& bytes, const std::string& h5path);
+
+// Reads a file written by write_file (all cell fields) after check_image.
+// Throws IoError naming the file and the missing or inconsistent item.
 FileData read_file(const std::string& h5path);
+// The same from the file's bytes (`h5path` names it in messages).
+FileData read_image(const std::string& bytes, const std::string& h5path);
 
 }  // namespace osprey::io

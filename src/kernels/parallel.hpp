@@ -6,6 +6,9 @@
 #ifdef OSPREY_HAVE_MPI
 #include <mpi.h>
 #endif
+#include <functional>
+#include <string>
+#include <vector>
 
 namespace osprey::par {
 
@@ -24,5 +27,21 @@ inline bool root() {
 double sum(double v);
 double max(double v);
 long sum(long v);
+int max(int v);
+
+// Rank 0 receives the values of every rank one after the other in rank order
+// (`counts`: how many came from each rank); the other ranks get nothing.
+std::vector<double> gather_to_root(const std::vector<double>& mine,
+                                   std::vector<int>* counts = nullptr);
+// Rank 0's string on every rank.
+void broadcast(std::string& s);
+
+// Errors of work that not every rank does. `root_only` runs f on rank 0 and
+// `every_rank` on all; either way, when f throws on some rank, every rank then
+// throws the same error (type and message of the lowest failing rank), so no
+// rank goes on into a collective call that the failed one never makes (the
+// hang of a root-only write at MPI_Finalize), and all exit with the same code.
+void root_only(const std::function<void()>& f);
+void every_rank(const std::function<void()>& f);
 
 }  // namespace osprey::par
