@@ -1,5 +1,6 @@
 #include "driver/case_options.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -10,6 +11,9 @@
 namespace osprey::driver {
 
 void declare_case_options(Schema& s) {
+  // The defaults of the solver's options are those of its structs (one place,
+  // flow_solver.hpp); CaseOptions.DefaultsAreTheStructDefaults checks the map.
+  const SolverOptions d{};
   s.section("case", "What the case is.");
   s.add("case.name", OptType::String, "Name used in outputs and messages").def("");
   s.choice("case.type", {"steady", "forced", "aeroelastic"},
@@ -21,7 +25,7 @@ void declare_case_options(Schema& s) {
   s.section("flow", "Free-stream conditions and the flow model (SPEC §2, §4).");
   s.add("flow.mach", OptType::Real, "Free-stream Mach number").min(0.0, true).max(5.0);
   s.add("flow.alpha_deg", OptType::Real, "Angle of attack").def(0.0).range(-90, 90).unit("deg");
-  s.add("flow.gamma", OptType::Real, "Ratio of specific heats").def(1.4).min(1.0, true).max(2.0);
+  s.add("flow.gamma", OptType::Real, "Ratio of specific heats").def(d.gas.gamma).min(1.0, true).max(2.0);
   s.choice("flow.model", {"euler", "laminar", "rans-sa"},
            "Flow equations: euler (inviscid), laminar (Navier-Stokes) or rans-sa "
            "(Reynolds-averaged, Spalart-Allmaras; docs/viscous.md)")
@@ -32,111 +36,119 @@ void declare_case_options(Schema& s) {
 
   s.section("numerics", "Spatial scheme and pseudo-time stepping (SPEC §5, §6).");
   s.add("numerics.cfl", OptType::Real, "CFL number of the local time step")
-      .def(6.0)
+      .def(d.cfl)
       .min(0.0, true)
       .max(50.0);
   s.choice("numerics.smoother", {"rk", "lusgs"},
            "Pseudo-time smoother of every grid level: the hybrid Runge-Kutta step (SPEC §6) or "
            "LU-SGS (Yoon & Jameson 1988; Euler flow; for cells too thin for an explicit "
            "scheme, docs/lusgs.md)")
-      .def("rk");
+      .def(d.lusgs.enabled ? "lusgs" : "rk");
   s.add("numerics.lusgs_cfl", OptType::Real, "LU-SGS: CFL number after the ramp")
-      .def(1.0e3)
+      .def(d.lusgs.cfl)
       .min(0.0, true)
       .max(1.0e12);
   s.add("numerics.lusgs_cfl_start", OptType::Real, "LU-SGS: CFL number of the first cycle")
-      .def(5.0)
+      .def(d.lusgs.cfl_start)
       .min(0.0, true)
       .max(1.0e12);
   s.add("numerics.lusgs_ramp", OptType::Int,
         "LU-SGS: cycles over which the CFL number grows geometrically to numerics.lusgs_cfl")
-      .def(50)
+      .def(d.lusgs.ramp)
       .range(0, 1000000);
   s.add("numerics.lusgs_omega", OptType::Real,
         "LU-SGS: factor on the spectral radii of the split Jacobians (>= 1 keeps the "
         "sweeps diagonally dominant)")
-      .def(1.0)
+      .def(d.lusgs.params.omega)
       .range(1.0, 4.0);
   s.add("numerics.lusgs_max_change", OptType::Real,
         "LU-SGS: largest relative change of density and pressure of a cell in one step")
-      .def(0.2)
+      .def(d.lusgs.params.max_change)
       .min(0.0, true)
       .max(10.0);
   s.add("numerics.rk_alpha", OptType::RealList,
         "Runge-Kutta stage coefficients alpha_m (seed table 2.1, central scheme)")
-      .def(std::vector<double>{0.25, 0.1667, 0.375, 0.5, 1.0})
+      .def(d.rk.alpha)
       .range(0.0, 1.0);
   s.add("numerics.rk_beta", OptType::RealList,
         "Hybrid-scheme dissipation weights beta_m (0: reuse the previous R_d; first must be 1)")
-      .def(std::vector<double>{1.0, 0.0, 0.56, 0.0, 0.44})
+      .def(d.rk.beta)
       .range(0.0, 1.0);
-  s.add("numerics.k2", OptType::Real, "Scale of the pressure switch in eps2").def(1.0).range(0, 10);
-  s.add("numerics.alpha1", OptType::Real, "Upper bound of eps2 (seed (2.50))").def(0.5).range(0, 2);
+  s.add("numerics.k2", OptType::Real, "Scale of the pressure switch in eps2")
+      .def(d.diss.jst.k2)
+      .range(0, 10);
+  s.add("numerics.alpha1", OptType::Real, "Upper bound of eps2 (seed (2.50))")
+      .def(d.diss.jst.alpha1)
+      .range(0, 2);
   s.add("numerics.beta1", OptType::Real, "4th-difference coefficient beta_1")
-      .def(1.0 / 32.0)
+      .def(d.diss.jst.beta1)
       .range(0, 1);
   s.add("numerics.beta2", OptType::Real, "Reduction of eps4 by eps2, beta_2")
-      .def(2.0)
+      .def(d.diss.jst.beta2)
       .range(0, 100);
   s.choice("numerics.dissipation_scaling", {"sum", "martinelli"},
            "Spectral-radius scaling of the dissipation: sum of both directions (SPEC §5) or "
            "Martinelli's anisotropic lambda (1 + r^sigma)")
-      .def("sum");
+      .def(d.diss.martinelli ? "martinelli" : "sum");
   s.add("numerics.martinelli_sigma", OptType::Real, "Exponent sigma of Martinelli's scaling")
-      .def(2.0 / 3.0)
+      .def(d.diss.sigma)
       .range(0.0, 1.0);
   s.add("numerics.dissipate_enthalpy", OptType::Bool,
         "Dissipate rho H instead of rho E in the energy equation (keeps H constant in steady "
         "inviscid flow)")
-      .def(true);
+      .def(d.diss.enthalpy);
   s.choice("numerics.smoothing", {"off", "constant", "variable"},
            "Implicit residual smoothing: off, constant or variable (Jameson) coefficients")
-      .def("constant");
+      .def(d.smoothing.mode == Smoothing::Off
+               ? "off"
+               : (d.smoothing.mode == Smoothing::Variable ? "variable" : "constant"));
   s.add("numerics.smoothing_eps", OptType::Real, "Constant smoothing coefficient")
-      .def(0.6)
+      .def(d.smoothing.eps)
       .range(0, 10);
   s.add("numerics.smoothing_cfl_ratio", OptType::Real,
         "Variable smoothing: CFL over the unsmoothed stability limit")
-      .def(2.5)
+      .def(d.smoothing.cfl_ratio)
       .range(1, 20);
   s.choice("numerics.wall_pressure", {"linear", "constant"},
            "Wall pressure: linear extrapolation from the first two cells, or the first cell's")
-      .def("linear");
+      .def(d.bc.linear_wall_pressure ? "linear" : "constant");
   s.add("numerics.farfield_vortex", OptType::Bool,
         "Point-vortex correction of the far-field state (circulation from the current C_l)")
-      .def(false);
+      .def(d.bc.far.vortex);
 
   s.section("multigrid", "FAS multigrid (SPEC §6).");
-  s.add("multigrid.levels", OptType::Int, "Grid levels (1 = single grid)").def(1).range(1, 6);
-  s.choice("multigrid.cycle", {"V", "W"}, "Cycle type").def("W");
+  s.add("multigrid.levels", OptType::Int, "Grid levels (1 = single grid)")
+      .def(d.mg.levels)
+      .range(1, 6);
+  s.choice("multigrid.cycle", {"V", "W"}, "Cycle type").def(d.mg.gamma == 2 ? "W" : "V");
   s.add("multigrid.pre_smooth", OptType::Int, "RK steps on a level before restricting")
-      .def(1)
+      .def(d.mg.pre_smooth)
       .range(1, 10);
   s.add("multigrid.post_smooth", OptType::Int,
         "RK steps on a level after prolonging (0: the sawtooth cycle; docs/multigrid.md)")
-      .def(1)
+      .def(d.mg.post_smooth)
       .range(0, 10);
   s.add("multigrid.coarsest_smooth", OptType::Int,
         "RK steps per visit of the coarsest level (docs/multigrid.md)")
-      .def(4)
+      .def(d.mg.coarsest_smooth)
       .range(1, 50);
   s.add("multigrid.coarse_cfl", OptType::Real, "CFL on coarse levels (0: the fine CFL)")
-      .def(0.0)
+      .def(std::max(d.mg.coarse_cfl, 0.0))
       .range(0, 50);
   s.add("multigrid.coarse_eps2", OptType::Real,
         "Constant 2nd-difference dissipation coefficient on coarse levels (-1: auto, 0.03 for "
         "Euler, 0.0625 for laminar and RANS; docs/multigrid.md)")
-      .def(-1.0)
+      .def(d.diss.coarse_eps2)
       .range(-1, 2);
   s.add("multigrid.smooth_corrections", OptType::Bool,
         "Implicit smoothing of prolonged corrections")
-      .def(true);
+      .def(d.mg.smooth_corrections);
   s.add("multigrid.correction_eps", OptType::Real, "Smoothing coefficient of prolonged corrections")
-      .def(0.5)
+      .def(d.mg.correction_eps)
       .range(0, 5);
   s.add("multigrid.fmg_cycles", OptType::Int,
         "Full-multigrid start: cycles on each coarser level before the finest (0: off)")
-      .def(0)
+      .def(d.mg.fmg_cycles)
       .range(0, 10000);
 
   s.section("run", "Iteration control, checkpoints and restart.");
@@ -161,8 +173,8 @@ void declare_case_options(Schema& s) {
   s.add("output.flow_file", OptType::Bool, "Write flow.h5 and flow.xdmf").def(true);
   s.add("output.plots", OptType::Bool, "Write PNG plots of C_p and the convergence history")
       .def(true);
-  s.add("output.moment_x", OptType::Real, "Moment reference point x/c").def(0.25);
-  s.add("output.moment_y", OptType::Real, "Moment reference point y/c").def(0.0);
+  s.add("output.moment_x", OptType::Real, "Moment reference point x/c").def(d.xref);
+  s.add("output.moment_y", OptType::Real, "Moment reference point y/c").def(d.yref);
 
   declare_unsteady_options(s);  // [unsteady], [structure], [motion]
 }
@@ -216,14 +228,9 @@ SolverOptions solver_options(const Config& c) {
   o.mg.correction_eps = c.real("multigrid.correction_eps");
   o.mg.fmg_cycles = static_cast<int>(c.integer("multigrid.fmg_cycles"));
   o.viscous = viscous_options(c, fs.mach, o.gas.gamma);
-  // Coarse-level dissipation (docs/multigrid.md): 0.03 halves the cycles of
-  // Euler cases with the W(1,1) cycle; viscous cases keep 1/16, with which
-  // the RANS RAE 2822 case 9 converges to a steady state (docs/viscous.md).
-  const bool euler = !o.viscous.viscous();
   o.mg.post_smooth = static_cast<int>(c.integer("multigrid.post_smooth"));
   o.mg.coarsest_smooth = static_cast<int>(c.integer("multigrid.coarsest_smooth"));
-  const double ce2 = c.real("multigrid.coarse_eps2");
-  o.diss.coarse_eps2 = ce2 >= 0 ? ce2 : (euler ? 0.03 : 0.0625);
+  o.diss.coarse_eps2 = c.real("multigrid.coarse_eps2");  // < 0: auto (FlowSolver)
   matrix_dissipation_options(c, o.diss);
   o.bc.no_slip_walls = o.viscous.viscous();
   o.xref = c.real("output.moment_x");

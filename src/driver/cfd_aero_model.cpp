@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/checksum.hpp"
 #include "core/error.hpp"
 #include "driver/case_options.hpp"
 #include "driver/ensemble.hpp"
+#include "driver/interrupt.hpp"
 #include "driver/unsteady_run.hpp"
 #include "kernels/parallel.hpp"
 #include "mesh/grid_options.hpp"
@@ -28,9 +30,9 @@ std::string exact(double v) {
 }
 
 // What went wrong in a run, so that every rank rethrows the same kind of error.
-enum class Failure : int { None, Input, Divergence, Io, Other };
+enum class Failure : int { None, Input, Divergence, Io, Other, Interrupt };
 
-[[noreturn]] void rethrow(Failure f, const std::string& what) {
+[[noreturn]] void rethrow(Failure f, const std::string& what, int sig) {
   switch (f) {
     case Failure::Input:
       throw InputError(what);
@@ -38,6 +40,8 @@ enum class Failure : int { None, Input, Divergence, Io, Other };
       throw DivergenceError(what);
     case Failure::Io:
       throw IoError(what);
+    case Failure::Interrupt:
+      throw Interrupted(sig, what);
     default:
       throw std::runtime_error(what);
   }
@@ -47,7 +51,7 @@ enum class Failure : int { None, Input, Divergence, Io, Other };
 // index, the failure or the evaluation in the exact state text (the response
 // bit for bit).
 nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
-                    const std::string& error) {
+                    const std::string& error, int sig = 0) {
   st::StateWriter w;
   w.put("mach", e.mach);
   w.put("vf", e.vf);
@@ -58,6 +62,7 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   st::write_response_state(w, e.response);
   return {{"index", index},
           {"failure", static_cast<int>(f)},
+          {"signal", sig},
           {"error", error},
           {"stopped", e.stopped},
           {"state", w.str()}};
@@ -124,9 +129,12 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
     st::StabilityEvaluation e;
     Failure f = Failure::None;
     std::string err;
+    int sig = 0;
     try {
       const Ensemble::OnGroup on(ens);
       e = evaluate_at_step(points[k].mach, points[k].vf, points[k].dtau);
+    } catch (const Interrupted& x) {
+      f = Failure::Interrupt, err = x.what(), sig = x.signal();
     } catch (const InputError& x) {
       f = Failure::Input, err = x.what();
     } catch (const DivergenceError& x) {
@@ -137,13 +145,16 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       f = Failure::Other, err = x.what();
     }
     // The group's root speaks for the group (its ranks hold the same response).
-    if (ens.group_root()) mine.push_back(pack(k, e, f, err));
+    if (ens.group_root()) mine.push_back(pack(k, e, f, err, sig));
+    if (f == Failure::Interrupt) break;  // no further runs from the queue
   }
   std::vector<st::StabilityEvaluation> out(points.size());
   std::vector<int> seen(points.size(), 0);
   Failure first = Failure::None;
   long first_k = n;
   std::string first_error;
+  int first_signal = 0;
+  bool interrupted = false;
   const std::vector<std::string> all = ens.all_gather(
       ens.group_root() ? mine.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
                        : std::string());
@@ -156,7 +167,13 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       const long k = unpack(item, e, f, err);
       if (k < 0 || k >= n || seen[k]++) throw std::logic_error("flutter-boundary: bad batch index");
       runs_per_group_[r / ens.group_size()] += 1;  // world rank r leads group r / group_size
-      if (f != Failure::None && k < first_k) {
+      if (f == Failure::Interrupt && !interrupted) {
+        // Before any run's error: the search stops where it is, to be resumed.
+        interrupted = true;
+        first = f, first_k = k, first_error = err;
+        first_signal = item.at("signal").get<int>();
+      }
+      if (f != Failure::None && !interrupted && k < first_k) {
         char where[96];
         std::snprintf(where, sizeof where, "coupled run at M %.6g, V_F %.6g: ", points[k].mach,
                       points[k].vf);
@@ -165,11 +182,12 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       out[k] = std::move(e);
     }
   }
+  if (interrupted) rethrow(first, first_error, first_signal);
   for (long k = 0; k < n; ++k)
     if (!seen[k]) throw std::logic_error("flutter-boundary: an evaluation of the batch is missing");
   // Every rank throws the error of the batch's first failed run, so all leave
   // the search together, as the serial search leaves at its first failed run.
-  if (first != Failure::None) rethrow(first, first_error);
+  if (first != Failure::None) rethrow(first, first_error, 0);
   return out;
 }
 
@@ -204,20 +222,103 @@ Config CfdAeroModel::case_config(double mach, double vf, double dtau) const {
   return Config::load(schema, case_file_, sets);
 }
 
+std::string CfdAeroModel::run_dir(double mach, double vf, double dtau) const {
+  // A rerun at a step the search set keeps the first run's folder beside it.
+  char name[128];
+  if (dtau > 0)
+    std::snprintf(name, sizeof name, "/m%.4f_vf%.6f_dtau%.6f", mach, vf, dtau);
+  else
+    std::snprintf(name, sizeof name, "/m%.4f_vf%.6f", mach, vf);
+  return out_dir_ + name;
+}
+
+// Resuming (resume_): a run folder holds the finished evaluation
+// (evaluation.json) or, for a run that was stopped, its checkpoint.bin; both
+// carry the CRC-32 of the run's resolved case (its case.toml text), so a
+// folder of another case or set-up is never taken for this run's.
 st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, double dtau) {
   const auto t0 = std::chrono::steady_clock::now();
   const Config cfg = case_config(mach, vf, dtau);
+  const std::string dir = out_dir_.empty() ? "" : run_dir(mach, vf, dtau);
+  const std::string key = hex32(crc32(cfg.dump()));
+  if (resume_ && !dir.empty()) {
+    // The group's rank 0 reads; every rank of the group gets the same answer.
+    std::string saved;
+    par::root_only([&] {
+      if (std::filesystem::exists(dir + "/evaluation.json"))
+        saved = read_file_bytes(dir + "/evaluation.json");
+    });
+    par::broadcast(saved);
+    if (!saved.empty()) {
+      st::StabilityEvaluation e;
+      bool same = false;
+      par::every_rank([&] {
+        try {
+          const nlohmann::json j = nlohmann::json::parse(saved);
+          same = j.value("case_crc32", "") == key;
+          Failure f = Failure::None;
+          std::string err;
+          if (same) unpack(j.at("evaluation"), e, f, err);
+        } catch (const nlohmann::json::exception& x) {
+          throw IoError(dir + "/evaluation.json: damaged (" + std::string(x.what()) + ")");
+        }
+      });
+      if (same) {
+        if (!quiet_ && par::root())
+          std::cout << "  cfd run M " << mach << " V_F " << vf << ": resumed from " << dir
+                    << "/evaluation.json" << std::endl;
+        return e;
+      }
+    }
+  }
   const st::TypicalSection section(st::section_from_config(cfg));
   const st::MotionSpec motion = st::motion_from_config(cfg);
   const RunControl rc = run_control(cfg);
+  const UnsteadySettings us = unsteady_settings(cfg);
   const mesh::Grid grid = mesh::build_grid(cfg);
   FlowSolver solver(grid, solver_options(cfg));
-  UnsteadyRun run(solver, section, motion, st::start_from_config(cfg), unsteady_settings(cfg));
-  solver.full_multigrid_start();
-  run.start(rc.max_iterations, rc.target_drop);
+  UnsteadyRun run(solver, section, motion, st::start_from_config(cfg), us);
+  const std::string ckpt = dir.empty() ? "" : dir + "/checkpoint.bin";
+  const std::string ckpt_key = dir.empty() ? "" : dir + "/checkpoint.case_crc32";
+  int have_ckpt = 0;
+  if (resume_ && !dir.empty())
+    par::root_only([&] {
+      have_ckpt = std::filesystem::exists(ckpt) && std::filesystem::exists(ckpt_key) &&
+                          read_file_bytes(ckpt_key) == key
+                      ? 1
+                      : 0;
+    });
+  have_ckpt = par::max(have_ckpt);
+  if (!dir.empty()) par::root_only([&] { std::filesystem::create_directories(dir); });
+  if (have_ckpt) {
+    run.read_checkpoint(ckpt);
+    if (!quiet_ && par::root())
+      std::cout << "  cfd run M " << mach << " V_F " << vf << ": continued from " << ckpt
+                << " at real step " << run.steps_done() << std::endl;
+  } else {
+    solver.full_multigrid_start();
+    run.start(rc.max_iterations, rc.target_drop);
+  }
+  auto checkpoint = [&] {
+    if (ckpt.empty()) return;
+    run.write_checkpoint(ckpt);
+    par::root_only([&] { write_file_atomic(ckpt_key, key); });
+  };
+  const bool decomposed = solver.decomposition() != nullptr;
   st::StabilityEvaluation e;
   try {
-    while (!run.done()) run.step();
+    while (!run.done()) {
+      const StepReport r = run.step();
+      if (us.checkpoint_interval > 0 && r.step % us.checkpoint_interval == 0) checkpoint();
+      if (run.done()) break;
+      if (const int sig = stop_signal(decomposed)) {
+        checkpoint();
+        throw Interrupted(sig, signal_name(sig) + " in the coupled run at M " + exact(mach) +
+                                   ", V_F " + exact(vf) + " after real step " +
+                                   std::to_string(run.steps_done()) +
+                                   (ckpt.empty() ? "" : " (checkpoint " + ckpt + ")"));
+      }
+    }
   } catch (const DivergenceError& x) {
     // A flow that breaks once the structure moves freely (an unstable response
     // grown to large motions) ends this evaluation, not the search: the peaks
@@ -235,18 +336,17 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.steps = run.steps_done();
   e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!out_dir_.empty() && par::root()) {
-    // A rerun at a step the search set keeps the first run's folder beside it.
-    char name[128];
-    if (dtau > 0)
-      std::snprintf(name, sizeof name, "/m%.4f_vf%.6f_dtau%.6f", mach, vf, dtau);
-    else
-      std::snprintf(name, sizeof name, "/m%.4f_vf%.6f", mach, vf);
-    const std::string dir = out_dir_ + name;
-    std::filesystem::create_directories(dir);
-    st::write_response_csv(dir + "/response.csv", e.response);
-    write_file_atomic(dir + "/steps.csv", run.steps_csv());
-  }
+  if (!dir.empty())
+    par::root_only([&] {
+      st::write_response_csv(dir + "/response.csv", e.response);
+      write_file_atomic(dir + "/steps.csv", run.steps_csv());
+      const nlohmann::json j{{"case_crc32", key}, {"evaluation", pack(0, e, Failure::None, "")}};
+      write_file_atomic(dir + "/evaluation.json", j.dump(1) + "\n");
+      // The evaluation supersedes the run's checkpoint.
+      std::error_code ec;
+      std::filesystem::remove(ckpt, ec);
+      std::filesystem::remove(ckpt_key, ec);
+    });
   if (!quiet_ && par::root()) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate

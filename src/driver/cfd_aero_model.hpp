@@ -34,7 +34,8 @@ std::vector<CaseOverride> every_run(const std::vector<std::string>& sets);
 class CfdAeroModel : public structure::AeroModel {
  public:
   // `case_file`: an aeroelastic case; `section`: replaces its [structure] values;
-  // `out_dir`: each run writes response.csv and steps.csv to out_dir/m<M>_vf<V>/ (empty: none).
+  // `out_dir`: each run writes response.csv, steps.csv and evaluation.json to
+  // out_dir/m<M>_vf<V>/ (empty: none).
   // `overrides`: further `--set`-style overrides of the case, in this order, each
   // in every run or at its Mach number only (applied before the run's own Mach
   // number, speed index and section).
@@ -57,9 +58,16 @@ class CfdAeroModel : public structure::AeroModel {
   void check_case(double mach) const;
   // Evaluations run by each group so far (the load balance of the queue).
   const std::vector<long>& runs_per_group() const { return runs_per_group_; }
+  // Resume a stopped search: take a run's finished evaluation from its folder,
+  // or continue a stopped run from its checkpoint, when the folder's case
+  // matches (cfd_aero_model.cpp). A SIGTERM/SIGINT ends a run after its current
+  // real step with a checkpoint and osprey::Interrupted.
+  void set_resume(bool r) { resume_ = r; }
 
  private:
   Config case_config(double mach, double vf, double dtau) const;
+  std::string run_dir(double mach, double vf, double dtau) const;
+  bool resume_ = false;
   std::string case_file_;
   structure::SectionParams section_;
   std::string out_dir_;

@@ -22,8 +22,10 @@
 #include "driver/cfd_aero_model.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/interrupt.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
+#include "kernels/parallel.hpp"
 #include "structure/structure_options.hpp"
 
 namespace osprey::driver {
@@ -167,7 +169,11 @@ struct FlutterCliOptions {
   std::vector<std::string> sets;
   std::vector<std::string> case_sets;  // overrides of flutter.case in every coupled run
   int group_size = 0;                  // 0: flutter.group_size
+  bool resume = false;                 // take finished runs from DIR/runs (CfdAeroModel)
 };
+
+void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
+                   const json& j, bool plots, bool cfd);
 
 void run_flutter(const FlutterCliOptions& o) {
   auto t_start = std::chrono::steady_clock::now();
@@ -189,7 +195,8 @@ void run_flutter(const FlutterCliOptions& o) {
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
   auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
-  if (root) write_file_atomic(out + "/case.toml", cfg.dump());
+  if (cfd) static_cast<CfdAeroModel&>(*model).set_resume(o.resume);
+  par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
   if (root && cfd) {
     const auto& m = static_cast<const CfdAeroModel&>(*model);
     std::cout << "osprey flutter-boundary " << o.file << ": " << Environment::size()
@@ -220,8 +227,20 @@ void run_flutter(const FlutterCliOptions& o) {
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
   // All Mach numbers at once: their sweeps (and refinements) are independent.
-  const std::vector<st::FlutterSearchResult> results =
-      st::find_flutter_boundary(*used, machs, search);
+  std::vector<st::FlutterSearchResult> results;
+  try {
+    results = st::find_flutter_boundary(*used, machs, search);
+  } catch (const Interrupted& e) {
+    par::root_only([&] {
+      const json j{{"status", "interrupted"},
+                   {"stopped_by", signal_name(e.signal())},
+                   {"note", "the finished runs are in runs/; run the same command with --resume"}};
+      write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
+    });
+    throw Interrupted(e.signal(), std::string(e.what()) +
+                                      "; the finished runs are kept: continue with the same "
+                                      "command and --resume");
+  }
   for (size_t mi = 0; mi < machs.size(); ++mi) {
     const double mach = machs[mi];
     const st::FlutterSearchResult& res = results[mi];
@@ -287,17 +306,22 @@ void run_flutter(const FlutterCliOptions& o) {
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
-  if (!root) return;
-  write_file_atomic(out + "/sweep.csv", sweep.str());
-  write_file_atomic(out + "/flutter_points.csv", pts.str());
+  j["status"] = "completed";
+  par::root_only([&] { write_outputs(out, sweep.str(), pts.str(), j, cfg.boolean("flutter.plots"), cfd); });
+}
+
+void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
+                   const json& j, bool plots, bool cfd) {
+  write_file_atomic(out + "/sweep.csv", sweep);
+  write_file_atomic(out + "/flutter_points.csv", pts);
   // The boundary over Mach (issue 8): the same points, one row per flutter point.
-  write_file_atomic(out + "/boundary.csv", pts.str());
+  write_file_atomic(out + "/boundary.csv", pts);
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   std::cout << "wrote " << out << "/summary.json\n";
-  if (cfg.boolean("flutter.plots"))
+  if (plots)
     run_plot_script("plot_flutter_sweep.py",
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
-  if (cfg.boolean("flutter.plots") && cfd)
+  if (plots && cfd)
     run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
 }
 
@@ -316,6 +340,9 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
       "--case-set", o->case_sets,
       "aero = cfd: override an option of the case every coupled run uses "
       "(section.key=value, repeatable; Mach, V_F and [structure] come from the search)");
+  cmd->add_flag("--resume", o->resume,
+               "aero = cfd: continue a stopped search in the same -o folder (finished runs are "
+               "taken from runs/, a stopped run continues from its checkpoint)");
   cmd->add_option("-g,--group-size", o->group_size,
                   "MPI ranks per coupled run (default: flutter.group_size)")
       ->check(CLI::PositiveNumber);

@@ -176,23 +176,8 @@ int run_case(const RunArgs& a) {
     j["threads"] = compat::concurrency<ExecSpace>();
     par::root_only([&] { write_file_atomic(out + "/summary.json", j.dump(2) + "\n"); });
   };
-  while (it < it0 + rc.max_iterations) {
-    SteadyIterator::Step st;
-    try {
-      st = iter.next();
-    } catch (const DivergenceError& e) {
-      it = iter.iteration();
-      std::ostringstream m;
-      m << e.what() << "; last good checkpoint: "
-        << (std::filesystem::exists(ckpt) ? ckpt : std::string("none written"));
-      // The state the failing cycle started from, its broken cells marked, for
-      // a look in ParaView; the checkpoint stays untouched.
-      write_diverged_state(solver, out + "/diverged.h5", iter.fault());
-      m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
-      write_history();
-      write_summary("diverged", e.what());
-      throw DivergenceError(m.str());
-    }
+  // After every cycle: the history row, progress, the stop signal, checkpoints.
+  auto each = [&](const SteadyIterator::Step& st, SteadyIterator& si) {
     it = st.iteration;
     drop = st.drop;
     const ResidualNorms& n = st.norms;
@@ -201,7 +186,7 @@ int run_case(const RunArgs& a) {
     const auto now = clock::now();
     const bool print = tty ? std::chrono::duration<double>(now - last_print).count() > 0.25
                            : ((it - it0) % 100 == 0);
-    if (hist_row || print) co = iter.coefficients();
+    if (hist_row || print) co = si.coefficients();
     const double wall = std::chrono::duration<double>(now - t0).count();
     if (hist_row) {
       hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << "," << n.rms[1]
@@ -225,7 +210,7 @@ int run_case(const RunArgs& a) {
         std::cout << l.str() << "\n";
       last_print = now;
     }
-    if (drop >= rc.target_drop) break;
+    if (done) return SteadyAction::Stop;
     if (const int sig = stop_signal(decomposed)) {
       if (tty && root) std::cout << "\n";
       co = solver.coefficients();
@@ -236,6 +221,22 @@ int run_case(const RunArgs& a) {
                                  "--set run.restart=" + ckpt);
     }
     if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0) write_checkpoint();
+    return SteadyAction::Continue;
+  };
+  try {
+    converge(iter, rc.max_iterations, rc.target_drop, each);
+  } catch (const DivergenceError& e) {
+    it = iter.iteration();
+    std::ostringstream m;
+    m << e.what() << "; last good checkpoint: "
+      << (std::filesystem::exists(ckpt) ? ckpt : std::string("none written"));
+    // The state the failing cycle started from, its broken cells marked, for
+    // a look in ParaView; the checkpoint stays untouched.
+    write_diverged_state(solver, out + "/diverged.h5", iter.fault());
+    m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
+    write_history();
+    write_summary("diverged", e.what());
+    throw DivergenceError(m.str());
   }
   if (tty && root) std::cout << "\n";
   co = solver.coefficients();

@@ -247,9 +247,13 @@ void write_table(const SweepPlan& p, const std::vector<int>& group_of) {
       errors[k] = std::string("unreadable summary.json: ") + x.what();
       continue;
     }
+    // The table's own columns win (summary.json's "status" is the run's,
+    // the table's says whether the case failed).
+    static const std::vector<std::string> own = {"index", "folder", "group", "status", "error"};
     for (auto& [key, v] : sums[k].items())
       if (!v.is_object() && !v.is_array() &&
-          std::find(skeys.begin(), skeys.end(), key) == skeys.end())
+          std::find(skeys.begin(), skeys.end(), key) == skeys.end() &&
+          std::find(own.begin(), own.end(), key) == own.end())
         skeys.push_back(key);
   }
   std::ostringstream os;

@@ -12,7 +12,12 @@
 
 namespace osprey::driver {
 
+Real auto_coarse_eps2(bool viscous) {
+  return viscous ? 0.0625 : 0.03;
+}
+
 FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(opt) {
+  if (opt_.diss.coarse_eps2 < 0) opt_.diss.coarse_eps2 = auto_coarse_eps2(opt_.viscous.viscous());
   if (opt_.rk.alpha.empty() || opt_.rk.alpha.size() != opt_.rk.beta.size())
     throw InputError("numerics: rk_alpha and rk_beta must have the same, non-zero length");
   if (opt_.rk.beta[0] != 1.0)
@@ -171,6 +176,9 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
       prof::Scope t("residual_norms", l);
       *norms = residual_norms(L.g, L.f.res);
     }
+    // Before the implicit smoothing, which spreads one non-finite value along
+    // both grid lines through the cell.
+    if (probe_) probe(l, "residual of Runge-Kutta stage " + std::to_string(m + 1), true);
     {
       prof::Scope t("smoothing", l);
       smooth_residual(L.g, L.f, opt_.smoothing);
@@ -260,7 +268,19 @@ void FlowSolver::full_multigrid_start() {
     for (int l = top; l <= last; ++l) levels_.push_back(std::move(saved[l]));
     const double fc = fine_cells_;
     fine_cells_ = static_cast<double>(local_cells());
-    for (int c = 0; c < opt_.mg.fmg_cycles; ++c) iterate();
+    for (int c = 0; c < opt_.mg.fmg_cycles; ++c) {
+      iterate();
+      const BadCell b = find_bad_cell(levels_[0]->g, levels_[0]->f, opt_.gas);
+      if (b.found) {
+        const StateFault f = locate(top, b);
+        for (int l = top; l <= last; ++l) saved[l] = std::move(levels_[l - top]);
+        levels_ = std::move(saved);  // the whole hierarchy again
+        fine_cells_ = fc;
+        in_fmg_ = false;
+        throw DivergenceError("full-multigrid start, cycle " + std::to_string(c + 1) +
+                              " of level " + std::to_string(top) + ": " + f.describe());
+      }
+    }
     work_units_ = work_units_ * fine_cells_ / fc;  // keep work units in finest-grid terms
     fine_cells_ = fc;
     for (int l = top; l <= last; ++l) saved[l] = std::move(levels_[l - top]);
@@ -400,8 +420,10 @@ void FlowSolver::restore_cycle_start() {
   Kokkos::fence();
 }
 
-void FlowSolver::probe(int l, const std::string& phase) {
-  const BadCell b = find_bad_cell(levels_[l]->g, levels_[l]->f, opt_.gas);
+void FlowSolver::probe(int l, const std::string& phase, bool residual) {
+  const Level& L = *levels_[l];
+  const BadCell b = residual ? find_nonfinite_residual(L.g, L.f, opt_.gas)
+                             : find_bad_cell(L.g, L.f, opt_.gas);
   if (!b.found) return;
   *probe_ = locate(l, b);
   probe_->phase = phase;

@@ -35,8 +35,8 @@ struct MultigridOptions {
   int levels = 1;           // 1 = single grid
   int gamma = 2;            // 1 = V cycle, 2 = W cycle
   int pre_smooth = 1;       // RK steps before restriction on every level
-  int post_smooth = 0;      // RK steps after prolongation
-  int coarsest_smooth = 1;  // RK steps on the coarsest level per visit
+  int post_smooth = 1;      // RK steps after prolongation (0: sawtooth)
+  int coarsest_smooth = 4;  // RK steps on the coarsest level per visit
   Real coarse_cfl = -1;     // < 0: same as the fine CFL
   bool smooth_corrections = true;
   Real correction_eps = 0.5;  // implicit smoothing of prolonged corrections
@@ -85,6 +85,12 @@ struct Coefficients {
   Real cl = 0, cd = 0, cm = 0, cd_pressure = 0;
   Real cd_friction = 0;  // viscous flow: cd = cd_pressure + cd_friction (cl, cm include friction)
 };
+
+// Coarse-level dissipation coefficient for multigrid.coarse_eps2 = auto (< 0;
+// docs/multigrid.md): 0.03 halves the cycles of Euler cases with the W(1,1)
+// cycle; viscous cases keep 1/16, with which the RANS RAE 2822 case 9
+// converges to a steady state (docs/viscous.md).
+Real auto_coarse_eps2(bool viscous);
 
 class FlowSolver {
  public:
@@ -182,7 +188,8 @@ class FlowSolver {
   // cycle, and during the rerun the probe that checks every update.
   void keep_cycle_start();
   void restore_cycle_start();
-  void probe(int l, const std::string& phase);
+  // `residual`: checks f.res for non-finite values instead of the state.
+  void probe(int l, const std::string& phase, bool residual = false);
   StateFault locate(int l, const BadCell& b) const;
   Field4 start_w_, start_nt_;
   long start_iterations_ = 0;

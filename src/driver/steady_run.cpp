@@ -44,25 +44,36 @@ Coefficients SteadyIterator::coefficients() {
   return co_;
 }
 
-SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop, bool stoppable) {
-  SteadyIterator it(s);
+SteadyResult converge(SteadyIterator& it, long max_cycles, double target_drop,
+                      const SteadyObserver& each, bool stoppable) {
+  FlowSolver& s = it.solver();
   SteadyResult r;
-  for (long k = 0; k < max_iterations; ++k) {
+  r.iterations = it.iteration();
+  for (long k = 0; k < max_cycles; ++k) {
     const SteadyIterator::Step st = it.next();
     r.iterations = st.iteration;
     r.drop = st.drop;
-    if (st.drop >= target_drop) {
-      r.converged = true;
-      break;
-    }
+    r.converged = st.drop >= target_drop;
+    if (each && each(st, it) == SteadyAction::Stop) break;
+    if (r.converged) break;
     if (stoppable) {
       if (const int sig = stop_signal(s.decomposition() != nullptr))
-        throw Interrupted(sig, signal_name(sig) + " in the steady start, cycle " +
+        throw Interrupted(sig, signal_name(sig) + " in the steady iterations, cycle " +
                                    std::to_string(st.iteration));
     }
   }
   r.co = s.coefficients();
   return r;
+}
+
+SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop, bool stoppable) {
+  SteadyIterator it(s);
+  return converge(it, max_iterations, target_drop, {}, stoppable);
+}
+
+SteadyResult run_steady(FlowSolver& s, long max_iterations, double target_drop) {
+  s.full_multigrid_start();
+  return converge(s, max_iterations, target_drop);
 }
 
 }  // namespace osprey::driver

@@ -4,6 +4,7 @@
 // the steady start of unsteady runs, the regression tests and the benchmarks
 // all iterate through it.
 #pragma once
+#include <functional>
 #include <string>
 
 #include "driver/flow_solver.hpp"
@@ -31,6 +32,7 @@ class SteadyIterator {
   long iteration() const { return it_; }
   long first_iteration() const { return it0_; }
   const StateFault& fault() const { return fault_; }
+  FlowSolver& solver() { return s_; }
 
  private:
   FlowSolver& s_;
@@ -49,10 +51,26 @@ struct SteadyResult {
   Coefficients co;
 };
 
-// Iterates until the density residual has dropped `target_drop` orders or
-// `max_iterations` cycles have run. `stoppable`: a SIGTERM/SIGINT
-// (interrupt.hpp) ends it after the current cycle with osprey::Interrupted.
+// What the caller of converge wants after a cycle.
+enum class SteadyAction { Continue, Stop };
+// Called after every cycle with the step just made (history rows, progress,
+// checkpoints, the stop signal); may throw to end the run.
+using SteadyObserver = std::function<SteadyAction(const SteadyIterator::Step&, SteadyIterator&)>;
+
+// The steady loop: iterates `it` until the density residual has dropped
+// `target_drop` orders or `max_cycles` cycles have run (or `each` says Stop).
+// `stoppable`: a SIGTERM/SIGINT (interrupt.hpp) ends it after the current
+// cycle with osprey::Interrupted (callers with their own checkpoint handling
+// poll the signal in `each` instead).
+SteadyResult converge(SteadyIterator& it, long max_cycles, double target_drop,
+                      const SteadyObserver& each = {}, bool stoppable = false);
+// From the solver's present state, counting from iteration 0.
 SteadyResult converge(FlowSolver& s, long max_iterations, double target_drop,
                       bool stoppable = false);
+
+// A steady run as `osprey run` makes it without its outputs: the
+// full-multigrid start (multigrid.fmg_cycles), then converge. The tests run
+// cases through this.
+SteadyResult run_steady(FlowSolver& s, long max_iterations, double target_drop);
 
 }  // namespace osprey::driver

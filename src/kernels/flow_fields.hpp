@@ -59,7 +59,7 @@ struct DissipationParams {
   Real sigma = 2.0 / 3.0;
   bool enthalpy = true;  // 2nd/4th differences of rho H instead of rho E in the energy equation
   bool coarse = false;   // coarse multigrid level: constant eps2, no 4th differences
-  Real coarse_eps2 = 0.0625;
+  Real coarse_eps2 = -1.0;  // < 0: auto_coarse_eps2 of the flow model (driver/flow_solver.hpp)
   // Matrix dissipation (SPEC §5 option; Swanson & Turkel, J. Comput. Phys. 101,
   // 1992): the blended differences of the conserved variables multiplied by the
   // face's |A| instead of a spectral radius, its eigenvalues limited below by

@@ -35,20 +35,22 @@ ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
   return n;
 }
 
-BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
-  const Field4 w = f.w;
+namespace {
+
+// The first flagged cell (lowest block, j, i) as a BadCell with its state; a
+// decomposed level answers collectively (found everywhere, located on the
+// rank that has it).
+template <class Flag>
+BadCell first_flagged(const Geometry& g, const FlowFields& f, const Gas& gas, const char* name,
+                      const Flag& flag) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const int nim = g.ext.ni_max, njm = g.ext.nj_max;
   long first = 0;
   Kokkos::parallel_reduce(
-      "find_bad_cell", Policy3({0, 0, 0}, {g.ext.nb, njm, nim}),
+      name, Policy3({0, 0, 0}, {g.ext.nb, njm, nim}),
       KOKKOS_LAMBDA(int b, int j, int i, long& m) {
         if (i >= ni(b) || j >= nj(b)) return;
-        const Cons c = load(w, b, j, i);
-        const Real p = gas.pressure(c);
-        const bool bad = !(c.r > 0.0) || !(p > 0.0) || !kmath::isfinite(c.ru) ||
-                         !kmath::isfinite(c.rv) || !kmath::isfinite(c.rE);
-        if (bad) {
+        if (flag(b, j, i)) {
           const long k = (static_cast<long>(b) * njm + j) * nim + i;
           if (k < m) m = k;
         }
@@ -65,12 +67,33 @@ BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
   bc.i = static_cast<int>(first % nim);
   bc.j = static_cast<int>((first / nim) % njm);
   bc.block = static_cast<int>(first / (static_cast<long>(nim) * njm));
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), w.view());
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), f.w.view());
   const Cons c{h(bc.block, 0, bc.j + NG, bc.i + NG), h(bc.block, 1, bc.j + NG, bc.i + NG),
                h(bc.block, 2, bc.j + NG, bc.i + NG), h(bc.block, 3, bc.j + NG, bc.i + NG)};
   bc.rho = c.r;
   bc.p = gas.pressure(c);
   return bc;
+}
+
+}  // namespace
+
+BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
+  const Field4 w = f.w;
+  return first_flagged(g, f, gas, "find_bad_cell", KOKKOS_LAMBDA(int b, int j, int i) {
+    const Cons c = load(w, b, j, i);
+    const Real p = gas.pressure(c);
+    return !(c.r > 0.0) || !(p > 0.0) || !kmath::isfinite(c.ru) || !kmath::isfinite(c.rv) ||
+           !kmath::isfinite(c.rE);
+  });
+}
+
+BadCell find_nonfinite_residual(const Geometry& g, const FlowFields& f, const Gas& gas) {
+  const Field4 res = f.res;
+  return first_flagged(g, f, gas, "find_nonfinite_residual", KOKKOS_LAMBDA(int b, int j, int i) {
+    bool bad = false;
+    for (int v = 0; v < NVAR; ++v) bad = bad || !kmath::isfinite(res(b, v, j, i));
+    return bad;
+  });
 }
 
 namespace {

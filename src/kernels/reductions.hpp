@@ -34,6 +34,8 @@ struct BadCell {
   Real rho = 0, p = 0;
 };
 BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas);
+// First interior cell whose residual f.res is not finite (rho and p: its state).
+BadCell find_nonfinite_residual(const Geometry& g, const FlowFields& f, const Gas& gas);
 
 // Wall pressure of a wall face, the same value the wall flux uses.
 KOKKOS_INLINE_FUNCTION Real wall_pressure(const Field3& p, bool linear, int b, int side, int t,

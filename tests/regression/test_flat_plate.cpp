@@ -49,7 +49,7 @@ PlateResult run_plate(const std::vector<std::string>& sets) {
   driver::FlowSolver solver(mesh::build_grid(cfg), driver::solver_options(cfg));
   const driver::RunControl rc = driver::run_control(cfg);
   PlateResult r;
-  r.run = driver::converge(solver, rc.max_iterations, rc.target_drop);
+  r.run = driver::run_steady(solver, rc.max_iterations, rc.target_drop);
   r.reynolds = cfg.real("flow.reynolds");
   const driver::ViscousSurface vs = driver::viscous_surface(solver);
   const WallFaceData wd = wall_face_data(solver.geometry(), solver.fields(), solver.options().bc);

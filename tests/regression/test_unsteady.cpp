@@ -66,11 +66,13 @@ std::unique_ptr<Case> make_case(const std::string& file, const std::vector<std::
   return c;
 }
 
-// The checkpoint `in` rewritten in format 1, the layout before the SA state
-// was part of checkpoints: header "...-1", the record "solver" left out (the
-// SA records too: a format-1 file never had them). Records: 64-bit name
-// length, name, 64-bit data length, data.
-void write_format1(const std::string& in, const std::string& out) {
+// The checkpoint `in` (format 3) rewritten in format 1, the layout before the
+// SA state was part of checkpoints: header "...-1", the records "solver",
+// "sa_*" and "crc32" left out (a format-1 file never had them), and the flow
+// fields as the raw bytes of one process's whole views (ghosts included; the
+// ghosts here are 0: a restart refills them before using them). Records:
+// 64-bit name length, name, 64-bit data length, data.
+void write_format1(const std::string& in, const std::string& out, const driver::FlowSolver& s) {
   std::ifstream f(in, std::ios::binary);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -83,12 +85,36 @@ void write_format1(const std::string& in, const std::string& out) {
     p += sizeof n;
     return static_cast<size_t>(n);
   };
+  const auto& w = s.fields(0).w;
+  const auto& e = s.geometry().ext;
+  const size_t nv = w.extent(1), nj = w.extent(2), ni = w.extent(3);
+  auto raw = [&](const std::string& interior) {
+    std::vector<double> v(interior.size() / sizeof(double)), r(w.span(), 0.0);
+    std::memcpy(v.data(), interior.data(), interior.size());
+    size_t k = 0;
+    for (int b = 0; b < e.nb; ++b)
+      for (size_t q = 0; q < nv; ++q)
+        for (int j = 0; j < e.nj_h(b); ++j)
+          for (int i = 0; i < e.ni_h(b); ++i)
+            r[((b * nv + q) * nj + j + osprey::NG) * ni + i + osprey::NG] = v[k++];
+    return std::string(reinterpret_cast<const char*>(r.data()), r.size() * sizeof(double));
+  };
+  auto put = [&](const std::string& name, const std::string& data) {
+    const uint64_t n = name.size(), d = data.size();
+    o.append(reinterpret_cast<const char*>(&n), sizeof n);
+    o += name;
+    o.append(reinterpret_cast<const char*>(&d), sizeof d);
+    o += data;
+  };
   while (p < all.size()) {
-    const size_t start = p;
-    const std::string name = all.substr(p + sizeof(uint64_t), length());
-    p += name.size();
-    p += length();
-    if (name != "solver" && name.rfind("sa_", 0) != 0) o += all.substr(start, p - start);
+    const size_t nn = length();
+    const std::string name = all.substr(p, nn);
+    p += nn;
+    const size_t nd = length();
+    const std::string data = all.substr(p, nd);
+    p += nd;
+    if (name == "solver" || name == "crc32" || name.rfind("sa_", 0) == 0) continue;
+    put(name, name == "w" || name == "w_n" || name == "w_nm1" ? raw(data) : data);
   }
   std::ofstream(out, std::ios::binary) << o;
 }
@@ -180,7 +206,7 @@ TEST(Unsteady, ReleaseAndBitIdenticalRestart) {
   // The same checkpoint in format 1 (before the SA state was added) holds the
   // whole state of an Euler run: it continues bit-identically too.
   const std::string ck1 = std::filesystem::temp_directory_path() / "osprey_unsteady_restart_f1.bin";
-  write_format1(ck, ck1);
+  write_format1(ck, ck1, *a->solver);
   auto c = make_case("isogai_euler_m0825_vf060.toml", sets);
   c->run->read_checkpoint(ck1);
   while (c->run->steps_done() < c->run->total_steps()) c->run->step();
@@ -241,7 +267,7 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
 
   const std::string ck1 =
       std::filesystem::temp_directory_path() / "osprey_unsteady_sa_restart_f1.bin";
-  write_format1(ck, ck1);
+  write_format1(ck, ck1, *a->solver);
   auto c = make_case("naca0012_ct5_sa.toml", sets);
   const std::string e1 = load_error(*c->run, ck1);
   EXPECT_NE(e1.find(ck1), std::string::npos) << e1;

@@ -30,7 +30,7 @@ inline CaseResult run_case(const std::string& name, const std::vector<std::strin
   driver::FlowSolver solver(grid, driver::solver_options(cfg));
   const driver::RunControl rc = driver::run_control(cfg);
   CaseResult r;
-  r.run = driver::converge(solver, rc.max_iterations, rc.target_drop);
+  r.run = driver::run_steady(solver, rc.max_iterations, rc.target_drop);
   r.cells = solver.cells();
   r.levels = solver.levels();
   r.work_units = solver.work_units();
