@@ -49,7 +49,6 @@ class XfoilReproduction : public ::testing::TestWithParam<Case> {};
 
 TEST_P(XfoilReproduction, ThetaHAndTransition) {
   const std::string dir = tt::xfoil_data_dir();
-  if (dir.empty()) GTEST_SKIP() << "../shared/testdata/xfoil not found beside the repository";
   const Case c = GetParam();
   char pol[256];
   std::snprintf(pol, sizeof pol, "%s/n0012_Re2.88e6_M0.16_N%d/n0012_Re2.88e6_M0.16_N%d.pol",
@@ -102,7 +101,6 @@ INSTANTIATE_TEST_SUITE_P(Naca0012, XfoilReproduction,
 // follows XFOIL.
 TEST(XfoilReproduction, OtherIncidencesAndLaminarBubbles) {
   const std::string dir = tt::xfoil_data_dir();
-  if (dir.empty()) GTEST_SKIP() << "../shared/testdata/xfoil not found beside the repository";
   for (const int nc : {9, 7}) {
     char pol[256];
     std::snprintf(pol, sizeof pol, "%s/n0012_Re2.88e6_M0.16_N%d/n0012_Re2.88e6_M0.16_N%d.pol",
@@ -134,3 +132,20 @@ TEST(XfoilReproduction, OtherIncidencesAndLaminarBubbles) {
 }
 
 }  // namespace
+
+// The reference data live in the repository: every file the tests read is
+// there, and a missing one is an error (it used to be a skip).
+TEST(XfoilReferenceData, IsInTheRepositoryAndAMissingFileFails) {
+  const std::string dir = tt::xfoil_data_dir();
+  for (const int nc : {9, 7}) {
+    for (const double alpha : {0.0, 1.0, 2.0, 4.0, 6.0, 8.0}) {
+      for (const char* ext : {"bl", "bl2"}) {
+        const std::string p = tt::case_path(dir, nc, alpha, ext);
+        EXPECT_GT(tt::numeric_rows(p, nullptr).size(), 200u) << p;
+      }
+    }
+  }
+  EXPECT_THROW(tt::read_dump(dir + "/no_such_case.bl", 0.16, 2.88e6), std::runtime_error);
+  double top = 0, bot = 0;
+  EXPECT_THROW(tt::polar_xtr(dir + "/no_such_polar.pol", 0.0, top, bot), std::runtime_error);
+}

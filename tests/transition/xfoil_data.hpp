@@ -1,11 +1,12 @@
-// Readers for the XFOIL 6.99 reference dumps in ../shared/testdata/xfoil (see
-// its README): the DUMP (.bl), the by-side DMP (.bl2) and the polar (.pol).
-// Test helper, header only.
+// Readers for the XFOIL 6.99 reference dumps in tests/transition/data/xfoil
+// (see data/README.md): the DUMP (.bl), the by-side DMP (.bl2) and the polar
+// (.pol). A file that cannot be opened throws, so that a missing reference
+// fails the test instead of comparing against nothing. Test helper, header only.
 #pragma once
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,10 +14,9 @@
 
 namespace osprey::transition::testing {
 
-// Folder of the reference data, or "" when the shared folder is absent.
+// Folder of the reference data (in the repository).
 inline std::string xfoil_data_dir() {
-  const std::string dir = std::string(OSPREY_SOURCE_DIR) + "/../shared/testdata/xfoil";
-  return std::filesystem::is_directory(dir) ? dir : std::string();
+  return std::string(OSPREY_SOURCE_DIR) + "/tests/transition/data/xfoil";
 }
 
 inline std::string case_path(const std::string& dir, int ncrit, double alpha,
@@ -30,6 +30,7 @@ inline std::string case_path(const std::string& dir, int ncrit, double alpha,
 inline std::vector<std::vector<double>> numeric_rows(const std::string& path,
                                                      std::vector<int>* blocks) {
   std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the XFOIL reference file");
   std::vector<std::vector<double>> rows;
   std::string line;
   int block = 0;
