@@ -2,7 +2,10 @@
 // transition prediction (SPEC §10) on a surface given as x, y and either the
 // edge speed ue = U_e/U_inf (signed as in an XFOIL DUMP, or a magnitude; used as
 // given) or the pressure coefficient cp (converted by the isentropic
-// relation). Writes DIR/bl.csv, DIR/summary.json and DIR/bl.png.
+// relation). The rows must run from one trailing edge around the leading edge
+// to the other (check_surface_order); a C_p above the stagnation value is
+// clipped and reported within kCpStagnationTolerance, refused beyond it.
+// Writes DIR/bl.csv, DIR/summary.json and DIR/bl.png.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -113,7 +116,16 @@ void run_ibl(const IblOptions& o) {
   free.t_inf = o.t_inf;
   free.p_inf = 1.0 / o.gamma;
   const tr::SurfaceTable table = tr::read_surface_csv(o.file);
-  tr::WallSurface wall = tr::wall_surface_from_table(table, free);
+  tr::CpClipping clip;
+  tr::WallSurface wall = tr::wall_surface_from_table(table, free, &clip);
+  const bool cp_input = table.quantity == tr::SurfaceQuantity::PressureCoefficient;
+  if (cp_input && clip.clipped > 0 && !o.quiet) {
+    std::cerr << "warning: " << o.file << ": " << clip.clipped << " cp value"
+              << (clip.clipped > 1 ? "s" : "") << " above the stagnation value C_p0 = " << clip.cp0
+              << " (M " << o.mach << ") by at most " << clip.max_excess << " (line "
+              << clip.max_excess_line << "), within the tolerance " << clip.tolerance
+              << ": clipped to C_p0 (U_e = 0)\n";
+  }
   const tr::TransitionOptions topt = build_options(o);
   tr::TransitionResult r;
   try {
@@ -138,7 +150,16 @@ void run_ibl(const IblOptions& o) {
   const tr::BoundaryLayerModel& m = topt.model;
   json j;
   j["source"] = o.file;
-  j["input"] = table.quantity == tr::SurfaceQuantity::EdgeSpeed ? "ue" : "cp";
+  j["input"] = cp_input ? "cp" : "ue";
+  // Never silent: how many C_p were clipped to the stagnation value, by how much, where.
+  j["cp_above_stagnation"] =
+      cp_input
+          ? json{{"cp0", clip.cp0},
+                 {"tolerance", clip.tolerance},
+                 {"clipped", clip.clipped},
+                 {"max_excess", clip.clipped > 0 ? json(clip.max_excess) : json(nullptr)},
+                 {"max_excess_line", clip.clipped > 0 ? json(clip.max_excess_line) : json(nullptr)}}
+          : json(nullptr);
   j["mach"] = o.mach;
   j["reynolds"] = o.reynolds;
   j["ncrit"] = o.ncrit;
@@ -196,7 +217,9 @@ void add_ibl_command(CLI::App& app, CommandResult& result) {
   cmd->add_option(
          "input", o->file,
          "INPUT.csv with a header and columns x,y,ue (U_e/U_inf, signed or magnitude) or "
-         "x,y,cp; rows from the upper trailing edge over the leading edge to the lower one")
+         "x,y,cp; rows from the upper trailing edge over the leading edge to the lower one (x "
+         "falling to the leading edge, then rising; either direction), cp at most 0.001 above "
+         "the stagnation value")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--mach", o->mach, "free-stream Mach number")

@@ -46,6 +46,24 @@ std::string lower(std::string s) {
   return r;
 }
 
+// "line N" of row i, or "row i" (from 0) for a table built without lines.
+std::string line_of(const SurfaceTable& t, std::size_t i) {
+  return t.line.size() == t.x.size() ? "line " + std::to_string(t.line[i])
+                                     : "row " + std::to_string(i);
+}
+
+// "<path>:<line>" of row i (the reader's format), or "<path>: row i".
+std::string where(const SurfaceTable& t, std::size_t i) {
+  return t.line.size() == t.x.size() ? t.path + ":" + std::to_string(t.line[i])
+                                     : t.path + ": row " + std::to_string(i);
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
 }  // namespace
 
 SurfaceTable parse_surface_csv(const std::string& text, const std::string& name) {
@@ -107,6 +125,7 @@ SurfaceTable parse_surface_csv(const std::string& text, const std::string& name)
     t.x.push_back(vals[0]);
     t.y.push_back(vals[1]);
     t.value.push_back(vals[2]);
+    t.line.push_back(lineno);
   }
   if (header.empty()) throw InputError(name + ": empty file (no header line)");
   if (t.x.empty()) throw InputError(name + ": no data rows after the header");
@@ -118,21 +137,92 @@ SurfaceTable read_surface_csv(const std::string& path) {
   if (!in) throw InputError(path + ": cannot open the file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_surface_csv(ss.str(), path);
+  const SurfaceTable t = parse_surface_csv(ss.str(), path);
+  check_surface_order(t);
+  return t;
 }
 
-WallSurface wall_surface_from_table(const SurfaceTable& t, const FreeStream& fs) {
+void check_surface_order(const SurfaceTable& t) {
+  const std::size_t n = t.x.size();
+  const std::string rule =
+      "rows must run from one trailing edge around the leading edge to the other (x falling to "
+      "its smallest value, then rising), as in an XFOIL DUMP";
+  const std::size_t le =
+      static_cast<std::size_t>(std::min_element(t.x.begin(), t.x.end()) - t.x.begin());
+  const std::string le_at = "the leading edge (smallest x, " + line_of(t, le) + ")";
+  // Coincident in the sense of split_surface, so that it never refuses a
+  // table that passed here with face numbers instead of lines.
+  double length = 0.0;
+  for (std::size_t i = 1; i < n; ++i)
+    length += std::hypot(t.x[i] - t.x[i - 1], t.y[i] - t.y[i - 1]);
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!(std::hypot(t.x[i] - t.x[i - 1], t.y[i] - t.y[i - 1]) > 1e-12 * length)) {
+      throw InputError(where(t, i) + ": the point (x, y) of " + line_of(t, i - 1) +
+                       " repeated; each row must be a new point of the surface");
+    }
+    const bool before = i <= le;
+    if (before ? t.x[i] > t.x[i - 1] : t.x[i] < t.x[i - 1]) {
+      throw InputError(where(t, i) + ": x = " + num(t.x[i]) + " is " +
+                       (before ? "larger" : "smaller") + " than x = " + num(t.x[i - 1]) + " on " +
+                       line_of(t, i - 1) + (before ? " before " : " after ") + le_at + ": " + rule);
+    }
+  }
+  const std::size_t counts[2] = {le, n - 1 - le};
+  for (int side = 0; side < 2; ++side) {
+    if (counts[side] < static_cast<std::size_t>(kMinFacesPerSide)) {
+      throw InputError(t.path + ": only " + std::to_string(counts[side]) + " rows " +
+                       (side == 0 ? "before " : "after ") + le_at +
+                       "; each surface needs at least " + std::to_string(kMinFacesPerSide) +
+                       " besides it: " + rule);
+    }
+  }
+}
+
+double stagnation_cp(const FreeStream& fs) {
+  const double m2 = fs.mach * fs.mach;
+  if (!(m2 > 0.0)) return 1.0;
+  const double g = fs.gamma;
+  // expm1/log1p: no cancellation at small M, where C_p0 -> 1 + M^2/4.
+  return 2.0 / (g * m2) * std::expm1(g / (g - 1.0) * std::log1p(0.5 * (g - 1.0) * m2));
+}
+
+WallSurface wall_surface_from_table(const SurfaceTable& t, const FreeStream& fs,
+                                    CpClipping* clipping) {
   WallSurface w;
   w.x = t.x;
   w.y = t.y;
   w.free_stream = fs;
   if (t.quantity == SurfaceQuantity::EdgeSpeed) {
     w.ue = t.value;
-  } else {
-    validate(fs);
-    w.ue.resize(t.value.size());
-    for (std::size_t i = 0; i < t.value.size(); ++i) w.ue[i] = edge_speed_from_cp(t.value[i], fs);
+    return w;
   }
+  validate(fs);
+  CpClipping c;
+  c.cp0 = stagnation_cp(fs);
+  w.ue.resize(t.value.size());
+  for (std::size_t i = 0; i < t.value.size(); ++i) {
+    const double excess = t.value[i] - c.cp0;
+    if (excess > c.tolerance) {
+      throw InputError(
+          where(t, i) + ": cp " + num(t.value[i]) + " is above the stagnation value C_p0 = " +
+          num(c.cp0) + " (isentropic, M " + num(fs.mach) + ", gamma " + num(fs.gamma) + ") by " +
+          num(excess) + ", more than the tolerance " + num(c.tolerance) +
+          " within which it is clipped: check --mach, or give the edge speed (a ue column) "
+          "for a C_p from another compressibility rule");
+    }
+    if (excess > 0.0) {
+      // Clipped to the stagnation value: no speed, as the isentropic relation's floor gives.
+      ++c.clipped;
+      if (excess > c.max_excess) {
+        c.max_excess = excess;
+        c.max_excess_line = i < t.line.size() ? t.line[i] : 0;
+      }
+      w.ue[i] = 0.0;
+    } else {
+      w.ue[i] = edge_speed_from_cp(t.value[i], fs);
+    }
+  }
+  if (clipping) *clipping = c;
   return w;
 }
 
