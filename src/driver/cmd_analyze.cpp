@@ -3,6 +3,8 @@
 // peaks, frequency, matrix-pencil modes of the generalized coordinates,
 // classification, LCO. Writes DIR/summary.json, DIR/peaks.csv, DIR/response.csv
 // (the series in the fixed column layout) and the response and phase-plot PNGs.
+// A response without 3 peaks for the fit is undetermined: the outputs are
+// written ("stable": null) and the command exits 2 with the reason.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -69,6 +71,7 @@ void run_analyze(const AnalyzeOptions& o) {
   json j;
   j["source"] = o.file;
   add_response_summary(j, s);
+  if (!s.determined) j["stable"] = nullptr;  // neither stable nor unstable
   j["equilibrium"] = s.new_equilibrium ? "new" : "original";
   j["mean_window_start"] = json_number(s.mean_window_start);
   j["reference_h_over_b"] = json_number(s.reference_h_over_b);
@@ -82,10 +85,11 @@ void run_analyze(const AnalyzeOptions& o) {
   // The analysed series in the fixed response.csv columns (absent ones as nan).
   st::write_response_csv(out + "/response.csv", r);
 
-  std::cout << "growth rate " << s.growth_rate << " per unit tau (tau0 " << s.fit.tau0 << ", "
-            << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << "), omega/omega_alpha "
-            << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "")
-            << (s.saturated ? ", saturated" : "") << "\n";
+  if (s.determined)
+    std::cout << "growth rate " << s.growth_rate << " per unit tau (tau0 " << s.fit.tau0 << ", "
+              << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << "), omega/omega_alpha "
+              << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "")
+              << (s.saturated ? ", saturated" : "") << "\n";
   if (std::isfinite(s.growth_rate_dt0))
     std::cout << "  with BDF2's error at dtau " << s.dtau << " removed: growth rate "
               << s.growth_rate_dt0 << ", omega/omega_alpha " << s.frequency_ratio_dt0 << " ("
@@ -94,6 +98,10 @@ void run_analyze(const AnalyzeOptions& o) {
   if (!o.no_plots)
     run_plot_script("plot_response.py",
                     {out + "/response.csv", out + "/summary.json", out + "/peaks.csv", out});
+  // The outputs show what there is; the exit status says that it is no answer.
+  if (!s.determined)
+    throw InputError(o.file + ": stability undetermined: " + s.undetermined_reason + " (" + out +
+                     "/summary.json has \"stable\": null)");
 }
 
 }  // namespace

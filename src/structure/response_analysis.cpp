@@ -240,6 +240,8 @@ double frequency_from_spectrum(const std::vector<double>& tau, const std::vector
   std::vector<double> v;
   double dt;
   if (!uniform_tail(tau, y, tau0, v, dt)) return kNaN;
+  // A constant signal has no spectral peak (the largest bin would be round-off or bin 1).
+  if (std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) return kNaN;
   const size_t n = v.size();
   double mean = 0.0;
   for (double x : v) mean += x;
@@ -440,24 +442,47 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
       fit_end = g.tau_end;
     }
   }
-  if (!s.fit.ok) s.notes.push_back("fewer than 3 peaks of |h/b| after tau0: no growth rate");
+  // Without a fit (fewer than 3 peaks: a constant, zero or too short record)
+  // nothing says whether the motion grows, and the spectrum of less than two
+  // cycles (or of nothing) is no frequency: stability, growth rate and
+  // frequency are undetermined. The flutter search counts such a sample as
+  // invalid (StabilitySample::valid is fit.ok).
+  s.determined = s.fit.ok;
+  if (!s.determined) {
+    const double h_first =
+        r.h_over_b[std::lower_bound(tau.begin(), tau.end(), free_from) - tau.begin()];
+    bool constant = true;
+    for (size_t i = 0; i < tau.size(); ++i)
+      if (tau[i] >= free_from && r.h_over_b[i] != h_first) constant = false;
+    char b[300];
+    if (constant)
+      std::snprintf(b, sizeof b,
+                    "h/b is constant (%.6g) from tau = %.6g: no oscillation, so no growth rate, "
+                    "frequency or stability",
+                    h_first, free_from);
+    else
+      std::snprintf(b, sizeof b,
+                    "%d peak%s of |h/b| about the %s equilibrium from tau0 = %.6g, the growth-rate "
+                    "fit needs 3: no growth rate, frequency or stability",
+                    s.fit.n_peaks, s.fit.n_peaks == 1 ? "" : "s",
+                    s.new_equilibrium ? "new" : "original", tau0);
+    s.undetermined_reason = b;
+    s.notes.push_back(b);
+  }
   s.growth_rate = s.fit.growth_rate;
-  // The frequency of the phase the growth rate describes (all peaks from tau0 unless
-  // the motion saturated).
-  s.frequency_ratio = s.saturated ? frequency_from_peaks(*fit_peaks, s.fit.tau0, fit_end)
-                                  : frequency_from_peaks(s.peaks, tau0);
-  std::vector<double> hrel(r.h_over_b);
-  for (double& v : hrel) v -= s.reference_h_over_b;
-  {
+  if (s.determined) {
+    // The frequency of the phase the growth rate describes (all peaks from tau0 unless
+    // the motion saturated).
+    s.frequency_ratio = s.saturated ? frequency_from_peaks(*fit_peaks, s.fit.tau0, fit_end)
+                                    : frequency_from_peaks(s.peaks, tau0);
     // Spectrum of the oscillation with the fitted envelope divided out: a strongly
     // growing (or decaying) record would otherwise be all end (or all start).
-    std::vector<double> flat(hrel);
-    if (s.fit.ok)
-      for (size_t i = 0; i < flat.size(); ++i)
-        flat[i] *= std::exp(-s.growth_rate * (tau[i] - tau0));
+    std::vector<double> flat(r.h_over_b);
+    for (size_t i = 0; i < flat.size(); ++i)
+      flat[i] = (flat[i] - s.reference_h_over_b) * std::exp(-s.growth_rate * (tau[i] - tau0));
     s.frequency_ratio_spectrum = frequency_from_spectrum(tau, flat, tau0);
+    if (std::isnan(s.frequency_ratio)) s.frequency_ratio = s.frequency_ratio_spectrum;
   }
-  if (std::isnan(s.frequency_ratio)) s.frequency_ratio = s.frequency_ratio_spectrum;
   if (std::isfinite(opt.vf) && opt.vf > 0 && opt.mu > 0)
     s.kappa = s.frequency_ratio / (opt.vf * std::sqrt(opt.mu));
   if (tau.size() >= 2 && std::isfinite(s.frequency_ratio) && s.frequency_ratio > 0) {
@@ -482,18 +507,15 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     }
   }
 
-  // 4. Stability: the fitted growth rate, else the late amplitude against the early one.
-  if (s.fit.ok) {
+  // 4. Stability: the sign of the fitted growth rate.
+  if (s.determined) {
     s.stable = !(s.growth_rate > 0.0);
+    s.classification = std::string(s.stable ? "stable" : "unstable") +
+                       (s.new_equilibrium ? "_about_new" : "_about_original");
   } else {
-    double early_amp = 0.0;
-    for (size_t i = 0; i < tau.size(); ++i)
-      if (tau[i] >= free_from && tau[i] < free_from + 0.25 * span)
-        early_amp = std::max(early_amp, std::abs(hrel[i]));
-    s.stable = !(std::abs(hrel.back()) > early_amp);
+    s.stable = false;
+    s.classification = "undetermined";
   }
-  s.classification = std::string(s.stable ? "stable" : "unstable") +
-                     (s.new_equilibrium ? "_about_new" : "_about_original");
 
   // 5. Modes of the generalized coordinates.
   if (opt.modal && r.has_eta) {

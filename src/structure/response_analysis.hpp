@@ -50,7 +50,8 @@ GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0,
 double frequency_from_peaks(const std::vector<Peak>& peaks, double tau0,
                             double tau_end = std::numeric_limits<double>::infinity());
 // omega at the largest peak of the Hann-windowed periodogram of y - mean for tau >= tau0,
-// refined by maximising the windowed Fourier sum between bins; NaN if < 16 samples.
+// refined by maximising the windowed Fourier sum between bins; NaN if < 16 samples
+// or if y is constant there.
 double frequency_from_spectrum(const std::vector<double>& tau, const std::vector<double>& y,
                                double tau0);
 
@@ -83,10 +84,18 @@ struct ResponseSummary {
   // (bdf2_preimage): the dtau -> 0 values of a linear response, NaN without a fit.
   double growth_rate_dt0 = std::numeric_limits<double>::quiet_NaN();
   double frequency_ratio_dt0 = std::numeric_limits<double>::quiet_NaN();
-  bool stable = true;
+  // Stability needs the growth-rate fit (fit.ok: 3 peaks of |h/b| from tau0).
+  // Without it (a zero, constant or too short record) the response is
+  // undetermined: determined false, classification "undetermined", stable
+  // false (not shown stable; JSON writers should give null), growth rate and every
+  // frequency NaN, and undetermined_reason (also in notes) says why. A summary
+  // analyze_response has not filled is undetermined too.
+  bool determined = false;
+  bool stable = false;
+  std::string undetermined_reason;
   bool new_equilibrium = false;
-  std::string classification;       // stable|unstable + _about_original|_about_new
-  double reference_h_over_b = 0.0;  // level the peaks are measured from
+  std::string classification = "undetermined";  // stable|unstable + _about_original|_about_new
+  double reference_h_over_b = 0.0;              // level the peaks are measured from
   double mean_h_over_b = 0.0, mean_alpha_deg = 0.0;
   double mean_cl = std::numeric_limits<double>::quiet_NaN();
   double mean_cm = std::numeric_limits<double>::quiet_NaN();

@@ -138,3 +138,48 @@ TEST(OspreyFlutterBoundary, IsogaiExampleMatchesTheEigenvalueReference) {
   EXPECT_NE(slurp(clog).find("'flutter.mach_case_set': only the CFD model"), std::string::npos)
       << slurp(clog);
 }
+
+// Issue 21: a response without 3 peaks (all zero, constant, two peaks) is
+// "undetermined": summary.json is written with "stable", the growth rate and
+// the frequency null and a note, and the command exits 2 naming the file and
+// the reason (it used to exit 0 with "stable": true).
+TEST(OspreyAnalyze, UndeterminedResponsesExitTwoWithNullStability) {
+  const double w = 0.7134, dt = 2 * M_PI / w / 256;
+  struct Probe {
+    const char* name;
+    double (*h)(double);
+    double t_end;
+  };
+  const Probe probes[] = {
+      {"zero", [](double) { return 0.0; }, 100.0},
+      {"constant", [](double) { return 0.02; }, 100.0},
+      {"two_peaks", [](double t) { return 0.01 * std::sin(0.7134 * t + 0.4); },
+       1.8 * 2 * M_PI / 0.7134},
+  };
+  for (const Probe& p : probes) {
+    osprey::structure::ResponseSeries r;
+    for (long long k = 0; k * dt <= p.t_end; ++k) {
+      r.tau.push_back(k * dt);
+      r.h_over_b.push_back(p.h(k * dt));
+      r.alpha_deg.push_back(-10.0 * p.h(k * dt));
+    }
+    const fs::path csv = scratch(std::string(p.name) + ".csv");
+    const fs::path out = scratch(std::string(p.name) + "_out");
+    const fs::path log = scratch(std::string(p.name) + ".log");
+    osprey::structure::write_response_csv(csv.string(), r);
+    EXPECT_EQ(run("analyze " + csv.string() + " --vf 0.6 --no-plots -o " + out.string(), log), 2)
+        << p.name << ": " << slurp(log);
+    EXPECT_NE(slurp(log).find("osprey: input error: " + csv.string() + ": stability undetermined"),
+              std::string::npos)
+        << p.name << ": " << slurp(log);
+    ASSERT_TRUE(fs::exists(out / "summary.json")) << p.name;
+    const nlohmann::json j = read_json(out / "summary.json");
+    EXPECT_EQ(j["classification"], "undetermined") << p.name;
+    EXPECT_TRUE(j["stable"].is_null()) << p.name;
+    EXPECT_TRUE(j["growth_rate"].is_null()) << p.name;
+    EXPECT_TRUE(j["frequency_ratio"].is_null()) << p.name;
+    EXPECT_TRUE(j["frequency_ratio_spectrum"].is_null()) << p.name;
+    EXPECT_TRUE(j["kappa"].is_null()) << p.name;
+    EXPECT_FALSE(j["notes"].empty()) << p.name;
+  }
+}

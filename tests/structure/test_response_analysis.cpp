@@ -10,6 +10,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "structure/flutter.hpp"
 #include "structure/response_analysis.hpp"
 
 using namespace osprey::structure;
@@ -322,4 +323,65 @@ TEST(ResponseCsv, ErrorsNameTheProblem) {
   EXPECT_EQ(r.h_over_b[1], 0.2);
   EXPECT_EQ(r.alpha_deg[0], 1.0);
   EXPECT_FALSE(r.has_eta);
+}
+
+// Issue 21: a response without the 3 peaks of |h/b| a growth rate needs (an
+// all-zero or constant record, or one too short for 3 half cycles) has no
+// stability: it is "undetermined", with no growth rate and no frequency,
+// instead of "stable" (the zero record used to get omega 0.0446 from the
+// spectrum of nothing). The flutter search counts it as an invalid sample.
+TEST(ResponseAnalysis, TooFewPeaksAreUndetermined) {
+  const double w = 0.7, dt = 2 * M_PI / w / 200;
+  const ResponseSeries zero =
+      synthetic(0.0, w, dt, 100.0, [](double, double, double) { return 0.0; });
+  const ResponseSeries constant =
+      synthetic(0.0, w, dt, 100.0, [](double, double, double) { return 0.01; });
+  // 1.8 periods: two complete half cycles, two peaks.
+  const ResponseSeries short_record = synthetic(0.0, w, dt, 1.8 * 2 * M_PI / w);
+  for (const ResponseSeries* r : {&zero, &constant, &short_record}) {
+    const ResponseSummary s = analyze_response(*r);
+    EXPECT_EQ(s.classification, "undetermined");
+    EXPECT_TRUE(std::isnan(s.growth_rate));
+    EXPECT_TRUE(std::isnan(s.frequency_ratio));
+    EXPECT_TRUE(std::isnan(s.frequency_ratio_spectrum));
+    EXPECT_TRUE(std::isnan(s.kappa));
+    EXPECT_FALSE(s.fit.ok);
+    EXPECT_FALSE(s.determined);
+    EXPECT_FALSE(s.stable);  // not shown stable
+    ASSERT_FALSE(s.notes.empty());
+    EXPECT_NE(std::find(s.notes.begin(), s.notes.end(), s.undetermined_reason), s.notes.end());
+  }
+  EXPECT_EQ(analyze_response(zero).undetermined_reason,
+            "h/b is constant (0) from tau = 0: no oscillation, so no growth rate, frequency or "
+            "stability");
+  EXPECT_EQ(analyze_response(constant).undetermined_reason,
+            "h/b is constant (0.01) from tau = 0: no oscillation, so no growth rate, frequency or "
+            "stability");
+  const ResponseSummary two = analyze_response(short_record);
+  EXPECT_EQ(two.peaks.size(), 2u);
+  EXPECT_EQ(two.undetermined_reason.rfind("2 peaks of |h/b| about the original equilibrium from "
+                                          "tau0 = ",
+                                          0),
+            0u)
+      << two.undetermined_reason;
+  EXPECT_TRUE(analyze_response(zero).peaks.empty());
+  // frequency_from_spectrum of a constant is no frequency.
+  EXPECT_TRUE(std::isnan(frequency_from_spectrum(zero.tau, zero.h_over_b, 0.0)));
+  EXPECT_TRUE(std::isnan(frequency_from_spectrum(constant.tau, constant.h_over_b, 0.0)));
+  // Three peaks are enough: 2 periods of a decay are classified as before.
+  const ResponseSummary three = analyze_response(synthetic(-0.02, w, dt, 2.0 * 2 * M_PI / w));
+  ASSERT_TRUE(three.fit.ok);
+  EXPECT_TRUE(three.determined);
+  EXPECT_TRUE(three.undetermined_reason.empty());
+  EXPECT_EQ(three.fit.n_peaks, 3);
+  EXPECT_EQ(three.classification, "stable_about_original");
+  EXPECT_NEAR(three.growth_rate, -0.02, 1e-4);
+  // The flutter search: an undetermined response is an invalid sample.
+  StabilityEvaluation e;
+  e.has_response = true;
+  e.response = zero;
+  const StabilitySample z = assess_stability(e, 60.0, ResponseAnalysisOptions{}, false);
+  EXPECT_FALSE(z.valid);
+  EXPECT_EQ(z.classification, "undetermined");
+  EXPECT_TRUE(std::isnan(z.growth_rate));
 }
