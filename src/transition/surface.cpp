@@ -115,7 +115,11 @@ SurfaceSplit split_surface(const WallSurface& w) {
     const double d01 = (q1 - q0) / (s1 - s0), d12 = (q2 - q1) / (s2 - s1);
     const double curv = (d12 - d01) / (s2 - s0);
     double sv = s1;
-    if (curv > 0.0) sv = std::clamp(0.5 * (s0 + s1) - d01 / (2.0 * curv), s0, s2);
+    // A speed of exactly zero (a C_p clipped at the stagnation value, a wall
+    // pressure at the total pressure) puts the stagnation point on that face;
+    // a vertex a little beside it would start the march there with xi -> 0 at
+    // the floored speed.
+    if (curv > 0.0 && q1 > 0.0) sv = std::clamp(0.5 * (s0 + s1) - d01 / (2.0 * curv), s0, s2);
     st.s = sv;
     st.before = sv > s1 ? im : im - 1;
   }

@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "synthetic_airfoil.hpp"
 #include "transition/surface_csv.hpp"
+#include "xfoil_data.hpp"
 
 namespace tr = osprey::transition;
 namespace tt = osprey::transition::testing;
@@ -257,4 +258,51 @@ TEST(SurfaceCsvCp, AboveTheStagnationValueClippedWithinTheToleranceRefusedBeyond
   EXPECT_EQ(tr::wall_surface_from_table(tr::read_surface_csv(write_file("ue.csv", csv_text(r))), f)
                 .ue[60],
             r.v[60]);
+}
+
+// A C_p clipped at the stagnation value gives that row U_e = 0 exactly: the
+// stagnation point is put on it (split_surface), so the march starts as from
+// any stagnation point. XFOIL's DUMP at N_crit 9, alpha 0, 2, 4 as C_p (the
+// isentropic C_p of |U_e|, the row nearest the stagnation point 5e-5 above
+// C_p0, as XFOIL's own CPWR is at alpha 4): the transition points of the |U_e|
+// input (a vertex beside the zero-speed row used to start the march at
+// xi -> 0 and report laminar separation at x/c 0.002 on the upper surface at
+// alpha 4).
+TEST(SurfaceCsvCp, AClippedRowIsTheStagnationPoint) {
+  namespace tx = osprey::transition::testing;
+  tr::FreeStream f;
+  f.mach = 0.16;
+  f.reynolds = 2.88e6;
+  const double cp0 = tr::stagnation_cp(f);
+  for (const double alpha : {0.0, 2.0, 4.0}) {
+    const tr::WallSurface d =
+        tx::read_dump(tx::case_path(tx::xfoil_data_dir(), 9, alpha, "bl"), 0.16, 2.88e6);
+    Rows mag{d.x, d.y, d.ue}, cp{d.x, d.y, d.ue};
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < d.ue.size(); ++i) {
+      mag.v[i] = std::abs(d.ue[i]);
+      const double u2 = d.ue[i] * d.ue[i];
+      cp.v[i] = (std::pow(1.0 + 0.2 * 0.0256 * (1.0 - u2), 3.5) - 1.0) / (0.7 * 0.0256);
+      if (std::abs(d.ue[i]) < std::abs(d.ue[k])) k = i;
+    }
+    cp.v[k] = cp0 + 5e-5;
+    tr::CpClipping c;
+    const tr::WallSurface wc = tr::wall_surface_from_table(
+        tr::read_surface_csv(write_file("dump_cp.csv", csv_text(cp, "cp"))), f, &c);
+    const tr::WallSurface wm = tr::wall_surface_from_table(
+        tr::read_surface_csv(write_file("dump_mag.csv", csv_text(mag))), f);
+    EXPECT_EQ(c.clipped, 1);
+    EXPECT_EQ(wc.ue[k], 0.0);
+    const tr::SurfaceSplit sp = tr::split_surface(wc);
+    ASSERT_EQ(sp.at_stagnation.size(), 1u);
+    EXPECT_EQ(sp.at_stagnation[0], static_cast<int>(k));
+    const tr::TransitionResult rc = tr::predict_transition(wc, {});
+    const tr::TransitionResult rm = tr::predict_transition(wm, {});
+    std::printf("alpha %.0f: x_tr upper %.5f / %.5f, lower %.5f / %.5f (cp / |ue| input)\n", alpha,
+                rc.upper.x_tr, rm.upper.x_tr, rc.lower.x_tr, rm.lower.x_tr);
+    EXPECT_EQ(rc.upper.kind, tr::TransitionKind::Free);
+    EXPECT_EQ(rc.lower.kind, tr::TransitionKind::Free);
+    EXPECT_NEAR(rc.upper.x_tr, rm.upper.x_tr, 2e-3);
+    EXPECT_NEAR(rc.lower.x_tr, rm.lower.x_tr, 2e-3);
+  }
 }
