@@ -71,7 +71,6 @@ void run_analyze(const AnalyzeOptions& o) {
   json j;
   j["source"] = o.file;
   add_response_summary(j, s);
-  if (!s.determined) j["stable"] = nullptr;  // neither stable nor unstable
   j["equilibrium"] = s.new_equilibrium ? "new" : "original";
   j["mean_window_start"] = json_number(s.mean_window_start);
   j["reference_h_over_b"] = json_number(s.reference_h_over_b);

@@ -87,6 +87,7 @@ int run_case(const RunArgs& a) {
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
+    remove_stale_temporaries(out);
   });
   const bool root = Environment::root();
   const bool tty = !a.quiet && isatty(fileno(stdout));

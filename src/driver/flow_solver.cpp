@@ -412,6 +412,10 @@ void FlowSolver::keep_cycle_start() {
 
 void FlowSolver::restore_cycle_start() {
   Kokkos::deep_copy(levels_[0]->f.w.view(), start_w_.view());
+  // The blended dissipation keeps (1 - beta) R_d of the previous stage, and
+  // 0 * NaN is NaN: a failed cycle's R_d would poison the rerun's first stage
+  // (beta_1 = 1, so a zero R_d gives that stage exactly).
+  for (auto& L : levels_) Kokkos::deep_copy(L->f.rd.view(), 0.0);
   if (turbulent()) Kokkos::deep_copy(levels_[0]->visc.t.nt.view(), start_nt_.view());
   iterations_ = start_iterations_;
   work_units_ = start_work_;

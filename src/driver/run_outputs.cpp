@@ -1,5 +1,8 @@
 #include "driver/run_outputs.hpp"
 
+#include <signal.h>
+
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -177,6 +180,21 @@ void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateF
     k.cell_fields.emplace_back("diverged", std::move(mark));
   }
   write_flow_file(s, h5path, d, true);
+}
+
+void remove_stale_temporaries(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 >= name.size()) continue;
+    const std::string pid = name.substr(at + 5);
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
 }
 
 void refuse_overwriting_inputs(const std::string& out, const std::vector<std::string>& outputs,

@@ -50,6 +50,10 @@ void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateF
 // Refuses (InputError) an output folder in which one of `outputs` (file
 // names) is one of the case's input files (the case file itself, its grid or
 // coordinate files): `osprey run case.toml -o .` must not overwrite case.toml.
+// Removes the temporary files (NAME.tmp.PID) that a killed process left in
+// `out`: those whose process is gone (a live one may still be writing).
+void remove_stale_temporaries(const std::string& out);
+
 void refuse_overwriting_inputs(const std::string& out, const std::vector<std::string>& outputs,
                                const std::vector<std::string>& inputs);
 

@@ -130,7 +130,7 @@ std::string xdmf_text(const std::string& h5name, const FileData& d) {
 // crashed at MPI_Finalize), and the image gets its checksum before it is
 // written: the first kUserBlock bytes are an HDF5 user block (ignored by HDF5
 // and every HDF5 reader) holding "OSPREY-HDF5 1", the file size and the CRC-32
-// of everything after the block.
+// of the whole file (put_user_block).
 
 namespace {
 
@@ -173,11 +173,17 @@ void write_contents(hid_t f, const std::string& h5path, const FileData& d) {
   }
 }
 
-std::string user_block(const std::string& image) {
-  std::string ub = std::string(kMagic) + "bytes " + std::to_string(image.size()) + "\ncrc32 " +
-                   hex32(crc32(image.data() + kUserBlock, image.size() - kUserBlock)) + "\n";
+// The user block of `image` (whose first kUserBlock bytes are replaced): the
+// CRC-32 covers the whole file, this block too, with its own 8 digits taken
+// as "00000000", so that no byte of the file escapes the check.
+void put_user_block(std::string& image) {
+  std::string ub = std::string(kMagic) + "bytes " + std::to_string(image.size()) +
+                   "\ncrc32 00000000\n";
+  const size_t digits = ub.size() - 9;
   ub.resize(kUserBlock, '\0');
-  return ub;
+  std::memcpy(image.data(), ub.data(), kUserBlock);
+  const std::string crc = hex32(crc32(image));
+  std::memcpy(image.data() + digits, crc.data(), 8);
 }
 
 // Value of "key <value>\n" in the user block text, empty when absent.
@@ -314,8 +320,7 @@ std::string file_image(const std::string& h5path, const FileData& d) {
     check(H5Fget_file_image(f, image.data() + kUserBlock, static_cast<size_t>(n)) == n, h5path,
           "copying the file image");
   }
-  const std::string ub = user_block(image);
-  std::memcpy(image.data(), ub.data(), kUserBlock);
+  put_user_block(image);
   return image;
 }
 
@@ -338,7 +343,11 @@ ImageCheck check_image(const std::string& bytes, const std::string& h5path) {
     if (size != std::to_string(bytes.size()))
       throw IoError(h5path + ": truncated or extended: " + std::to_string(bytes.size()) +
                     " bytes, written with " + size);
-    const std::string got = hex32(crc32(bytes.data() + kUserBlock, bytes.size() - kUserBlock));
+    const size_t digits = ub.find("\ncrc32 ") + 7;
+    uint32_t c = crc32(bytes.data(), digits);
+    c = crc32("00000000", 8, c);
+    c = crc32(bytes.data() + digits + 8, bytes.size() - digits - 8, c);
+    const std::string got = hex32(c);
     if (got != crc)
       throw IoError(h5path + ": checksum mismatch (crc32 " + got + ", written " + crc +
                     "): the file is damaged");
