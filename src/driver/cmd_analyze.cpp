@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "kernels/parallel.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
 #include "structure/response_analysis.hpp"
@@ -127,7 +128,7 @@ void add_analyze_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("-o,--output", o->out, "output folder (default out/<stem>_analysis)");
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNGs");
   cmd->callback([o, &result]() {
-    if (Environment::root()) run_analyze(*o);
+    par::root_only([&] { run_analyze(*o); });  // its error on every rank
     result.exit_code = 0;
   });
 }

@@ -12,6 +12,7 @@
 #include "driver/case_options.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "kernels/parallel.hpp"
 #include "mesh/grid_options.hpp"
 #include "mesh/plot3d.hpp"
 #include "mesh/quality.hpp"
@@ -50,7 +51,7 @@ void add_grid_command(CLI::App& app, CommandResult& result) {
     const Config cfg = Config::load(schema, args->case_file, args->overrides);
     mesh::BuiltGrid built = mesh::build_grid_detailed(cfg);
     const mesh::QualityReport q = mesh::quality_report(built.grid);
-    if (Environment::root()) {
+    par::root_only([&] {  // rank 0 writes; its error reaches every rank
       std::error_code ec;
       std::filesystem::create_directories(args->out_dir, ec);
       if (ec) throw IoError(args->out_dir + ": cannot create output directory: " + ec.message());
@@ -64,7 +65,7 @@ void add_grid_command(CLI::App& app, CommandResult& result) {
       write_file_atomic(qfile, mesh::quality_json(q));
       std::cout << built.description << "\n"
                 << mesh::quality_text(q) << "wrote " << grid_file << " and " << qfile << "\n";
-    }
+    });
     result.exit_code = 0;
   });
 }

@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "kernels/parallel.hpp"
 #include "driver/plotting.hpp"
 #include "transition/surface_csv.hpp"
 #include "transition/transition.hpp"
@@ -263,7 +264,7 @@ void add_ibl_command(CLI::App& app, CommandResult& result) {
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG");
   cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
   cmd->callback([o, &result]() {
-    if (Environment::root()) run_ibl(*o);
+    par::root_only([&] { run_ibl(*o); });  // its error on every rank
     result.exit_code = 0;
   });
 }

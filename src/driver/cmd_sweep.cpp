@@ -280,7 +280,11 @@ void write_table(const SweepPlan& p, const std::vector<int>& group_of) {
 int run_sweep(const SweepArgs& a) {
   const SweepPlan p = read_plan(a);
   const bool wroot = Environment::root();
-  if (wroot) fs::create_directories(p.out);
+  par::root_only([&] {
+    std::error_code ec;
+    fs::create_directories(p.out, ec);
+    if (ec) throw IoError(p.out + ": cannot create the output folder: " + ec.message());
+  });
   std::vector<int> group_of(p.cases.size(), -1);
   Ensemble ens(p.group_size);
   const int group = ens.group();
@@ -325,13 +329,13 @@ int run_sweep(const SweepArgs& a) {
   group_of = all;
 #endif
   int failed = 0;
-  if (wroot) {
+  par::root_only([&] {
     write_table(p, group_of);
     for (size_t k = 0; k < p.cases.size(); ++k) failed += fs::exists(case_dir(p, k) + "/error.txt");
     if (!a.quiet)
       std::cout << "sweep done: " << p.cases.size() - failed << " ok, " << failed
                 << " failed; table " << p.out << "/sweep.csv" << std::endl;
-  }
+  });
 #ifdef OSPREY_HAVE_MPI
   MPI_Bcast(&failed, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif

@@ -13,6 +13,7 @@
 #include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
 #include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
 
 namespace osprey::driver {
 
@@ -138,28 +139,30 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
   WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
   // Decomposed: every rank's faces, in the serial order; rank 0 writes.
   if (s.decomposition()) wd = gather_wall_faces(s, wd);
-  if (!Environment::root()) return;
-  const FreeStream fs = s.options().bc.far.fs;
-  std::ostringstream os;
-  os.precision(10);
-  // Viscous runs add skin friction, y+ and the boundary-layer integrals.
-  const ViscousSurface vs = viscous_surface(s);
-  const bool visc = !vs.cf.empty();
-  os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "") << "\n";
-  double arc = 0;
-  for (size_t k = 0; k < wd.x.size(); ++k) {
-    const bool same = k > 0 && wd.block[k] == wd.block[k - 1] && wd.seg[k] == wd.seg[k - 1];
-    const double len = std::hypot(wd.sx[k], wd.sy[k]);
-    arc = same ? arc + 0.5 * len : 0.5 * len;
-    os << wd.block[k] << "," << wd.seg[k] << "," << wd.t[k] << "," << wd.x[k] << "," << wd.y[k]
-       << "," << arc << "," << (wd.pw[k] - fs.p) / fs.q();
-    if (visc)
-      os << "," << vs.cf[k] << "," << vs.cf_edge[k] << "," << vs.yplus[k] << "," << vs.dstar[k]
-         << "," << vs.theta[k] << "," << vs.ue[k];
-    os << "\n";
-    arc += 0.5 * len;
-  }
+  // Rank 0 writes; a failure reaches every rank (no rank waits for it later).
+  par::root_only([&] {
+    const FreeStream fs = s.options().bc.far.fs;
+    std::ostringstream os;
+    os.precision(10);
+    // Viscous runs add skin friction, y+ and the boundary-layer integrals.
+    const ViscousSurface vs = viscous_surface(s);
+    const bool visc = !vs.cf.empty();
+    os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "") << "\n";
+    double arc = 0;
+    for (size_t k = 0; k < wd.x.size(); ++k) {
+      const bool same = k > 0 && wd.block[k] == wd.block[k - 1] && wd.seg[k] == wd.seg[k - 1];
+      const double len = std::hypot(wd.sx[k], wd.sy[k]);
+      arc = same ? arc + 0.5 * len : 0.5 * len;
+      os << wd.block[k] << "," << wd.seg[k] << "," << wd.t[k] << "," << wd.x[k] << "," << wd.y[k]
+         << "," << arc << "," << (wd.pw[k] - fs.p) / fs.q();
+      if (visc)
+        os << "," << vs.cf[k] << "," << vs.cf_edge[k] << "," << vs.yplus[k] << "," << vs.dstar[k]
+           << "," << vs.theta[k] << "," << vs.ue[k];
+      os << "\n";
+      arc += 0.5 * len;
+    }
   write_file_atomic(path, os.str());
+  });
 }
 
 void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateFault& f) {

@@ -7,9 +7,11 @@ if(OSPREY_ENABLE_MPI AND TARGET osprey AND MPIEXEC_EXECUTABLE)
   target_link_libraries(parallel_mpi PRIVATE osprey_io nlohmann_json::nlohmann_json GTest::gtest
                         GTest::gtest_main osprey_build_flags)
   target_compile_definitions(parallel_mpi PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             OSPREY_BIN="$<TARGET_FILE:osprey>" OSPREY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  add_dependencies(parallel_mpi osprey)
-  foreach(_t sweep:Sweep.* ranks:Decomposition.* io:ParallelIo.* flutter:FlutterBoundary.*)
+                             OSPREY_BIN="$<TARGET_FILE:osprey>" OSPREY_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                             OSPREY_FAIL_WRITE_LIB="$<TARGET_FILE:osprey_fail_write>")
+  add_dependencies(parallel_mpi osprey osprey_fail_write)  # the preload library: tests/reliability
+  foreach(_t sweep:Sweep.* ranks:Decomposition.* io:ParallelIo.* flutter:FlutterBoundary.*
+          unsteady:Unsteady.* faults:Faults.*)
     string(REPLACE ":" ";" _p ${_t})
     list(GET _p 0 _name)
     list(GET _p 1 _filter)

@@ -364,3 +364,152 @@ TEST(ParallelIo, OneFlowFileAndRestartOnAnotherRankCount) {
     EXPECT_EQ(ref["cl"].get<double>(), r["cl"].get<double>()) << name;
   }
 }
+
+// --- unsteady runs and faults on several ranks (issue 21) --------------------
+
+namespace {
+
+const std::string kInputs = std::string(OSPREY_SOURCE_DIR) + "/inputs/";
+// Small versions of the aeroelastic and the forced-motion case of inputs/.
+const std::string kAeroCase = kInputs +
+                              "isogai_euler_demo.toml --set grid.cells_airfoil=64 --set "
+                              "grid.cells_wake=16 --set grid.cells_normal=16 --set "
+                              "output.plots=false";
+const std::string kForcedCase = kInputs +
+                                "naca0012_ct5_euler.toml --set grid.cells_airfoil=64 --set "
+                                "grid.cells_wake=16 --set grid.cells_normal=16 --set "
+                                "grid.levels=2 --set multigrid.levels=2 --set "
+                                "unsteady.steps_per_period=24 --set unsteady.surface_interval=6 "
+                                "--set unsteady.checkpoint_interval=6 --set output.plots=false";
+
+// mpiexec with a time limit: a hang fails the test (exit 124) instead of stopping the suite.
+int mpirun_limited(int n, const std::string& args, const fs::path& log, const std::string& env = "",
+                   int seconds = 300) {
+  return mpirun(n, args, log, env + " timeout " + std::to_string(seconds));
+}
+
+}  // namespace
+
+// The hang of issue 21 (rank 0 alone in the collective surface and checkpoint
+// writers) and the checkpoint of rank 0's part: a 2-rank aeroelastic or forced
+// run finishes, writes the files of the 1-rank run byte for byte, and its
+// checkpoint restarts on 1 and 3 ranks to the 1-rank response.
+TEST(Unsteady, TwoRanksEqualOneRankAndRestartAcrossRankCounts) {
+  for (const auto& [name, base, half, full] :
+       {std::tuple<std::string, std::string, std::string, std::string>{
+            "aero", kAeroCase, " --set unsteady.periods=0.25", " --set unsteady.periods=0.5"},
+        {"forced", kForcedCase, " --set unsteady.periods=0.5", " --set unsteady.periods=1"}}) {
+    const fs::path one = scratch(name + "_1"), two = scratch(name + "_2");
+    ASSERT_EQ(mpirun_limited(1, "run " + base + full + " -q -o " + one.string(),
+                             one.string() + ".log"),
+              0)
+        << slurp(one.string() + ".log");
+    ASSERT_EQ(mpirun_limited(2, "run " + base + full + " -q -o " + two.string(),
+                             two.string() + ".log"),
+              0)
+        << slurp(two.string() + ".log");
+    for (const char* f : {"response.csv", "steps.csv", "surface.csv", "checkpoint.bin"})
+      EXPECT_EQ(slurp(one / f), slurp(two / f)) << name << " " << f;
+    if (name == "forced") {
+      EXPECT_EQ(slurp(one / "surface_000006.csv"), slurp(two / "surface_000006.csv"));
+    }
+    const fs::path h = scratch(name + "_half2");
+    ASSERT_EQ(mpirun_limited(2, "run " + base + half + " -q -o " + h.string(), h.string() + ".log"),
+              0)
+        << slurp(h.string() + ".log");
+    for (int n : {1, 3}) {
+      const fs::path r = scratch(name + "_rest" + std::to_string(n));
+      ASSERT_EQ(mpirun_limited(n,
+                               "run " + base + full + " -q -o " + r.string() +
+                                   " --set unsteady.restart=" + (h / "checkpoint.bin").string(),
+                               r.string() + ".log"),
+                0)
+          << slurp(r.string() + ".log");
+      for (const char* f : {"response.csv", "steps.csv", "checkpoint.bin"})
+        EXPECT_EQ(slurp(one / f), slurp(r / f)) << name << " restarted on " << n << ": " << f;
+    }
+  }
+}
+
+// SIGTERM to mpiexec (Open MPI forwards it to the ranks): every rank stops
+// after the same cycle, the checkpoint and summary are written, and the
+// checkpoint continues on one rank to the uninterrupted answer.
+TEST(Faults, SigtermOnTwoRanksStopsAllAtOneCycle) {
+  const std::string args = "run " + kDir +
+                           "small_case.toml --set run.max_iterations=800 --set "
+                           "run.residual_drop=20 -q -o ";
+  const fs::path ref = scratch("term_ref"), cut = scratch("term_cut");
+  ASSERT_EQ(mpirun_limited(1, args + ref.string(), ref.string() + ".log"), 0);
+  std::ostringstream cmd;
+  cmd << "OMP_NUM_THREADS=1 OSPREY_PYTHON=/bin/false " << OSPREY_MPIEXEC
+      << " --allow-run-as-root --oversubscribe -n 2 " << OSPREY_BIN << " " << args << cut.string()
+      << " >" << cut.string() << ".log 2>&1 & pid=$!; sleep 2; kill -TERM $pid; wait $pid";
+  std::system(cmd.str().c_str());
+  const std::string log = slurp(cut.string() + ".log");
+  ASSERT_TRUE(fs::exists(cut / "summary.json")) << log;
+  const auto s = summary(cut);
+  EXPECT_EQ(s["status"], "interrupted") << log;
+  const long at = s["iterations"].get<long>();
+  ASSERT_GT(at, 0);
+  ASSERT_LT(at, 800);
+  const fs::path rest = scratch("term_rest");
+  ASSERT_EQ(mpirun_limited(1,
+                           "run " + kDir + "small_case.toml --set run.residual_drop=20 -q -o " +
+                               rest.string() + " --set run.max_iterations=" +
+                               std::to_string(800 - at) + " --set run.restart=" +
+                               (cut / "checkpoint.h5").string(),
+                           rest.string() + ".log"),
+            0)
+      << slurp(rest.string() + ".log");
+  const auto r = summary(rest), want = summary(ref);
+  for (const char* k : {"cl", "cd", "cm", "iterations"}) EXPECT_EQ(r[k], want[k]) << k;
+}
+
+// A full disk on 2 ranks: every output is written by rank 0 from gathered
+// data and its failure reaches every rank, so the run ends with exit 4 and no
+// hang or crash (before: a segfault in HDF5 at MPI_Finalize, or a hang).
+TEST(Faults, FullDiskOnTwoRanksEndsCleanly) {
+  const std::string shim = std::string("LD_PRELOAD=") + OSPREY_FAIL_WRITE_LIB +
+                           " ASAN_OPTIONS=verify_asan_link_order=0";
+  for (const std::string file : {"checkpoint.h5", "surface.csv", "history.csv", "summary.json"}) {
+    const fs::path o = scratch("full2_" + file);
+    const int rc = mpirun_limited(
+        2, "run " + kDir + "small_case.toml --set run.max_iterations=5 -q -o " + o.string(),
+        o.string() + ".log", shim + " OSPREY_FAIL_WRITE=" + file + ".tmp.", 120);
+    const std::string log = slurp(o.string() + ".log");
+    EXPECT_EQ(rc, 4) << file << "\n" << log;
+    EXPECT_NE(log.find("No space left on device"), std::string::npos) << log;
+    EXPECT_EQ(log.find("Segmentation"), std::string::npos) << log;
+  }
+  const fs::path a = scratch("full2_aero");
+  const int rc = mpirun_limited(2, "run " + kAeroCase + " --set unsteady.periods=0.25 -q -o " +
+                                       a.string(),
+                                a.string() + ".log", shim + " OSPREY_FAIL_WRITE=checkpoint.bin.tmp.",
+                                120);
+  EXPECT_EQ(rc, 4) << slurp(a.string() + ".log");
+}
+
+// A diverging run on 2 ranks names the cell of the 1-rank run (undivided-grid
+// indices) and dumps one diverged.h5 of the whole grid.
+TEST(Faults, DivergenceOnTwoRanksNamesTheSerialCell) {
+  const fs::path start = scratch("div_start");
+  const std::string base = "run " + kInputs + "quickstart.toml --set output.plots=false -q";
+  ASSERT_EQ(mpirun_limited(1, base + " --set run.max_iterations=20 -o " + start.string(),
+                           start.string() + ".log"),
+            0);
+  std::string where[2];
+  for (int n : {1, 2}) {
+    const fs::path o = scratch("div" + std::to_string(n));
+    EXPECT_EQ(mpirun_limited(n,
+                             base + " --set numerics.cfl=10 --set run.restart=" +
+                                 (start / "checkpoint.h5").string() + " -o " + o.string(),
+                             o.string() + ".log"),
+              3);
+    const std::string log = slurp(o.string() + ".log");
+    const size_t a = log.find("non-physical state"), b = log.find("; last good");
+    ASSERT_NE(a, std::string::npos) << log;
+    where[n - 1] = log.substr(a, b - a);
+    EXPECT_TRUE(fs::exists(o / "diverged.h5"));
+  }
+  EXPECT_EQ(where[0], where[1]);
+}
