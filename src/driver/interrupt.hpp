@@ -2,8 +2,8 @@
 // the handler only records the signal; the loops poll it at the end of every
 // cycle or real step, write their checkpoint, history and summary (marked
 // interrupted) and throw osprey::Interrupted, which main() turns into the
-// exit code 128 + signal (143, 130). The handler is reset after the first
-// signal, so a second one ends the process at once.
+// exit code 128 + signal (143, 130). A second signal more than a second after
+// the first ends the process at once (Ctrl-C twice).
 #pragma once
 #include <string>
 
