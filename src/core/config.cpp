@@ -3,9 +3,12 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "error.hpp"
 
@@ -43,25 +46,81 @@ std::string fmt_num(double v) {
   return os.str();
 }
 
-// A TOML basic string: quotes and backslashes escaped, so that dump() reads back.
+// The shortest text that reads back as the same double, kept a TOML float
+// ("100.0", "-0.0"): the run record must reproduce the run.
+std::string exact_num(double v) {
+  char b[40];
+  for (int prec = 15; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  std::string r = b;
+  if (r.find_first_of(".eEn") == std::string::npos) r += ".0";
+  return r;
+}
+
+// A TOML basic string: quotes, backslashes and control characters escaped
+// (TOML allows none of them raw), so that dump() reads back.
 std::string quoted(const std::string& s) {
   std::string r = "\"";
   for (char ch : s) {
-    if (ch == '"' || ch == '\\') r += '\\';
-    r += ch;
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      r += '\\';
+      r += ch;
+    } else if (ch == '\n') {
+      r += "\\n";
+    } else if (ch == '\t') {
+      r += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04X", u);
+      r += b;
+    } else {
+      r += ch;
+    }
   }
   return r + "\"";
 }
 
-std::string value_text(const OptValue& v) {
+// Whether `s` is UTF-8 (TOML text must be): no stray continuation bytes,
+// overlong forms, surrogates or code points past U+10FFFF.
+bool valid_utf8(const std::string& s) {
+  for (size_t k = 0; k < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[k]);
+    const int n = c < 0x80                ? 0
+                  : c >= 0xc2 && c < 0xe0 ? 1
+                  : c >= 0xe0 && c < 0xf0 ? 2
+                  : c >= 0xf0 && c < 0xf5 ? 3
+                                          : -1;
+    if (n < 0 || k + n >= s.size()) return false;
+    unsigned cp = n == 0 ? c : c & (0x3f >> n);
+    for (int j = 1; j <= n; ++j) {
+      const unsigned char d = static_cast<unsigned char>(s[k + j]);
+      if ((d & 0xc0) != 0x80) return false;
+      cp = cp << 6 | (d & 0x3f);
+    }
+    if ((n == 2 && (cp < 0x800 || (cp >= 0xd800 && cp < 0xe000))) ||
+        (n == 3 && (cp < 0x10000 || cp > 0x10ffff)))
+      return false;
+    k += n + 1;
+  }
+  return true;
+}
+
+// TOML text of a value; `exact`: numbers that read back bit for bit (the run
+// record), else 12 digits (the option reference).
+std::string value_text(const OptValue& v, bool exact) {
   struct V {
+    bool exact;
+    std::string num(double d) const { return exact ? exact_num(d) : fmt_num(d); }
     std::string operator()(bool b) const { return b ? "true" : "false"; }
     std::string operator()(long long i) const { return std::to_string(i); }
-    std::string operator()(double d) const { return fmt_num(d); }
+    std::string operator()(double d) const { return num(d); }
     std::string operator()(const std::string& s) const { return quoted(s); }
     std::string operator()(const std::vector<double>& l) const {
       std::string r = "[";
-      for (size_t k = 0; k < l.size(); ++k) r += (k ? ", " : "") + fmt_num(l[k]);
+      for (size_t k = 0; k < l.size(); ++k) r += (k ? ", " : "") + num(l[k]);
       return r + "]";
     }
     std::string operator()(const std::vector<long long>& l) const {
@@ -75,7 +134,7 @@ std::string value_text(const OptValue& v) {
       return r + "]";
     }
   };
-  return std::visit(V{}, v);
+  return std::visit(V{exact}, v);
 }
 
 size_t edit_distance(const std::string& a, const std::string& b) {
@@ -93,19 +152,45 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return d[b.size()];
 }
 
+// How messages name a command-line override: the argument as given.
+std::string set_arg(const std::string& o) {
+  return "--set '" + o + "'";
+}
+
 [[noreturn]] void fail(const std::string& src, const std::string& key, const std::string& why) {
   throw InputError(src + ": key '" + key + "': " + why);
+}
+
+std::string range_text(const OptionSpec& s, double lo, double hi) {
+  return std::string(s.min_exclusive ? "(" : "[") + fmt_num(lo) + ", " + fmt_num(hi) +
+         (s.max_exclusive ? ")" : "]");
 }
 
 void check_range(const std::string& src, const OptionSpec& s, double v) {
   bool lo_bad = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
   bool hi_bad = s.max_exclusive ? !(v < s.max) : !(v <= s.max);
   if (!std::isfinite(v)) fail(src, s.key, "value " + fmt_num(v) + " is not a finite number");
-  if (lo_bad || hi_bad) {
-    std::string r = std::string(s.min_exclusive ? "(" : "[") + fmt_num(s.min) + ", " +
-                    fmt_num(s.max) + (s.max_exclusive ? ")" : "]");
-    fail(src, s.key, "value " + fmt_num(v) + " is outside the allowed range " + r);
-  }
+  if (lo_bad || hi_bad)
+    fail(src, s.key,
+         "value " + fmt_num(v) + " is outside the allowed range " + range_text(s, s.min, s.max));
+}
+
+// Integers are checked as the int64 TOML gives: through a double, values past
+// 2^53 would round (onto a bound) and converting back past 2^63 is undefined.
+// Callers keep most integer options in an int, so an open side of the declared
+// range is the range of int: a value that would wrap is refused here instead of
+// reaching a later check wrapped; an option read into a wider type declares its range.
+long long checked_integer(const std::string& src, const OptionSpec& s, long long v) {
+  static_assert(std::numeric_limits<long double>::digits >= 64, "long double holds any int64");
+  const double lo = std::isfinite(s.min) ? s.min : std::numeric_limits<int>::min();
+  const double hi = std::isfinite(s.max) ? s.max : std::numeric_limits<int>::max();
+  const long double x = v;
+  const bool lo_bad = s.min_exclusive ? !(x > lo) : !(x >= lo);
+  const bool hi_bad = s.max_exclusive ? !(x < hi) : !(x <= hi);
+  if (lo_bad || hi_bad)
+    fail(src, s.key,
+         "value " + std::to_string(v) + " is outside the allowed range " + range_text(s, lo, hi));
+  return v;
 }
 
 // Converts one TOML node to the option's type, or throws naming the key.
@@ -113,10 +198,9 @@ OptValue convert(const std::string& src, const OptionSpec& s, const toml::node& 
   auto wrong = [&]() -> OptValue {
     fail(src, s.key, std::string("expected a ") + type_name(s.type));
   };
-  auto as_num = [&](const toml::node& x, bool want_int) -> std::optional<double> {
+  auto as_num = [&](const toml::node& x) -> std::optional<double> {
     if (auto i = x.as_integer()) return static_cast<double>(i->get());
-    if (!want_int)
-      if (auto f = x.as_floating_point()) return f->get();
+    if (auto f = x.as_floating_point()) return f->get();
     return std::nullopt;
   };
   switch (s.type) {
@@ -124,13 +208,12 @@ OptValue convert(const std::string& src, const OptionSpec& s, const toml::node& 
       if (auto b = n.as_boolean()) return b->get();
       return wrong();
     case OptType::Int: {
-      auto v = as_num(n, true);
-      if (!v) return wrong();
-      check_range(src, s, *v);
-      return static_cast<long long>(*v);
+      auto i = n.as_integer();
+      if (!i) return wrong();
+      return checked_integer(src, s, i->get());
     }
     case OptType::Real: {
-      auto v = as_num(n, false);
+      auto v = as_num(n);
       if (!v) return wrong();
       check_range(src, s, *v);
       return *v;
@@ -149,19 +232,28 @@ OptValue convert(const std::string& src, const OptionSpec& s, const toml::node& 
       }
       return str->get();
     }
-    case OptType::RealList:
-    case OptType::IntList: {
+    case OptType::RealList: {
       auto arr = n.as_array();
       if (!arr) return wrong();
       std::vector<double> r;
       for (auto& e : *arr) {
-        auto v = as_num(e, s.type == OptType::IntList);
+        auto v = as_num(e);
         if (!v) return wrong();
         check_range(src, s, *v);
         r.push_back(*v);
       }
-      if (s.type == OptType::RealList) return r;
-      return std::vector<long long>(r.begin(), r.end());
+      return r;
+    }
+    case OptType::IntList: {
+      auto arr = n.as_array();
+      if (!arr) return wrong();
+      std::vector<long long> r;
+      for (auto& e : *arr) {
+        auto i = e.as_integer();
+        if (!i) return wrong();
+        r.push_back(checked_integer(src, s, i->get()));
+      }
+      return r;
     }
     case OptType::StringList: {
       auto arr = n.as_array();
@@ -176,6 +268,57 @@ OptValue convert(const std::string& src, const OptionSpec& s, const toml::node& 
     }
   }
   return wrong();
+}
+
+// toml++ 3.3 parses a dotted key (a.b.c = 1, [a.b.c], {a.b.c = 1}) by
+// recursion, one level per part: some 60 000 parts (a 120 KB line) overflow
+// the stack. Osprey's keys have two parts; a line whose keys have more than
+// kMaxKeyDots dots is refused before toml++ sees it. The scan skips comments
+// and strings and leaves the one decimal point of a number (1.5, 07:32:00.5).
+constexpr int kMaxKeyDots = 64;
+
+void check_key_depth(const std::string& text, const std::string& name) {
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  int line = 1, dots = 0, token_dots = 0;
+  char token_first = 0;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\n') {
+      ++line, dots = 0, token_dots = 0, token_first = 0;
+    } else if (c == '#') {
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(k, 3, std::string(3, c)) == 0;
+      k += multi ? 3 : 1;
+      for (; k < text.size(); ++k) {
+        if (c == '"' && text[k] == '\\') {
+          if (++k < text.size() && text[k] == '\n') ++line;  // an escaped character
+        } else if (text[k] == '\n') {
+          ++line;
+          if (!multi) break;  // unterminated: toml++ reports it
+        } else if (text[k] == c && (!multi || text.compare(k, 3, std::string(3, c)) == 0)) {
+          if (multi) k += 2;
+          break;
+        }
+      }
+      token_first = c;
+    } else if (c == ' ' || c == '\t' || c == ',' || c == '=' || c == '[' || c == ']' || c == '{' ||
+               c == '}') {
+      token_dots = 0, token_first = 0;
+    } else {
+      if (!token_first) token_first = c;
+      if (c == '.') {
+        const bool decimal = token_dots == 0 && k > 0 && digit(text[k - 1]) &&
+                             k + 1 < text.size() && digit(text[k + 1]) &&
+                             (digit(token_first) || token_first == '+' || token_first == '-');
+        ++token_dots;
+        if (!decimal && ++dots > kMaxKeyDots)
+          throw InputError(name + ":" + std::to_string(line) + ": keys of more than " +
+                           std::to_string(kMaxKeyDots + 1) +
+                           " dotted parts (Osprey's keys have two: section.key)");
+      }
+    }
+  }
 }
 
 // Flattens a TOML table to dotted keys; sub-tables become prefixes.
@@ -262,7 +405,7 @@ std::string Schema::markdown(const std::string& title) const {
                   (std::isfinite(o.min) ? fmt_num(o.min) : "-inf") + ", " +
                   (std::isfinite(o.max) ? fmt_num(o.max) : "inf") + (o.max_exclusive ? ")" : "]");
       }
-      std::string d = o.def ? "`" + value_text(*o.def) + "`"
+      std::string d = o.def ? "`" + value_text(*o.def, false) + "`"
                             : (o.optional_no_default ? "(unset)" : "**required**");
       std::string doc = o.doc + (o.unit.empty() ? "" : " [" + o.unit + "]");
       md << "| `" << o.key.substr(o.key.find('.') + 1) << "` | " << type_name(o.type) << " | " << d
@@ -274,6 +417,10 @@ std::string Schema::markdown(const std::string& title) const {
 
 Config Config::load(const Schema& schema, const std::string& file,
                     const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  // A folder opens as an empty stream; it would be reported as missing keys.
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file + ": is a folder, not a case file");
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open case file");
   std::stringstream ss;
@@ -288,6 +435,11 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
   c.schema_ = &schema;
   c.source_ = name;
   c.base_dir_ = base_dir;
+  // Checks that combine keys blame source(); with overrides they may be the
+  // culprits, so source() names them too (origin() tells each key's).
+  for (size_t k = 0; k < overrides.size(); ++k)
+    c.source_ += (k == 0 ? " with " : " ") + set_arg(overrides[k]);
+  check_key_depth(text, name);
   toml::table tbl;
   try {
     tbl = toml::parse(text, name);
@@ -310,34 +462,47 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
     if (s->type == OptType::File) {
       namespace fs = std::filesystem;
       fs::path p(std::get<std::string>(v));
+      if (p.empty()) fail(src, key, "empty file name");
       if (p.is_relative()) p = fs::path(base_dir) / p;
-      if (!fs::exists(p)) fail(src, key, "file not found: " + p.string());
+      // The error_code form: a name too long or a folder without search
+      // permission is a missing file to the user, not a filesystem_error.
+      std::error_code ec;
+      if (!fs::exists(p, ec)) fail(src, key, "file not found: " + p.string());
       v = p.lexically_normal().string();
     }
     c.given_[key] = v;
+    c.origin_[key] = src;
   };
   for (auto& [k, n] : flat) take(name, k, *n);
   for (auto& o : overrides) {
     auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw InputError("--set '" + o + "': expected section.key=value");
+      throw InputError(set_arg(o) + ": expected section.key=value");
     std::string key = o.substr(0, eq), val = o.substr(eq + 1);
+    check_key_depth(val, set_arg(o));
     toml::table t;
     try {
       t = toml::parse("v = " + val);
     } catch (const toml::parse_error&) {
-      t = toml::table{{"v", val}};  // a bare word is a string
+      // A bare word is a string; TOML strings are UTF-8 (else dump() would not read back).
+      if (!valid_utf8(val)) throw InputError(set_arg(o) + ": the value is not UTF-8 text");
+      t = toml::table{{"v", val}};
     }
-    // Overrides of File options are relative to the working directory.
+    // "1\nx = 2" parses as two keys: the rest would be dropped without a word.
+    if (t.size() != 1) throw InputError(set_arg(o) + ": the value is not one TOML value");
+    // Overrides of File options are relative to the working directory (base_dir
+    // joined to an absolute path leaves it as it is).
     const OptionSpec* s = schema.find(key);
     if (s && s->type == OptType::File) {
       auto str = t["v"].as_string();
-      if (str) {
-        auto p = std::filesystem::absolute(str->get()).lexically_normal().string();
-        t = toml::table{{"v", p}};
+      if (str && !str->get().empty()) {
+        std::error_code ec;
+        auto p = std::filesystem::absolute(str->get(), ec);
+        if (ec) throw InputError(set_arg(o) + ": " + ec.message());
+        t = toml::table{{"v", p.lexically_normal().string()}};
       }
     }
-    take("--set", key, *t.get("v"));
+    take(set_arg(o), key, *t.get("v"));
   }
   for (auto& s : schema.options())
     if (!s.def && !s.optional_no_default && !c.given_.count(s.key))
@@ -347,6 +512,11 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
 
 bool Config::has(const std::string& key) const {
   return given_.count(key) > 0;
+}
+
+std::string Config::origin(const std::string& key) const {
+  auto it = origin_.find(key);
+  return it != origin_.end() ? it->second : "the default";
 }
 
 const OptValue& Config::value(const std::string& key, OptType expect) const {
@@ -386,15 +556,25 @@ std::vector<std::string> Config::strings(const std::string& k) const {
 }
 
 std::string Config::dump() const {
+  // One table per section, in the order sections first appear: modules declare
+  // keys of one section in several places (the [numerics] keys of the viscous
+  // options), and TOML refuses a table opened twice.
+  auto section = [](const std::string& key) { return key.substr(0, key.rfind('.')); };
+  std::vector<std::string> sections;
+  for (auto& s : schema_->options())
+    if (std::find(sections.begin(), sections.end(), section(s.key)) == sections.end())
+      sections.push_back(section(s.key));
   std::ostringstream os;
-  std::string cur;
-  for (auto& s : schema_->options()) {
-    auto it = given_.find(s.key);
-    const OptValue* v = it != given_.end() ? &it->second : (s.def ? &*s.def : nullptr);
-    if (!v) continue;
-    std::string sec = s.key.substr(0, s.key.rfind('.'));
-    if (sec != cur) os << (cur.empty() ? "" : "\n") << "[" << sec << "]\n", cur = sec;
-    os << s.key.substr(s.key.rfind('.') + 1) << " = " << value_text(*v) << "\n";
+  for (auto& sec : sections) {
+    bool open = false;
+    for (auto& s : schema_->options()) {
+      if (section(s.key) != sec) continue;
+      auto it = given_.find(s.key);
+      const OptValue* v = it != given_.end() ? &it->second : (s.def ? &*s.def : nullptr);
+      if (!v) continue;
+      if (!open) os << (os.tellp() > 0 ? "\n" : "") << "[" << sec << "]\n", open = true;
+      os << s.key.substr(s.key.rfind('.') + 1) << " = " << value_text(*v, true) << "\n";
+    }
   }
   return os.str();
 }

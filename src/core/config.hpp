@@ -28,6 +28,8 @@ struct OptionSpec {
   std::string doc;
   std::optional<OptValue> def;  // none: required unless `optional_` is set
   bool optional_no_default = false;
+  // Int and IntList: an infinite bound stands for the bound of int (the type
+  // the callers store them in); an option read into a wider type declares it.
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
@@ -139,7 +141,12 @@ class Config {
   std::vector<long long> integers(const std::string& key) const;
   std::vector<std::string> strings(const std::string& key) const;
 
+  // The case file, followed by the --set overrides when there are any
+  // ("case.toml with --set 'a.b=1' --set 'c.d=2'"): what a check that combines
+  // several keys names as the place of the error.
   const std::string& source() const { return source_; }
+  // Where one key's value came from: the case file, "--set 'key=value'" or "the default".
+  std::string origin(const std::string& key) const;
   // All effective values (given and defaults) as TOML text, for the run record.
   std::string dump() const;
 
@@ -149,6 +156,7 @@ class Config {
   std::string source_;
   std::string base_dir_;
   std::map<std::string, OptValue> given_;
+  std::map<std::string, std::string> origin_;
 };
 
 }  // namespace osprey
