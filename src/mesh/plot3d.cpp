@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -43,27 +44,21 @@ Grid read_formatted(const std::string& path, const std::string& data, Plot3dLayo
     if (p >= end) break;
     char* q = nullptr;
     double x = std::strtod(p, &q);
-    if (q == p) {
-      // Fortran 'D' exponents: copy the token, replace D by E, parse again.
+    if (q == p || (q < end && (*q == 'D' || *q == 'd'))) {
+      // Fortran 'D' exponents: copy the token (up to a separator, so that a
+      // comma-separated neighbour is not swallowed), replace D by E, parse
+      // again; the whole token must be the number ("1.5D" and "1.5Dx" are not).
       const char* t = p;
-      while (t < end && !std::isspace(static_cast<unsigned char>(*t))) ++t;
+      while (t < end && *t != ',' && !std::isspace(static_cast<unsigned char>(*t))) ++t;
       std::string tok(p, t);
       for (char& c : tok)
         if (c == 'D' || c == 'd') c = 'E';
       char* qq = nullptr;
       x = std::strtod(tok.c_str(), &qq);
-      if (qq == tok.c_str() || *qq != '\0') {
+      if (tok.empty() || qq != tok.c_str() + tok.size()) {
         size_t line = 1 + std::count(data.c_str(), p, '\n');
-        bad(path, "line " + std::to_string(line) + ": '" + tok + "' is not a number");
+        bad(path, "line " + std::to_string(line) + ": '" + std::string(p, t) + "' is not a number");
       }
-      q = const_cast<char*>(t);
-    } else if (q < end && (*q == 'D' || *q == 'd')) {
-      const char* t = p;
-      while (t < end && !std::isspace(static_cast<unsigned char>(*t))) ++t;
-      std::string tok(p, t);
-      for (char& c : tok)
-        if (c == 'D' || c == 'd') c = 'E';
-      x = std::strtod(tok.c_str(), nullptr);
       q = const_cast<char*>(t);
     }
     if (is_int.size() < 64) {
@@ -92,11 +87,17 @@ Grid read_formatted(const std::string& path, const std::string& data, Plot3dLayo
     for (size_t b = 0; b < nb; ++b) {
       for (int d = 0; d < dims; ++d) {
         size_t t = h + b * dims + d;
-        if (!is_int[t] || v[t] < 1) return false;
+        // A dimension beyond the count of numbers cannot fit (and a long run
+        // of digits reads as inf, which no integer type holds).
+        if (!is_int[t] || !(v[t] >= 1 && v[t] <= static_cast<double>(v.size()))) return false;
         sz[b][d] = static_cast<long>(v[t]);
       }
       if (sz[b][0] < 2 || sz[b][1] < 2 || (dims == 3 && sz[b][2] != 1)) return false;
-      total += static_cast<size_t>(dims) * sz[b][0] * sz[b][1];
+      // The nodes must be in the file, and block sizes are ints.
+      const size_t nodes = static_cast<size_t>(sz[b][0]) * static_cast<size_t>(sz[b][1]);
+      if (nodes > v.size() || nodes > static_cast<size_t>(std::numeric_limits<int>::max()))
+        return false;
+      total += static_cast<size_t>(dims) * nodes;
     }
     if (total != v.size()) return false;
     g.blocks.assign(nb, Block{});
@@ -220,9 +221,16 @@ Grid read_unformatted(const std::string& path, const std::string& data, Plot3dLa
   for (size_t b = 0; b < nb; ++b) {
     Block& bl = g.blocks[b];
     bl.name = "block" + std::to_string(b);
-    bl.resize(sz[b][0] - 1, sz[b][1] - 1);
-    const size_t n = bl.x.size();
     auto [p, len] = r.next();
+    // The record must hold the nodes before they are allocated: dimensions
+    // up to 2^31 - 1 would otherwise ask for up to 2^62 nodes.
+    const size_t n = static_cast<size_t>(sz[b][0]) * static_cast<size_t>(sz[b][1]);
+    if (n > len / 4)
+      bad(path, "unformatted Plot3D: block " + std::to_string(b) + " has " +
+                    std::to_string(sz[b][0]) + " x " + std::to_string(sz[b][1]) +
+                    " nodes; its coordinate record of " + std::to_string(len) +
+                    " bytes cannot hold them");
+    bl.resize(sz[b][0] - 1, sz[b][1] - 1);
     // One record with all coordinates (the usual layout) or one per coordinate.
     bool per_coord = false;
     int bytes = 0;
