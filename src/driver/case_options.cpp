@@ -234,6 +234,19 @@ SolverOptions solver_options(const Config& c) {
 RunControl run_control(const Config& c) {
   RunControl r;
   r.name = c.string("case.name");
+  // The name becomes the folder out/<name>: a path ("../../x", "/tmp/x") would
+  // write outside out/. Given, it must be one plain file-name component.
+  if (c.has("case.name")) {
+    const std::string& n = r.name;
+    const char* why = n.empty()                                     ? "is empty"
+                      : n == "." || n == ".."                       ? "is not a name"
+                      : n.find_first_of("/\\") != std::string::npos ? "contains a path separator"
+                      : n.find('\0') != std::string::npos           ? "contains a NUL character"
+                                                                    : nullptr;
+    if (why)
+      throw InputError(c.origin("case.name") + ": key 'case.name': '" + n + "' " + why +
+                       "; it must be a plain file name (the outputs go to out/<name>)");
+  }
   r.max_iterations = c.integer("run.max_iterations");
   r.target_drop = c.real("run.residual_drop");
   r.history_interval = c.integer("run.history_interval");

@@ -25,7 +25,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return driver::Environment::root() ? app.exit(e) : (e.get_exit_code() ? 2 : 0);
+    // CLI11's own codes (105, 106, ...) are not the input-error code README
+    // promises; --help and --version stay 0. Every rank parses the same
+    // arguments, so every rank exits alike; rank 0 prints.
+    const int code = driver::Environment::root() ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? 0 : 2;
   } catch (const InputError& e) {
     std::cerr << "osprey: input error: " << e.what() << "\n";
     return 2;

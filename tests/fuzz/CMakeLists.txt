@@ -163,3 +163,15 @@ osprey_add_fuzz_target(response_csv READERS src/structure/response.cpp LIBS ospr
 # The defects the fuzz targets found, as unit tests.
 osprey_add_test(NAME reader_regressions SOURCES test_reader_regressions.cpp LIBS osprey_mesh
                 LABELS unit TIMEOUT 60)
+
+# The input errors the command line must give (exit code 2, the key and the
+# --set argument named, case.name kept inside out/).
+if(TARGET osprey)
+  osprey_add_test(NAME cli_input_errors SOURCES test_input_errors.cpp LIBS osprey_driver
+                  LABELS unit TIMEOUT 120)
+  target_compile_definitions(cli_input_errors PRIVATE OSPREY_BIN="$<TARGET_FILE:osprey>")
+  if(OSPREY_ENABLE_MPI AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(cli_input_errors PRIVATE OSPREY_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+  add_dependencies(cli_input_errors osprey)
+endif()
