@@ -244,6 +244,7 @@ FileData read_contents(hid_t f, const std::string& h5path) {
   if (!(nbd >= 0 && nbd <= 1e6) || nbd != std::floor(nbd))
     throw IoError(h5path + ": 'blocks' attribute is not a block count");
   const int nb = static_cast<int>(nbd);
+  d.attributes.erase("blocks");  // the file's layout, not one of the writer's attributes
   auto size_attr = [&](hid_t g, const std::string& gname, const char* key) {
     H5Handle a(H5Aopen(g, key, H5P_DEFAULT), H5Aclose);
     check(a >= 0, h5path, gname + " has no '" + key + "'");

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 
 #include "core/checksum.hpp"
 #include "core/error.hpp"
@@ -25,7 +26,11 @@ void put(std::string& out, const std::string& name, const std::string& data) {
 std::string pack_records(const std::string& magic, int format,
                          const std::vector<std::pair<std::string, std::string>>& records) {
   std::string out = magic + std::to_string(format) + "\n";
-  for (const auto& [name, data] : records) put(out, name, data);
+  for (const auto& [name, data] : records) {
+    if (format >= kChecksumFrom && name == kCrcName)
+      throw std::logic_error("pack_records: the record name 'crc32' is the checksum's");
+    put(out, name, data);
+  }
   if (format >= kChecksumFrom) put(out, kCrcName, hex32(crc32(out)));
   return out;
 }

@@ -159,6 +159,11 @@ osprey_add_fuzz_target(surface_csv
           src/transition/edge_state.cpp
   LIBS osprey_transition)
 osprey_add_fuzz_target(response_csv READERS src/structure/response.cpp LIBS osprey_structure)
+osprey_add_fuzz_target(checkpoint_bin
+  READERS src/io/record_file.cpp src/structure/state_io.cpp src/structure/response.cpp
+  LIBS osprey_io osprey_structure)
+osprey_add_fuzz_target(checkpoint_h5 READERS src/io/flow_file.cpp src/core/checksum.cpp
+  LIBS osprey_io)
 
 # The defects the fuzz targets found, as unit tests.
 osprey_add_test(NAME reader_regressions SOURCES test_reader_regressions.cpp LIBS osprey_mesh
