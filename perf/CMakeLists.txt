@@ -1,3 +1,8 @@
 # Benchmarks (not tests): timings with JSON output; see perf/README.md.
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE osprey_driver osprey_build_flags)
+# The machine-ceiling probes (--peaks) with the kernels' instruction set, so
+# the FMA peak is the one the kernels could reach.
+if(OSPREY_HOST_ARCH)
+  target_compile_options(bench_kernels PRIVATE -march=${OSPREY_HOST_ARCH})
+endif()

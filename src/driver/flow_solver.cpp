@@ -101,16 +101,39 @@ void FlowSolver::count_work(int l, int evaluations) {
   work_units_ += evaluations * n / fine_cells_;
 }
 
-void FlowSolver::evaluate_residual(int l, bool ghosts_current) {
+void FlowSolver::residual(int l, const StageSpec& st, bool ghosts_current) {
   Level& L = *levels_[l];
-  if (!ghosts_current) fill_bcs(l);
-  compute_cell_aux(L.g, L.f, opt_.gas);
-  dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
-  convective_fluxes(L.g, L.f, opt_.gas);
-  wall_fluxes(L.g, L.f, opt_.bc);
-  if (viscous()) viscous_fluxes(l);
-  assemble_residual(L.g, L.f, true, 1.0);
-  stage_residual(L.g, L.f);
+  if (!ghosts_current) {
+    prof::Scope t("boundaries", l);
+    fill_bcs(l);
+  }
+  prof::Scope t("fluxes", l);
+  if (viscous()) {
+    // Separate kernels through stored face fluxes: the viscous fluxes add to
+    // the dissipative ones, and the SA model reads the face mass fluxes.
+    compute_cell_aux(L.g, L.f, opt_.gas);
+    if (st.time_step) viscous_step_start(l);
+    if (st.dissipation) dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
+    convective_fluxes(L.g, L.f, opt_.gas);
+    wall_fluxes(L.g, L.f, opt_.bc);
+    // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
+    if (st.dissipation) viscous_fluxes(l);
+    assemble_residual(L.g, L.f, st.dissipation, st.beta);
+    stage_residual(L.g, L.f);
+    if (st.scale) scale_residual(L.g, L.f, true);
+    return;
+  }
+  // Pressure, spectral radii (and the time step): for the dissipation and
+  // the time step, and at every stage for the variable smoothing and LU-SGS,
+  // which read them.
+  if (st.dissipation || st.time_step || opt_.smoothing.mode == Smoothing::Variable ||
+      opt_.lusgs.enabled)
+    compute_cell_aux(L.g, L.f, opt_.gas, st.time_step ? L.cfl : 0.0);
+  fused_residual(L.g, L.f, L.diss, opt_.bc, opt_.gas, {st.dissipation, st.beta, st.scale});
+}
+
+void FlowSolver::evaluate_residual(int l, bool ghosts_current) {
+  residual(l, StageSpec{}, ghosts_current);
   count_work(l, 1);
 }
 
@@ -122,13 +145,7 @@ Real LusgsOptions::cfl_at(long iteration) const {
 void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   Level& L = *levels_[l];
   prof::Scope step("lusgs_step", l);
-  if (!ghosts_current) fill_bcs(l);
-  compute_cell_aux(L.g, L.f, opt_.gas);
-  dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
-  convective_fluxes(L.g, L.f, opt_.gas);
-  wall_fluxes(L.g, L.f, opt_.bc);
-  assemble_residual(L.g, L.f, true, 1.0);
-  stage_residual(L.g, L.f);
+  residual(l, StageSpec{}, ghosts_current);
   if (norms) *norms = residual_norms(L.g, L.f.res);
   osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss,
                      opt_.lusgs.cfl_at(iterations_ - 1));
@@ -144,30 +161,17 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
   Level& L = *levels_[l];
   const auto& rk = opt_.rk;
   prof::Scope step("rk_step", l);
-  Kokkos::deep_copy(L.f.w0.view(), L.f.w.view());
+  const bool scaled =
+      opt_.smoothing.mode != Smoothing::Off && opt_.smoothing.time_step_scaled && !viscous();
   for (size_t m = 0; m < rk.alpha.size(); ++m) {
-    if (m > 0 || !ghosts_current) {
-      prof::Scope t("boundaries", l);
-      fill_bcs(l);
-    }
-    {
-      prof::Scope t("fluxes", l);
-      compute_cell_aux(L.g, L.f, opt_.gas);
-      if (m == 0) {
-        if (viscous())
-          viscous_step_start(l);
-        else
-          local_time_step(L.g, L.f, L.cfl);
-      }
-      const bool diss = rk.beta[m] > 0.0;
-      if (diss) dissipation_fluxes(L.g, L.f, L.diss, opt_.gas);
-      convective_fluxes(L.g, L.f, opt_.gas);
-      wall_fluxes(L.g, L.f, opt_.bc);
-      // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
-      if (diss && viscous()) viscous_fluxes(l);
-      assemble_residual(L.g, L.f, diss, rk.beta[m]);
-      stage_residual(L.g, L.f);
-    }
+    StageSpec st;
+    st.dissipation = rk.beta[m] > 0.0;
+    st.beta = rk.beta[m];
+    st.time_step = m == 0;
+    // The smoothing's dt / vol scaling in the residual pass, except where the
+    // residual itself is read first (norms, fault probes).
+    st.scale = scaled && !(m == 0 && norms) && !probe_;
+    residual(l, st, m == 0 && ghosts_current);
     // SA on the finest level of the hierarchy only, once per step, from the
     // first stage's fluxes (the state at the start of the step).
     if (m == 0 && l == 0 && turbulent())
@@ -181,10 +185,14 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
     if (probe_) probe(l, "residual of Runge-Kutta stage " + std::to_string(m + 1), true);
     {
       prof::Scope t("smoothing", l);
-      smooth_residual(L.g, L.f, opt_.smoothing);
+      if (st.scale)
+        smooth_residual_lines(L.g, L.f, opt_.smoothing);
+      else
+        smooth_residual(L.g, L.f, opt_.smoothing);
     }
     prof::Scope t("update", l);
-    rk_update(L.g, L.f, rk.alpha[m]);
+    // The first stage copies W^0 = W in the update's pass.
+    rk_update(L.g, L.f, rk.alpha[m], m == 0, st.scale);
     if (probe_) probe(l, "Runge-Kutta stage " + std::to_string(m + 1));
   }
   count_work(l, static_cast<int>(rk.alpha.size()));
@@ -348,8 +356,8 @@ std::string StateFault::describe() const {
   if (i1 - i0 == 1 && j1 - j0 == 1)
     m << " cell (i=" << i0 << ", j=" << j0 << ")";
   else
-    m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1 << " (one cell of level "
-      << level << ")";
+    m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1
+      << " (one cell of level " << level << ")";
   m << ": density " << rho << ", pressure " << p;
   return m.str();
 }
@@ -400,9 +408,9 @@ void FlowSolver::keep_cycle_start() {
   if (turbulent()) {
     const Field4& nt = levels_[0]->visc.t.nt;
     if (!start_nt_.data())
-      start_nt_ = Field4("nt_cycle_start", {nt.begin(0), nt.end(0) - 1},
-                         {nt.begin(1), nt.end(1) - 1}, {nt.begin(2), nt.end(2) - 1},
-                         {nt.begin(3), nt.end(3) - 1});
+      start_nt_ =
+          Field4("nt_cycle_start", {nt.begin(0), nt.end(0) - 1}, {nt.begin(1), nt.end(1) - 1},
+                 {nt.begin(2), nt.end(2) - 1}, {nt.begin(3), nt.end(3) - 1});
     Kokkos::deep_copy(start_nt_.view(), nt.view());
   }
   start_iterations_ = iterations_;
@@ -426,8 +434,8 @@ void FlowSolver::restore_cycle_start() {
 
 void FlowSolver::probe(int l, const std::string& phase, bool residual) {
   const Level& L = *levels_[l];
-  const BadCell b = residual ? find_nonfinite_residual(L.g, L.f, opt_.gas)
-                             : find_bad_cell(L.g, L.f, opt_.gas);
+  const BadCell b =
+      residual ? find_nonfinite_residual(L.g, L.f, opt_.gas) : find_bad_cell(L.g, L.f, opt_.gas);
   if (!b.found) return;
   *probe_ = locate(l, b);
   probe_->phase = phase;

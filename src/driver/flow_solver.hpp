@@ -171,6 +171,17 @@ class FlowSolver {
   // present state (a coarse level entered right after its residual was taken),
   // so the first boundary fill and halo exchange are skipped.
   void evaluate_residual(int l, bool ghosts_current = false);
+  // The one residual sequence of every smoother and of the restriction:
+  // boundary fill (unless `ghosts_current`), then the fused inviscid pass
+  // (kernels/flow_fields.hpp, fused_residual) or, for viscous flow, the
+  // separate kernels through stored face fluxes; `st` says which stage.
+  struct StageSpec {
+    bool dissipation = true;  // beta > 0: the dissipative fluxes are evaluated
+    Real beta = 1.0;          // R_d = beta D + (1 - beta) R_d
+    bool time_step = false;   // first stage of a step: the local time step
+    bool scale = false;       // res scaled by dt / vol (time-step scaled smoothing)
+  };
+  void residual(int l, const StageSpec& st, bool ghosts_current);
   // One hybrid multistage step on level l; the first stage's residual
   // norms are returned when `norms` is set.
   void rk_step(int l, ResidualNorms* norms, bool ghosts_current = false);

@@ -6,6 +6,8 @@
 // relative to the (moving) face; outflow faces extrapolate (with the
 // free-stream back pressure where the outflow is subsonic); connections copy
 // the donor's interior cells; corners are extrapolated.
+#include <algorithm>
+
 #include "kernels/flow_fields.hpp"
 #include "kernels/halo.hpp"
 
@@ -301,6 +303,20 @@ FlowFields make_flow_fields(const Geometry& g) {
   f.ug = make_field4("ug", e, 2);
   f.vgi = make_field3("vgi", e);
   f.vgj = make_field3("vgj", e);
+  f.slip_face = Kokkos::View<unsigned char***, Layout, MemSpace>(
+      "slip_face", e.nb, 4, std::max(std::max(e.ni_max, e.nj_max), 1));
+  // Lines run along i, along j, or along two j-columns joined through a cut.
+  f.smooth_coef = Kokkos::View<Real**, Layout, MemSpace>("smooth_coef", 2,
+                                                         std::max(e.ni_max, 2 * e.nj_max) + 1);
+  const auto slip = f.slip_face;
+  for (const FaceList* fl : {&g.bc.wall, &g.bc.symmetry}) {
+    if (fl->n == 0) continue;
+    const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
+    Kokkos::parallel_for(
+        "slip_face_flags", Kokkos::RangePolicy<ExecSpace>(0, fl->n),
+        KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
+  }
+  Kokkos::fence();
   return f;
 }
 

@@ -29,6 +29,15 @@ struct FlowFields {
   // through the FAS forcing). time_coef = 0 in steady runs.
   Field4 tsrc;
   Real time_coef = 0.0;
+  // The grid moves (ug, vgi, vgj may be non-zero): set with the grid motion;
+  // the fused residual skips reading the grid speeds of static grids.
+  bool moving = false;
+  // Slip-wall and symmetry faces by (block, side, t) (sides IMin, IMax, JMin,
+  // JMax; t along the side): 1 where the face carries the wall flux.
+  Kokkos::View<unsigned char***, Layout, MemSpace> slip_face;
+  // Pivots (row 0) and ratios (row 1) of the constant-coefficient smoothing,
+  // for every line length of the level (time_step.cpp).
+  Kokkos::View<Real**, Layout, MemSpace> smooth_coef;
 };
 
 FlowFields make_flow_fields(const Geometry& g);
@@ -57,8 +66,8 @@ struct DissipationParams {
   // side of high-aspect-ratio cells (Martinelli 1987; Swanson & Turkel 1992).
   bool martinelli = false;
   Real sigma = 2.0 / 3.0;
-  bool enthalpy = true;  // 2nd/4th differences of rho H instead of rho E in the energy equation
-  bool coarse = false;   // coarse multigrid level: constant eps2, no 4th differences
+  bool enthalpy = true;     // 2nd/4th differences of rho H instead of rho E in the energy equation
+  bool coarse = false;      // coarse multigrid level: constant eps2, no 4th differences
   Real coarse_eps2 = -1.0;  // < 0: auto_coarse_eps2 of the flow model (driver/flow_solver.hpp)
   // Matrix dissipation (SPEC §5 option; Swanson & Turkel, J. Comput. Phys. 101,
   // 1992): the blended differences of the conserved variables multiplied by the
@@ -76,7 +85,7 @@ struct DissipationParams {
 // Spectral-radius factor of a cell for the scalar dissipation in the direction
 // whose radius is `lam` (the other direction's is `other`): the sum, or
 // Martinelli's lam (1 + (other / lam)^sigma).
-KOKKOS_INLINE_FUNCTION Real diss_scale(bool martinelli, Real sigma, Real lam, Real other) {
+KOKKOS_FORCEINLINE_FUNCTION Real diss_scale(bool martinelli, Real sigma, Real lam, Real other) {
   if (!martinelli) return lam + other;
   return lam * (1.0 + kmath::pow(other / lam, sigma));
 }
@@ -133,7 +142,10 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar);
 void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip = false);
 
 // --- residual (residual.cpp) ---
-void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas);
+// Pressure and convective spectral radii of every cell, ghosts included;
+// with cfl > 0 also the local time step dt = cfl vol / (lam_i + lam_j)
+// (local_time_step, in the same pass; ghost cells get one too, unread).
+void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas, Real cfl = 0.0);
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas);
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas);
@@ -145,11 +157,39 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
 // R_c = sum of convective fluxes; when `with_dissipation`, R_d = beta sum(D) + (1 - beta) R_d.
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta);
 
+// --- fused residual (fused_residual.cpp) ---
+// Which Runge-Kutta stage a fused residual evaluation is for.
+struct ResidualStage {
+  bool dissipation = true;  // evaluate the dissipative fluxes (rk beta > 0)
+  Real beta = 1.0;          // R_d = beta D + (1 - beta) R_d
+  bool scale = false;       // write res dt / vol (the time-step scaled smoothing follows)
+};
+// Inviscid residual of one stage in one pass over the interior cells:
+// convective and dissipative fluxes of the four faces (slip walls included),
+// R_d blended with beta, res = R_c - R_d + P (+ the dual-time terms) and the
+// smoothing's scaling; the same results as dissipation_fluxes,
+// convective_fluxes, wall_fluxes, assemble_residual, stage_residual and the
+// smoothing's forward scaling. Reads f.p, f.lam_i, f.lam_j (compute_cell_aux)
+// when `dissipation`, and f.dt. The FAS forcing is added on coarse levels
+// (dp.coarse) only: the finest level has none.
+void fused_residual(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                    const BoundaryParams& bp, const Gas& gas, const ResidualStage& st);
+
 // --- time stepping (time_step.cpp) ---
 void local_time_step(const Geometry& g, const FlowFields& f, Real cfl);
 // res = R_c - R_d + forcing (+ time_coef * vol * W + time_source when time_coef > 0)
 void stage_residual(const Geometry& g, const FlowFields& f);
+// Implicit residual smoothing of f.res: scaled by dt / vol first and back
+// after when sp.time_step_scaled (smooth_residual_lines: the line solves
+// alone, for a residual that the fused residual has scaled already).
 void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp);
-void rk_update(const Geometry& g, const FlowFields& f, Real alpha);
+void smooth_residual_lines(const Geometry& g, const FlowFields& f, const SmoothingParams& sp);
+// res *= dt / vol (forward) or vol / dt.
+void scale_residual(const Geometry& g, const FlowFields& f, bool forward);
+// W = W0 - alpha dt / vol res (the point-implicit dual-time factor included).
+// `first`: the first stage, W0 = W copied in the same pass; `unscale`: res
+// holds the time-step scaled residual (multiplied by vol / dt here).
+void rk_update(const Geometry& g, const FlowFields& f, Real alpha, bool first = false,
+               bool unscale = false);
 
 }  // namespace osprey

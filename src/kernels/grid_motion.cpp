@@ -108,8 +108,9 @@ ReferenceGeometry capture_reference(const Geometry& g, Real px, Real py, const G
   return r;
 }
 
-void apply_rigid_motion(const Geometry& g, const FlowFields& f, const ReferenceGeometry& ref,
+void apply_rigid_motion(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
                         const RigidMotion& motion) {
+  f.moving = true;  // the fused residual reads the grid speeds from now on
   RigidMotion m = motion;
   m.px = ref.px;
   m.py = ref.py;

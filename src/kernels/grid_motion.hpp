@@ -49,7 +49,7 @@ ReferenceGeometry capture_reference(const Geometry& g, Real px, Real py,
 // Moves level `g` to the motion `m` (whose pivot must be the reference's)
 // and sets the grid velocities of `f`: ug at every cell centroid (ghosts
 // included) and the face grid speeds vgi, vgj = u_g . S.
-void apply_rigid_motion(const Geometry& g, const FlowFields& f, const ReferenceGeometry& ref,
+void apply_rigid_motion(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
                         const RigidMotion& m);
 
 // Moves a further point field of level `ref` (b, 2, j, i), e.g. the viscous

@@ -119,6 +119,99 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
 #endif
 }
 
+// Unrolls a loop over the NVAR variables of a cell completely before the
+// vectoriser sees the cell loop (GCC vectorises no loop nest with two inner
+// loops); put it right before such a `for (int v ...)`.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__CUDACC__)
+#define OSPREY_UNROLL_VARS _Pragma("GCC unroll 4")
+#else
+#define OSPREY_UNROLL_VARS
+#endif
+// Inlines every call of a host row loop into it (the cell lambda and its
+// point functions), which the vectoriser needs; GCC's size heuristics left
+// large cell bodies as calls.
+#if defined(__GNUC__) && !defined(__CUDACC__) && !defined(__HIPCC__)
+#define OSPREY_FLATTEN __attribute__((flatten))
+#else
+#define OSPREY_FLATTEN
+#endif
+
+// Runs a cell kernel over the interior cells of every block (Region::Cells)
+// for bodies the host compiler should vectorise. The functor has two entry
+// points: f(b, j, i) for any cell, and f.interior(b, j, i) for cells none
+// of whose four faces lies on a block side (1 <= i < ni - 1, 1 <= j < nj - 1),
+// which must compute the same thing without the boundary-face branches. On
+// host back-ends the threads share a flat range of rows (b, j); a row runs
+// its two end cells through f and the cells between through f.interior in an
+// `omp simd` loop (unit stride, no branches: MDRange's tiles and the boundary
+// branches kept GCC from vectorising the body). The functor is copied into
+// the row so that the compiler sees its members as loop invariants (stores to
+// the fields cannot alias a local copy). On GPUs f(b, j, i) over
+// for_each_cell's index space, consecutive threads along i (coalesced).
+template <class F>
+void for_each_cell_split(const std::string& name, const PackExtents& e, const F& f) {
+#if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
+  const IntView1 ni = e.ni, nj = e.nj;
+  const int lj = e.nj_max;
+  Kokkos::parallel_for(
+      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, e.nb * lj),
+      KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
+        const int b = r / lj, j = r % lj;
+        const int n_i = ni(b), n_j = nj(b);
+        if (j >= n_j) return;
+        const F fl = f;
+        if (j == 0 || j == n_j - 1 || n_i < 3) {
+          for (int i = 0; i < n_i; ++i) fl(b, j, i);
+          return;
+        }
+        fl(b, j, 0);
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+        for (int i = 1; i < n_i - 1; ++i) fl.interior(b, j, i);
+        fl(b, j, n_i - 1);
+      });
+#else
+  for_each_cell(name, e, Region::Cells, f);
+#endif
+}
+
+// Runs f(b, j, i) over `region` like for_each_cell, with the i-loop of a row
+// innermost and marked `omp simd` on host back-ends (for simple bodies whose
+// cells are independent); on GPUs for_each_cell.
+template <class F>
+void for_each_cell_vec(const std::string& name, const PackExtents& e, Region region, const F& f) {
+#if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
+  const RegionBounds rb = bounds(region);
+  const IntView1 ni = e.ni, nj = e.nj;
+  const int lj = e.nj_max + rb.jhi_off - rb.jlo;
+  Kokkos::parallel_for(
+      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, e.nb * lj),
+      KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
+        const int b = r / lj, j = rb.jlo + r % lj;
+        if (j >= nj(b) + rb.jhi_off) return;
+        const int i1 = ni(b) + rb.ihi_off;
+        const F fl = f;
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+        for (int i = rb.ilo; i < i1; ++i) fl(b, j, i);
+      });
+#else
+  for_each_cell(name, e, region, f);
+#endif
+}
+
+// Grid lines one work item of a line solve takes together where the lines
+// are neighbours (the residual smoothing's j-lines): on host back-ends a
+// batch the compiler vectorises across (unit stride along i); on GPUs one
+// line per thread, consecutive threads on consecutive lines (coalesced).
+#if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
+constexpr int kLineBatch = 8;
+#else
+constexpr int kLineBatch = 1;
+#endif
+
 // Runs f(b, l) for the lines l in [0, n_max) of every block of a pack (line
 // solves: one work item per grid line; f skips l >= n(b)). A flat range, so
 // that host threads share the lines: an MDRange's default host tile spans its

@@ -21,19 +21,6 @@
 namespace osprey {
 namespace {
 
-// Anisotropy factor max(1, r^sigma), r = lambda_other / lambda, with
-// `dissipation_scaling = "martinelli"` (else 1): Martinelli's r^sigma growth
-// of the scalar scheme (residual.cpp) on the short faces of high-aspect-ratio
-// cells, where the local time step is set by the other direction and the
-// plain |A| damps the streamwise high frequencies too little per step (cf.
-// the anisotropic matrix dissipation of Swanson, Radespiel & Turkel, J.
-// Comput. Phys. 147, 1998). Square cells and the long faces of boundary-layer
-// cells (r <= 1) keep Swanson & Turkel's |A|, so the wall-normal dissipation
-// of the shear layer is not raised.
-KOKKOS_INLINE_FUNCTION Real anisotropy_factor(bool martinelli, Real sigma, Real lam, Real other) {
-  return martinelli ? kmath::fmax(1.0, kmath::pow(other / lam, sigma)) : 1.0;
-}
-
 struct MatrixDissipation {
   Field4 w, s, d;
   Field3 p, vg, lam, other;  // spectral radii along and across the face normal index
@@ -73,37 +60,13 @@ struct MatrixDissipation {
       const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
       jst.eps(g0, g1, e2, e4);
     }
-    Real dd[4], m[4];
-    for (int v = 0; v < NVAR; ++v) {
-      dd[v] = jst_difference(e2, e4, w(b, v, j0 - dj, i0 - di), w(b, v, j0, i0), w(b, v, j, i),
-                             w(b, v, j + dj, i + di));
-      m[v] = 0.5 * (w(b, v, j0, i0) + w(b, v, j, i));
-    }
-    const Prim q = gas.prim({m[0], m[1], m[2], m[3]});
-    const Real c = gas.sound_speed(q);
-    const Real h = (m[3] + q.p) / m[0];
     const Real sx = s(b, 0, j, i), sy = s(b, 1, j, i);
-    const Real len = kmath::sqrt(sx * sx + sy * sy);
-    const Real nx = sx / len, ny = sy / len;
-    const Real vn_abs = q.u * nx + q.v * ny;
-    const Real vr = vn_abs - vg(b, j, i) / len;
-    const Real rad = kmath::fabs(vr) + c;
-    const Real l1 = kmath::fmax(kmath::fabs(vr + c), vn * rad);
-    const Real l2 = kmath::fmax(kmath::fabs(vr - c), vn * rad);
-    const Real l3 = kmath::fmax(kmath::fabs(vr), vl * rad);
-    const Real a = 0.5 * (l1 + l2) - l3, bb = 0.5 * (l1 - l2);
-    const Real q2 = q.u * q.u + q.v * q.v;
-    const Real dp = gas.gm1() * (0.5 * q2 * dd[0] - q.u * dd[1] - q.v * dd[2] + dd[3]);
-    const Real rdv = nx * dd[1] + ny * dd[2] - vn_abs * dd[0];
-    const Real d1 = a * dp / (c * c) + bb * rdv / c;
-    const Real d2 = a * rdv + bb * dp / c;
-    const Real sc = len * 0.5 *
-                    (anisotropy_factor(martinelli, sigma, lam(b, j0, i0), other(b, j0, i0)) +
-                     anisotropy_factor(martinelli, sigma, lam(b, j, i), other(b, j, i)));
-    d(b, 0, j, i) = sc * (l3 * dd[0] + d1);
-    d(b, 1, j, i) = sc * (l3 * dd[1] + d1 * q.u + d2 * nx);
-    d(b, 2, j, i) = sc * (l3 * dd[2] + d1 * q.v + d2 * ny);
-    d(b, 3, j, i) = sc * (l3 * dd[3] + d1 * h + d2 * vn_abs);
+    const Real af0 = anisotropy_factor(martinelli, sigma, lam(b, j0, i0), other(b, j0, i0));
+    const Real af1 = anisotropy_factor(martinelli, sigma, lam(b, j, i), other(b, j, i));
+    store(d, b, j, i,
+          matrix_dissipation(gas, e2, e4, vn, vl, load(w, b, j0 - dj, i0 - di), load(w, b, j0, i0),
+                             load(w, b, j, i), load(w, b, j + dj, i + di), sx, sy, vg(b, j, i), af0,
+                             af1));
   }
 };
 

@@ -6,19 +6,14 @@
 namespace osprey {
 namespace {
 
-// Energy variable of the dissipation: rho H (constant total enthalpy is then
-// preserved exactly in steady inviscid flow) or rho E.
-KOKKOS_INLINE_FUNCTION Real diss_var(const Field4& w, const Field3& p, bool enthalpy, int v, int b,
-                                     int j, int i) {
-  return (v == 3 && enthalpy) ? w(b, 3, j, i) + p(b, j, i) : w(b, v, j, i);
-}
-
-}  // namespace
-
-void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas) {
+// Pressure and spectral radii of a cell (and its local time step when
+// TimeStep; written in the ghost cells too, where no kernel reads it).
+// Vectorised (for_each_cell_vec): the variant is a template parameter.
+template <bool TimeStep>
+void cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas, Real cfl) {
   const Field4 w = f.w, sic = g.sic, sjc = g.sjc, ug = f.ug;
-  const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
-  for_each_cell(
+  const Field3 p = f.p, li = f.lam_i, lj = f.lam_j, dt = f.dt, vol = g.vol;
+  for_each_cell_vec(
       "cell_pressure_spectral_radii", g.ext, Region::CellsGhosts,
       KOKKOS_LAMBDA(int b, int j, int i) {
         const Prim q = gas.prim(load(w, b, j, i));
@@ -27,9 +22,21 @@ void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas) {
         const Real six = sic(b, 0, j, i), siy = sic(b, 1, j, i);
         const Real sjx = sjc(b, 0, j, i), sjy = sjc(b, 1, j, i);
         p(b, j, i) = q.p;
-        li(b, j, i) = spectral_radius(q, a, six, siy, ux * six + uy * siy);
-        lj(b, j, i) = spectral_radius(q, a, sjx, sjy, ux * sjx + uy * sjy);
+        const Real lam_i = spectral_radius(q, a, six, siy, ux * six + uy * siy);
+        const Real lam_j = spectral_radius(q, a, sjx, sjy, ux * sjx + uy * sjy);
+        li(b, j, i) = lam_i;
+        lj(b, j, i) = lam_j;
+        if (TimeStep) dt(b, j, i) = cfl * vol(b, j, i) / (lam_i + lam_j);
       });
+}
+
+}  // namespace
+
+void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas, Real cfl) {
+  if (cfl > 0.0)
+    cell_aux<true>(g, f, gas, cfl);
+  else
+    cell_aux<false>(g, f, gas, cfl);
 }
 
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas) {
@@ -68,13 +75,11 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
           const Real g1 = pressure_switch(p(b, j, i - 1), p(b, j, i), p(b, j, i + 1));
           d.jst.eps(g0, g1, e2, e4);
         }
-        for (int v = 0; v < NVAR; ++v) {
-          const Real wm = diss_var(w, p, d.enthalpy, v, b, j, i - 2);
-          const Real w0 = diss_var(w, p, d.enthalpy, v, b, j, i - 1);
-          const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
-          const Real w2 = diss_var(w, p, d.enthalpy, v, b, j, i + 1);
-          di(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
-        }
+        const auto dv = [&](int jj, int ii) {
+          return diss_state(load(w, b, jj, ii), p(b, jj, ii), d.enthalpy);
+        };
+        store(di, b, j, i,
+              scalar_dissipation(lam, e2, e4, dv(j, i - 2), dv(j, i - 1), dv(j, i), dv(j, i + 1)));
       });
   for_each_cell(
       "dissipation_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
@@ -87,13 +92,11 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
           const Real g1 = pressure_switch(p(b, j - 1, i), p(b, j, i), p(b, j + 1, i));
           d.jst.eps(g0, g1, e2, e4);
         }
-        for (int v = 0; v < NVAR; ++v) {
-          const Real wm = diss_var(w, p, d.enthalpy, v, b, j - 2, i);
-          const Real w0 = diss_var(w, p, d.enthalpy, v, b, j - 1, i);
-          const Real w1 = diss_var(w, p, d.enthalpy, v, b, j, i);
-          const Real w2 = diss_var(w, p, d.enthalpy, v, b, j + 1, i);
-          dj(b, v, j, i) = lam * jst_difference(e2, e4, wm, w0, w1, w2);
-        }
+        const auto dv = [&](int jj, int ii) {
+          return diss_state(load(w, b, jj, ii), p(b, jj, ii), d.enthalpy);
+        };
+        store(dj, b, j, i,
+              scalar_dissipation(lam, e2, e4, dv(j - 2, i), dv(j - 1, i), dv(j, i), dv(j + 1, i)));
       });
 }
 
@@ -114,20 +117,15 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
           interior_cell(sd, t, 0, ni(b), nj(b), c0j, c0i);
           interior_cell(sd, t, 1, ni(b), nj(b), c1j, c1i);
           boundary_face(sd, t, ni(b), nj(b), fj_, fi_);
-          const Real p0 = p(b, c0j, c0i), p1 = p(b, c1j, c1i);
-          Real pw = linear ? 1.5 * p0 - 0.5 * p1 : p0;
-          if (!(pw > 0.0)) pw = p0;
+          const Real pw = slip_wall_pressure(linear, p(b, c0j, c0i), p(b, c1j, c1i));
           const bool is = is_i_side(sd);
           const Field4& F = is ? fi : fj;
           const Field4& D = is ? di : dj;
           const Real sx = is ? si(b, 0, fj_, fi_) : sj(b, 0, fj_, fi_);
           const Real sy = is ? si(b, 1, fj_, fi_) : sj(b, 1, fj_, fi_);
           const Real vg = is ? vgi(b, fj_, fi_) : vgj(b, fj_, fi_);
-          F(b, 0, fj_, fi_) = 0.0;
-          F(b, 1, fj_, fi_) = pw * sx;
-          F(b, 2, fj_, fi_) = pw * sy;
-          F(b, 3, fj_, fi_) = pw * vg;
-          for (int v = 0; v < NVAR; ++v) D(b, v, fj_, fi_) = 0.0;
+          store(F, b, fj_, fi_, slip_wall_flux(pw, sx, sy, vg));
+          store(D, b, fj_, fi_, Cons{0.0, 0.0, 0.0, 0.0});
         });
   }
 }

@@ -31,9 +31,22 @@ void stage_residual(const Geometry& g, const FlowFields& f) {
 
 namespace {
 
-// Thomas algorithm on one line of n cells (1 + 2 eps) x_k - eps (x_{k-1} + x_{k+1}) = r_k,
-// Neumann ends; `at(k, b, j, i)` maps the line index to a cell (a line may run
-// through two blocks). The solution replaces res.
+// Row k of the tridiagonal system of a line of n cells,
+// (1 + 2 eps) x_k - eps (x_{k-1} + x_{k+1}) = r_k with Neumann ends: the
+// sub-diagonal lo, the eliminated pivot m and the super-diagonal ratio
+// c = up / m of the Thomas algorithm, from the previous row's c.
+KOKKOS_INLINE_FUNCTION void thomas_row(Real e, int k, int n, Real cprev, Real& lo, Real& m,
+                                       Real& c) {
+  lo = (k > 0) ? -e : 0.0;
+  const Real up = (k < n - 1) ? -e : 0.0;
+  const Real diag = 1.0 - lo - up;  // 1 + 2 eps inside, 1 + eps at the ends
+  m = diag - lo * cprev;
+  c = up / m;
+}
+
+// Thomas algorithm on one line of n cells with the cells' own coefficients
+// (variable smoothing); `at(k, b, j, i)` maps the line index to a cell (a line
+// may run through two blocks). The solution replaces res.
 template <class Map>
 KOKKOS_INLINE_FUNCTION void solve_line(const SmoothingParams& sp, const Field4& res,
                                        const Field4& dprime, const Field3& cprime,
@@ -44,10 +57,8 @@ KOKKOS_INLINE_FUNCTION void solve_line(const SmoothingParams& sp, const Field4& 
   for (int k = 0; k < n; ++k) {
     at(k, b, j, i);
     const Real e = smooth_eps(sp, lam_this(b, j, i), lam_other(b, j, i));
-    const Real lo = (k > 0) ? -e : 0.0, up = (k < n - 1) ? -e : 0.0;
-    const Real diag = 1.0 - lo - up;  // 1 + 2 eps inside, 1 + eps at the ends
-    const Real m = diag - lo * cprev;
-    const Real c = up / m;
+    Real lo, m, c;
+    thomas_row(e, k, n, cprev, lo, m, c);
     cprime(b, j, i) = c;
     int bp = b, jp = j, ip = i;
     if (k > 0) at(k - 1, bp, jp, ip);
@@ -64,6 +75,86 @@ KOKKOS_INLINE_FUNCTION void solve_line(const SmoothingParams& sp, const Field4& 
     for (int v = 0; v < NVAR; ++v) {
       const Real next = (k < n - 1) ? res(bn, v, jn, in) : 0.0;
       res(b, v, j, i) = dprime(b, v, j, i) - cprime(b, j, i) * next;
+    }
+  }
+}
+
+// The same solve with one constant coefficient e (constant smoothing): the
+// pivots m_k and ratios c_k do not depend on the line, only on k (and on the
+// line's end, k = n - 1), so they come from the table `coef` (row 0: m, row 1:
+// c, for a line longer than k + 1) and the elimination runs in place in res.
+// Per cell the solve then reads and writes res alone (no d', c' traffic);
+// the arithmetic is that of solve_line, so the results are the same.
+template <class Map>
+KOKKOS_INLINE_FUNCTION void solve_line_constant(Real e, const Field4& res,
+                                                const Kokkos::View<Real**, Layout, MemSpace>& coef,
+                                                int n, const Map& at) {
+  int b, j, i, bp = 0, jp = 0, ip = 0;
+  for (int k = 0; k < n; ++k) {
+    at(k, b, j, i);
+    Real lo, m, c;
+    if (k < n - 1) {
+      lo = (k > 0) ? -e : 0.0;
+      m = coef(0, k);
+    } else {
+      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
+    }
+    for (int v = 0; v < NVAR; ++v) {
+      const Real dprev = (k > 0) ? res(bp, v, jp, ip) : 0.0;
+      res(b, v, j, i) = (res(b, v, j, i) - lo * dprev) / m;
+    }
+    bp = b, jp = j, ip = i;
+  }
+  // x_{n-1} = d'_{n-1}; x_k = d'_k - c_k x_{k+1}.
+  for (int k = n - 2; k >= 0; --k) {
+    at(k, b, j, i);
+    int bn, jn, in;
+    at(k + 1, bn, jn, in);
+    const Real c = coef(1, k);
+    for (int v = 0; v < NVAR; ++v) res(b, v, j, i) = res(b, v, j, i) - c * res(bn, v, jn, in);
+  }
+}
+
+// solve_line_constant for the columns [i0, i1) of block b at once (j-lines
+// of n cells each): the same arithmetic, row by row, the columns innermost.
+KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_j(
+    Real e, const Field4& res, const Kokkos::View<Real**, Layout, MemSpace>& coef, int b, int i0,
+    int i1, int n) {
+  for (int k = 0; k < n; ++k) {
+    Real lo, m, c;
+    if (k < n - 1) {
+      lo = (k > 0) ? -e : 0.0;
+      m = coef(0, k);
+    } else {
+      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
+    }
+    if (k == 0) {
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+      for (int i = i0; i < i1; ++i) {
+        OSPREY_UNROLL_VARS
+        for (int v = 0; v < NVAR; ++v) res(b, v, 0, i) = (res(b, v, 0, i) - lo * 0.0) / m;
+      }
+      continue;
+    }
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+    for (int i = i0; i < i1; ++i) {
+      OSPREY_UNROLL_VARS
+      for (int v = 0; v < NVAR; ++v)
+        res(b, v, k, i) = (res(b, v, k, i) - lo * res(b, v, k - 1, i)) / m;
+    }
+  }
+  for (int k = n - 2; k >= 0; --k) {
+    const Real c = coef(1, k);
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+    for (int i = i0; i < i1; ++i) {
+      OSPREY_UNROLL_VARS
+      for (int v = 0; v < NVAR; ++v) res(b, v, k, i) = res(b, v, k, i) - c * res(b, v, k + 1, i);
     }
   }
 }
@@ -96,15 +187,48 @@ struct LineJThroughCut {
 
 namespace {
 
-// Multiplies the residual by dt/V (forward) or V/dt (back): smoothing then acts
-// on the update (SmoothingParams::time_step_scaled).
-void scale_by_time_step(const Geometry& g, const FlowFields& f, bool forward) {
+// Compile-time variants of the cell loops below: a captured bool would be
+// loaded in every iteration, which keeps GCC from vectorising the loop.
+template <bool Forward>
+void scale_by(const Geometry& g, const FlowFields& f) {
   const Field4 res = f.res;
   const Field3 dt = f.dt, vol = g.vol;
-  for_each_cell(
+  for_each_cell_vec(
       "residual_smoothing_scale", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-        const Real c = forward ? dt(b, j, i) / vol(b, j, i) : vol(b, j, i) / dt(b, j, i);
+        const Real c = Forward ? dt(b, j, i) / vol(b, j, i) : vol(b, j, i) / dt(b, j, i);
+        OSPREY_UNROLL_VARS
         for (int v = 0; v < NVAR; ++v) res(b, v, j, i) *= c;
+      });
+}
+
+}  // namespace
+
+void scale_residual(const Geometry& g, const FlowFields& f, bool forward) {
+  if (forward)
+    scale_by<true>(g, f);
+  else
+    scale_by<false>(g, f);
+}
+
+namespace {
+
+// Pivots and ratios of the constant-coefficient solve (solve_line_constant)
+// for lines of up to coef.extent(1) + 1 cells: one serial recurrence, a few
+// hundred steps, recomputed per call (the residual and the correction
+// smoothing use different coefficients).
+void constant_coefficients(const FlowFields& f, Real e) {
+  const auto coef = f.smooth_coef;
+  const int n = static_cast<int>(coef.extent(1));
+  Kokkos::parallel_for(
+      "residual_smoothing_coefficients", Kokkos::RangePolicy<ExecSpace>(0, 1), KOKKOS_LAMBDA(int) {
+        Real cprev = 0.0;
+        for (int k = 0; k < n; ++k) {
+          Real lo, m, c;
+          thomas_row(e, k, n + 1, cprev, lo, m, c);  // an interior row (k < length - 1)
+          coef(0, k) = m;
+          coef(1, k) = c;
+          cprev = c;
+        }
       });
 }
 
@@ -116,14 +240,43 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const int nb = g.ext.nb, nimax = g.ext.ni_max, njmax = g.ext.nj_max;
   const SmoothingParams s = sp;
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
+  const bool constant = sp.mode == Smoothing::Constant;
+  const Real e = sp.eps;
+  const auto coef = f.smooth_coef;
+  if (constant) constant_coefficients(f, e);
   prof::Scope ti("lines_i", g.level);
   for_each_line(
       "residual_smoothing_i", nb, njmax, KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
-        solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
+        if (constant)
+          solve_line_constant(e, res, coef, ni(b), LineI{b, j});
+        else
+          solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
       });
   ti.stop();
   prof::Scope tj("lines_j", g.level);
+  // Constant coefficients: a batch of neighbouring columns per work item,
+  // eliminated row by row with the columns innermost (vectorised across the
+  // columns, unit stride); the column pairs joined through a cut, per column.
+  constexpr int nbat = kLineBatch;
+  const int nbatch = (nimax + nbat - 1) / nbat;
+  if (constant) {
+    for_each_line(
+        "residual_smoothing_j", nb, nbatch, KOKKOS_LAMBDA(int b, int k) {
+          const int i0 = k * nbat, i1 = i0 + nbat < ni(b) ? i0 + nbat : ni(b);
+          bool whole = true;  // every column of the batch a line of its own
+          for (int i = i0; i < i1; ++i) whole = whole && pb(b, i) < 0;
+          if (whole) return solve_lines_constant_j(e, res, coef, b, i0, i1, nj(b));
+          for (int i = i0; i < i1; ++i) {
+            const int d = pb(b, i), c = pc(b, i);
+            if (d < 0)
+              solve_line_constant(e, res, coef, nj(b), LineJ{b, i});
+            else if (b < d || (b == d && i < c))  // one column of the pair solves it
+              solve_line_constant(e, res, coef, nj(d) + nj(b), LineJThroughCut{d, c, nj(d), b, i});
+          }
+        });
+    return;
+  }
   for_each_line(
       "residual_smoothing_j", nb, nimax, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
@@ -139,17 +292,25 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
 
 }  // namespace
 
-void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
+void smooth_residual_lines(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
   if (sp.mode == Smoothing::Off) return;
-  if (sp.time_step_scaled) scale_by_time_step(g, f, true);
   if (g.halo)
     halo_smooth_residual(g, f, sp);  // lines split over pieces and ranks
   else
     smooth_lines(g, f, sp);
-  if (sp.time_step_scaled) scale_by_time_step(g, f, false);
 }
 
-void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
+void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {
+  if (sp.mode == Smoothing::Off) return;
+  if (sp.time_step_scaled) scale_residual(g, f, true);
+  smooth_residual_lines(g, f, sp);
+  if (sp.time_step_scaled) scale_residual(g, f, false);
+}
+
+namespace {
+
+template <bool First, bool Unscale>
+void update(const Geometry& g, const FlowFields& f, Real alpha) {
   const Field4 w = f.w, w0 = f.w0, res = f.res;
   const Field3 dt = f.dt, vol = g.vol;
   // Dual time stepping (SPEC §7): the time_coef vol W part of R* is taken
@@ -157,11 +318,29 @@ void rk_update(const Geometry& g, const FlowFields& f, Real alpha) {
   // 1 + alpha dt* time_coef and keeps the explicit stages stable when dt*
   // exceeds 2 dt / 3 (Melson, Sanetrik & Atkins, NASA CP-3224, 1993).
   const Real tc = f.time_coef;
-  for_each_cell(
+  for_each_cell_vec(
       "rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
-        for (int v = 0; v < NVAR; ++v) w(b, v, j, i) = w0(b, v, j, i) - c * res(b, v, j, i);
+        // The smoothing's scaling back (V / dt), as smooth_residual applies it.
+        const Real u = Unscale ? vol(b, j, i) / dt(b, j, i) : 1.0;
+        OSPREY_UNROLL_VARS
+        for (int v = 0; v < NVAR; ++v) {
+          const Real r = Unscale ? res(b, v, j, i) * u : res(b, v, j, i);
+          // The first stage copies W^0 = W here instead of in a pass of its own.
+          const Real base = First ? w(b, v, j, i) : w0(b, v, j, i);
+          if (First) w0(b, v, j, i) = base;
+          w(b, v, j, i) = base - c * r;
+        }
       });
+}
+
+}  // namespace
+
+void rk_update(const Geometry& g, const FlowFields& f, Real alpha, bool first, bool unscale) {
+  if (first)
+    unscale ? update<true, true>(g, f, alpha) : update<true, false>(g, f, alpha);
+  else
+    unscale ? update<false, true>(g, f, alpha) : update<false, false>(g, f, alpha);
 }
 
 }  // namespace osprey
