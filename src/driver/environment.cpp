@@ -21,6 +21,10 @@ Environment::Environment(int& argc, char**& argv) {
   // core its peer needs to send the awaited message (2 ranks on this 2-core
   // machine under load: 0.44 s per cycle spinning, 0.09 s yielding).
   setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
+  // A run started without mpiexec (a singleton) would fork an orted daemon
+  // that polls for the whole run (about 0.9 s of CPU in the first seconds,
+  // counted in the run's user and system time); Osprey spawns no processes.
+  setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
 #endif

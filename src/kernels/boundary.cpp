@@ -14,16 +14,14 @@
 namespace osprey {
 namespace {
 
-using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
-
 // Mirror images across slip walls and symmetry planes: density, pressure and
 // tangential relative velocity kept, normal relative velocity reversed.
 void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
   if (f.n == 0) return;
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_wall_mirror", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_wall_mirror", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -51,8 +49,8 @@ void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const F
 void no_slip_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
   if (f.n == 0) return;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_wall_no_slip", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_wall_no_slip", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci, c0j, c0i;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -80,8 +78,8 @@ void outflow_state(const Geometry& g, const FaceList& f, const Field4& w,
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
   const Real pb = bp.far.fs.p;
-  Kokkos::parallel_for(
-      "bc_outflow", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_outflow", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -134,8 +132,8 @@ void farfield_state(const Geometry& g, const FaceList& f, const FlowFields& ff,
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
   const FarFieldParams fp = bp.far;
-  Kokkos::parallel_for(
-      "bc_farfield", Kokkos::RangePolicy<ExecSpace>(0, f.n), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "bc_farfield", f.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         Real nx, ny, fx, fy;
         face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
@@ -192,8 +190,8 @@ void apply_connections(const Geometry& g, const Field4& w, int nvar) {
   if (f.n == 0) return;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_connection", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_connection", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), d = db(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -207,8 +205,8 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
   // Linear extrapolation along i within each side-ghost row (seed 2.2.5.1), over
   // the NG x NG ghosts of the four corners of every block only.
   constexpr int per_block = 4 * NG * NG;
-  Kokkos::parallel_for(
-      "bc_corners", Kokkos::RangePolicy<ExecSpace>(0, g.ext.nb * per_block), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "bc_corners", g.ext.nb * per_block, KOKKOS_LAMBDA(int k) {
         const int b = k / per_block, c = k % per_block;
         const int corner = c / (NG * NG), li = (c / NG) % NG, lj = c % NG;
         const int i = (corner & 1) ? ni(b) + li : -1 - li;
@@ -248,8 +246,8 @@ void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_sl
   auto mirror = [&](const FaceList& f, bool reflect, bool reverse = false) {
     if (f.n == 0) return;
     const IntView1 fb = f.block, fs = f.side, ft = f.t;
-    Kokkos::parallel_for(
-        "mg_correction_bc", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+    for_each_face_layer(
+        "mg_correction_bc", f.n, KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), sd = fs(k), t = ft(k);
           int gj, gi, cj, ci;
           ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);

@@ -89,6 +89,58 @@ KOKKOS_INLINE_FUNCTION constexpr RegionBounds bounds(Region r) {
   return {0, 0, 0, 0};
 }
 
+// Where a launch runs. A multigrid cycle launches some 2500 kernels (each
+// level's boundary conditions, stages, smoothing; the coarse levels of a few
+// hundred cells visited most often), and every OpenMP parallel region costs
+// a futex wake-up of the team (a system call even with one thread) and with
+// several threads their wake-up from sleep: seconds of system time per run.
+// On the OpenMP back-end a launch with less work than kSerialWork items (or
+// any launch when the pool has one thread) therefore runs on the calling
+// thread (Kokkos::Serial, the same host memory). GPUs launch on the device.
+#if defined(OSPREY_EXEC_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)
+#define OSPREY_SERIAL_SMALL_LAUNCHES 1
+#endif
+constexpr long kSerialWork = 4096;
+
+// Kokkos::parallel_for of f over make(space), the policy of the execution
+// space that runs `work` items.
+template <class Make, class F>
+void launch(const std::string& name, long work, const Make& make, const F& f) {
+#if defined(OSPREY_SERIAL_SMALL_LAUNCHES)
+  if (work < kSerialWork || compat::concurrency<ExecSpace>() == 1) {
+    Kokkos::parallel_for(name, make(Kokkos::Serial()), f);
+    return;
+  }
+#else
+  (void)work;
+#endif
+  Kokkos::parallel_for(name, make(ExecSpace()), f);
+}
+
+// Runs f(k) for k in [0, n) (face lists, corner cells).
+template <class F>
+void for_each_index(const std::string& name, int n, const F& f) {
+  launch(
+      name, n,
+      [&](auto space) {
+        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, n);
+      },
+      f);
+}
+
+// Runs f(k, l) for the faces k in [0, n) of a face list and the ghost layers
+// l in [0, NG) (boundary conditions).
+template <class F>
+void for_each_face_layer(const std::string& name, int n, const F& f) {
+  launch(
+      name, static_cast<long>(n) * NG,
+      [&](auto space) {
+        using P = Kokkos::MDRangePolicy<decltype(space), Kokkos::Rank<2>, Kokkos::IndexType<int>>;
+        return P({0, 0}, {n, NG});
+      },
+      f);
+}
+
 // Runs f(b, j, i) over `region` of every block of the pack, in one launch.
 // The loop pattern (MDRange or a flattened 1-D range) is a build option
 // (OSPREY_LOOP_PATTERN) measured in perf/.
@@ -97,11 +149,16 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
   const RegionBounds rb = bounds(region);
   const IntView1 ni = e.ni, nj = e.nj;
   const int imax = e.ni_max + rb.ihi_off, jmax = e.nj_max + rb.jhi_off;
+  const long work = static_cast<long>(e.nb) * (imax - rb.ilo) * (jmax - rb.jlo);
 #if defined(OSPREY_LOOP_FLAT)
   const int li = imax - rb.ilo, lj = jmax - rb.jlo;
   const long n = static_cast<long>(e.nb) * li * lj;
-  Kokkos::parallel_for(
-      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<long>>(0, n), KOKKOS_LAMBDA(long k) {
+  launch(
+      name, work,
+      [&](auto space) {
+        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<long>>(0, n);
+      },
+      KOKKOS_LAMBDA(long k) {
         const int i = rb.ilo + static_cast<int>(k % li);
         const long r = k / li;
         const int j = rb.jlo + static_cast<int>(r % lj);
@@ -109,10 +166,12 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
         if (i < ni(b) + rb.ihi_off && j < nj(b) + rb.jhi_off) f(b, j, i);
       });
 #else
-  Kokkos::parallel_for(
-      name,
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>({0, rb.jlo, rb.ilo},
-                                                                                {e.nb, jmax, imax}),
+  launch(
+      name, work,
+      [&](auto space) {
+        using P = Kokkos::MDRangePolicy<decltype(space), Kokkos::Rank<3>, Kokkos::IndexType<int>>;
+        return P({0, rb.jlo, rb.ilo}, {e.nb, jmax, imax});
+      },
       KOKKOS_LAMBDA(int b, int j, int i) {
         if (i < ni(b) + rb.ihi_off && j < nj(b) + rb.jhi_off) f(b, j, i);
       });
@@ -153,8 +212,11 @@ void for_each_cell_split(const std::string& name, const PackExtents& e, const F&
 #if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
   const IntView1 ni = e.ni, nj = e.nj;
   const int lj = e.nj_max;
-  Kokkos::parallel_for(
-      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, e.nb * lj),
+  launch(
+      name, static_cast<long>(e.nb) * lj * e.ni_max,
+      [&](auto space) {
+        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, e.nb * lj);
+      },
       KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
         const int b = r / lj, j = r % lj;
         const int n_i = ni(b), n_j = nj(b);
@@ -185,8 +247,11 @@ void for_each_cell_vec(const std::string& name, const PackExtents& e, Region reg
   const RegionBounds rb = bounds(region);
   const IntView1 ni = e.ni, nj = e.nj;
   const int lj = e.nj_max + rb.jhi_off - rb.jlo;
-  Kokkos::parallel_for(
-      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, e.nb * lj),
+  launch(
+      name, static_cast<long>(e.nb) * lj * (e.ni_max + rb.ihi_off - rb.ilo),
+      [&](auto space) {
+        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, e.nb * lj);
+      },
       KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
         const int b = r / lj, j = rb.jlo + r % lj;
         if (j >= nj(b) + rb.jhi_off) return;
@@ -213,13 +278,17 @@ constexpr int kLineBatch = 1;
 #endif
 
 // Runs f(b, l) for the lines l in [0, n_max) of every block of a pack (line
-// solves: one work item per grid line; f skips l >= n(b)). A flat range, so
+// solves: one work item per grid line; f skips l >= n(b)); `work`: the cells
+// of all lines (for launch; default 64 per line). A flat range, so
 // that host threads share the lines: an MDRange's default host tile spans its
 // whole last dimension, which would put all lines of a block on one thread.
 template <class F>
-void for_each_line(const std::string& name, int nb, int n_max, const F& f) {
-  Kokkos::parallel_for(
-      name, Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int>>(0, nb * n_max),
+void for_each_line(const std::string& name, int nb, int n_max, const F& f, long work = -1) {
+  launch(
+      name, work < 0 ? static_cast<long>(nb) * n_max * 64 : work,
+      [&](auto space) {
+        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, nb * n_max);
+      },
       KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); });
 }
 

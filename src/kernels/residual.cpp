@@ -110,8 +110,8 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
   for (const FaceList* fl : {&g.bc.wall, &g.bc.symmetry}) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
-    Kokkos::parallel_for(
-        "wall_flux", Kokkos::RangePolicy<ExecSpace>(0, fl->n), KOKKOS_LAMBDA(int k) {
+    for_each_index(
+        "wall_flux", fl->n, KOKKOS_LAMBDA(int k) {
           const int b = fb(k), sd = fs(k), t = ft(k);
           int c0j, c0i, c1j, c1i, fj_, fi_;
           interior_cell(sd, t, 0, ni(b), nj(b), c0j, c0i);

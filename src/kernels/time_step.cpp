@@ -219,8 +219,8 @@ namespace {
 void constant_coefficients(const FlowFields& f, Real e) {
   const auto coef = f.smooth_coef;
   const int n = static_cast<int>(coef.extent(1));
-  Kokkos::parallel_for(
-      "residual_smoothing_coefficients", Kokkos::RangePolicy<ExecSpace>(0, 1), KOKKOS_LAMBDA(int) {
+  for_each_index(
+      "residual_smoothing_coefficients", 1, KOKKOS_LAMBDA(int) {
         Real cprev = 0.0;
         for (int k = 0; k < n; ++k) {
           Real lo, m, c;
@@ -243,16 +243,19 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const bool constant = sp.mode == Smoothing::Constant;
   const Real e = sp.eps;
   const auto coef = f.smooth_coef;
+  const long cells = static_cast<long>(nb) * nimax * njmax;
   if (constant) constant_coefficients(f, e);
   prof::Scope ti("lines_i", g.level);
   for_each_line(
-      "residual_smoothing_i", nb, njmax, KOKKOS_LAMBDA(int b, int j) {
+      "residual_smoothing_i", nb, njmax,
+      KOKKOS_LAMBDA(int b, int j) {
         if (j >= nj(b)) return;
         if (constant)
           solve_line_constant(e, res, coef, ni(b), LineI{b, j});
         else
           solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
-      });
+      },
+      cells);
   ti.stop();
   prof::Scope tj("lines_j", g.level);
   // Constant coefficients: a batch of neighbouring columns per work item,
@@ -262,7 +265,8 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const int nbatch = (nimax + nbat - 1) / nbat;
   if (constant) {
     for_each_line(
-        "residual_smoothing_j", nb, nbatch, KOKKOS_LAMBDA(int b, int k) {
+        "residual_smoothing_j", nb, nbatch,
+        KOKKOS_LAMBDA(int b, int k) {
           const int i0 = k * nbat, i1 = i0 + nbat < ni(b) ? i0 + nbat : ni(b);
           bool whole = true;  // every column of the batch a line of its own
           for (int i = i0; i < i1; ++i) whole = whole && pb(b, i) < 0;
@@ -274,11 +278,13 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
             else if (b < d || (b == d && i < c))  // one column of the pair solves it
               solve_line_constant(e, res, coef, nj(d) + nj(b), LineJThroughCut{d, c, nj(d), b, i});
           }
-        });
+        },
+        cells);
     return;
   }
   for_each_line(
-      "residual_smoothing_j", nb, nimax, KOKKOS_LAMBDA(int b, int i) {
+      "residual_smoothing_j", nb, nimax,
+      KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
         const int d = pb(b, i), c = pc(b, i);
         if (d < 0) {
@@ -287,7 +293,8 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
           // One of the two columns solves the joined line; the other skips it.
           solve_line(s, res, dp, cp, lj, li, nj(d) + nj(b), LineJThroughCut{d, c, nj(d), b, i});
         }
-      });
+      },
+      cells);
 }
 
 }  // namespace
