@@ -16,20 +16,24 @@ out=perf/results
 mkdir -p "$out"
 [[ -x $bin ]] || { echo "roofline.sh: $bin not built (cmake --build build --target bench_kernels)" >&2; exit 2; }
 load=$(cut -d' ' -f1-3 /proc/loadavg)
+commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
+[[ -z $(git status --porcelain --untracked-files=no 2>/dev/null) ]] || commit="$commit (modified)"
 for t in 1 2; do
   OMP_NUM_THREADS=$t OMP_PROC_BIND=spread OMP_PLACES=threads "$bin" --peaks "$@" \
     --json "$out/roofline_${t}t.json" >/dev/null
 done
-/usr/bin/python3 - "$out" "$load" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
+/usr/bin/python3 - "$out" "$load" "$(cut -d' ' -f1-3 /proc/loadavg)" "$commit" <<'PY'
 import json, sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-out, load_before, load_after = sys.argv[1], sys.argv[2], sys.argv[3]
+out, load_before, load_after, commit = sys.argv[1:5]
 runs = {t: json.load(open(f"{out}/roofline_{t}t.json")) for t in (1, 2)}
-summary = {"benchmark": "roofline", "commit": runs[1]["commit"], "device": runs[1]["device"],
+# The checkout's commit (the binary's own, baked in at configure time, may be older).
+summary = {"benchmark": "roofline", "commit": commit, "binary_commit": runs[1]["commit"],
+           "device": runs[1]["device"],
            "grid": runs[1]["grid"], "load_average_before": load_before,
            "load_average_after": load_after, "runs": {}}
 fig, ax = plt.subplots(figsize=(8, 5.5))
@@ -70,7 +74,7 @@ for name, m in markers.items():
         ax.plot([], [], m, color="gray", mfc="none", label=name)
 ax.set_xlabel("arithmetic intensity [flop / byte] (compulsory bytes as written)")
 ax.set_ylabel("GFLOP/s")
-ax.set_title(f"RK stage kernels, {runs[1]['grid']}, commit {runs[1]['commit'][:10]}")
+ax.set_title(f"RK stage kernels, {runs[1]['grid']}, commit {commit[:10]}, load {load_before}")
 ax.grid(True, which="both", alpha=0.3)
 ax.legend(fontsize=7, loc="lower right")
 fig.tight_layout()

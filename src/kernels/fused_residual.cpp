@@ -40,9 +40,9 @@ struct FusedResidual {
   JstCoefficients jst;
   Real coarse_eps2, sigma, vn, vl;
   bool linear_wall;
-  // Runtime options of the vectorised loop as 0/1 factors: a bool member is
-  // loaded in every iteration, which GCC's vectoriser refuses (and the
-  // selects cost a multiply-add that rounds exactly: 1 x + 0 = x).
+  // Runtime options of the vectorised loop as 0/1 reals: a bool member is
+  // loaded in every iteration, which GCC's vectoriser refuses (enthalpy is a
+  // factor, 1 p or 0 p, which rounds exactly; scale_on selects).
   Real enthalpy, scale_on;
   ResidualStage st;
   Real tc;  // dual-time coefficient (0: steady)
@@ -208,7 +208,8 @@ struct FusedResidual {
     }
     // The smoothing's scaling by the time step (compute_cell_aux sets dt).
     const Real vo = vol(b, j, i);
-    const Real c = scale_on * (dt(b, j, i) / vo) + (1.0 - scale_on);  // dt / vol, or 1
+    // dt / vol, or 1 (a select, not a blend: a stale dt must not reach res).
+    const Real c = scale_on > 0.0 ? dt(b, j, i) / vo : 1.0;
     OSPREY_UNROLL_VARS
     for (int v = 0; v < NVAR; ++v) {
       Real r = rc[v] - d[v];
