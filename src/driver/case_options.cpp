@@ -25,7 +25,10 @@ void declare_case_options(Schema& s) {
   s.section("flow", "Free-stream conditions and the flow model (SPEC §2, §4).");
   s.add("flow.mach", OptType::Real, "Free-stream Mach number").min(0.0, true).max(5.0);
   s.add("flow.alpha_deg", OptType::Real, "Angle of attack").def(0.0).range(-90, 90).unit("deg");
-  s.add("flow.gamma", OptType::Real, "Ratio of specific heats").def(d.gas.gamma).min(1.0, true).max(2.0);
+  s.add("flow.gamma", OptType::Real, "Ratio of specific heats")
+      .def(d.gas.gamma)
+      .min(1.0, true)
+      .max(2.0);
   s.choice("flow.model", {"euler", "laminar", "rans-sa"},
            "Flow equations: euler (inviscid), laminar (Navier-Stokes) or rans-sa "
            "(Reynolds-averaged, Spalart-Allmaras; docs/viscous.md)")

@@ -60,12 +60,8 @@ nlohmann::json pack(long index, const st::StabilityEvaluation& e, Failure f,
   w.put("unconverged_steps", e.unconverged_steps);
   w.put("has_response", static_cast<long long>(e.has_response));
   st::write_response_state(w, e.response);
-  return {{"index", index},
-          {"failure", static_cast<int>(f)},
-          {"signal", sig},
-          {"error", error},
-          {"stopped", e.stopped},
-          {"state", w.str()}};
+  return {{"index", index}, {"failure", static_cast<int>(f)}, {"signal", sig},
+          {"error", error}, {"stopped", e.stopped},           {"state", w.str()}};
 }
 
 long unpack(const nlohmann::json& j, st::StabilityEvaluation& e, Failure& f, std::string& error) {

@@ -17,9 +17,9 @@
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
-#include "kernels/parallel.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
+#include "kernels/parallel.hpp"
 #include "structure/response_analysis.hpp"
 
 namespace osprey::driver {

@@ -307,7 +307,8 @@ void run_flutter(const FlutterCliOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
   j["status"] = "completed";
-  par::root_only([&] { write_outputs(out, sweep.str(), pts.str(), j, cfg.boolean("flutter.plots"), cfd); });
+  par::root_only(
+      [&] { write_outputs(out, sweep.str(), pts.str(), j, cfg.boolean("flutter.plots"), cfd); });
 }
 
 void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
@@ -341,8 +342,8 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
       "aero = cfd: override an option of the case every coupled run uses "
       "(section.key=value, repeatable; Mach, V_F and [structure] come from the search)");
   cmd->add_flag("--resume", o->resume,
-               "aero = cfd: continue a stopped search in the same -o folder (finished runs are "
-               "taken from runs/, a stopped run continues from its checkpoint)");
+                "aero = cfd: continue a stopped search in the same -o folder (finished runs are "
+                "taken from runs/, a stopped run continues from its checkpoint)");
   cmd->add_option("-g,--group-size", o->group_size,
                   "MPI ranks per coupled run (default: flutter.group_size)")
       ->check(CLI::PositiveNumber);

@@ -20,8 +20,8 @@
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
-#include "kernels/parallel.hpp"
 #include "driver/plotting.hpp"
+#include "kernels/parallel.hpp"
 #include "transition/surface_csv.hpp"
 #include "transition/transition.hpp"
 

@@ -115,8 +115,7 @@ std::vector<size_t> block_offsets(FlowSolver& s, int nvar, size_t* total) {
   return off;
 }
 
-size_t global_index(const std::vector<size_t>& off, FlowSolver& s, int block, int v, int j,
-                    int i) {
+size_t global_index(const std::vector<size_t>& off, FlowSolver& s, int block, int v, int j, int i) {
   const Decomposition* dc = s.decomposition();
   const int ni = dc ? dc->global.blocks[block].ni : s.geometry().ext.ni_h(block);
   const int nj = dc ? dc->global.blocks[block].nj : s.geometry().ext.nj_h(block);

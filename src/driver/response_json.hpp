@@ -27,7 +27,8 @@ inline void add_response_summary(nlohmann::json& j, const structure::ResponseSum
   j["growth_rate_dt0"] = json_number(s.growth_rate_dt0);
   j["frequency_ratio_dt0"] = json_number(s.frequency_ratio_dt0);
   j["classification"] = s.classification;
-  j["stable"] = s.determined ? nlohmann::json(s.stable) : nlohmann::json(nullptr);  // null: undetermined
+  j["stable"] =
+      s.determined ? nlohmann::json(s.stable) : nlohmann::json(nullptr);  // null: undetermined
   j["mean_h_over_b"] = json_number(s.mean_h_over_b);
   j["mean_alpha_deg"] = json_number(s.mean_alpha_deg);
   j["mean_cl"] = json_number(s.mean_cl);

@@ -121,7 +121,6 @@ std::string xdmf_text(const std::string& h5name, const FileData& d) {
   return x.str();
 }
 
-
 // --- files as byte images ---------------------------------------------------
 // HDF5 builds the file in memory (core driver, no backing store); Osprey
 // writes the bytes itself through write_file_atomic. A full disk or any other
@@ -148,9 +147,9 @@ void write_contents(hid_t f, const std::string& h5path, const FileData& d) {
     for (auto& [name, text] : d.texts) {
       hsize_t n[1] = {static_cast<hsize_t>(text.size())};
       H5Handle sp(n[0] > 0 ? H5Screate_simple(1, n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
-      H5Handle ds(H5Dcreate2(g, name.c_str(), H5T_NATIVE_UCHAR, sp, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT),
-                  H5Dclose);
+      H5Handle ds(
+          H5Dcreate2(g, name.c_str(), H5T_NATIVE_UCHAR, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose);
       check(ds >= 0, h5path, "creating texts/" + name);
       if (n[0] > 0)
         check(H5Dwrite(ds, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()) >= 0,
@@ -177,8 +176,8 @@ void write_contents(hid_t f, const std::string& h5path, const FileData& d) {
 // CRC-32 covers the whole file, this block too, with its own 8 digits taken
 // as "00000000", so that no byte of the file escapes the check.
 void put_user_block(std::string& image) {
-  std::string ub = std::string(kMagic) + "bytes " + std::to_string(image.size()) +
-                   "\ncrc32 00000000\n";
+  std::string ub =
+      std::string(kMagic) + "bytes " + std::to_string(image.size()) + "\ncrc32 00000000\n";
   const size_t digits = ub.size() - 9;
   ub.resize(kUserBlock, '\0');
   std::memcpy(image.data(), ub.data(), kUserBlock);
@@ -212,9 +211,11 @@ FileData read_contents(hid_t f, const std::string& h5path) {
     check(H5Aget_name(at, sizeof name, name) >= 0, h5path, "reading an attribute name");
     H5Handle t(H5Aget_type(at), H5Tclose);
     H5Handle sp(H5Aget_space(at), H5Sclose);
-    if (t >= 0 && H5Tget_class(t) == H5T_FLOAT && sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1) {
+    if (t >= 0 && H5Tget_class(t) == H5T_FLOAT && sp >= 0 &&
+        H5Sget_simple_extent_npoints(sp) == 1) {
       double v = 0;
-      check(H5Aread(at, H5T_NATIVE_DOUBLE, &v) >= 0, h5path, std::string("reading attribute ") + name);
+      check(H5Aread(at, H5T_NATIVE_DOUBLE, &v) >= 0, h5path,
+            std::string("reading attribute ") + name);
       d.attributes[name] = v;
     }
   }
@@ -278,8 +279,8 @@ FileData read_contents(hid_t f, const std::string& h5path) {
       const size_t want = node ? nodes : cells;
       if (cnt < 0 || static_cast<size_t>(cnt) != want)
         throw IoError(h5path + ": " + gname + "/" + nm + " has " + std::to_string(cnt) +
-                      " values, the block " + std::to_string(k.ni) + " x " +
-                      std::to_string(k.nj) + " needs " + std::to_string(want));
+                      " values, the block " + std::to_string(k.ni) + " x " + std::to_string(k.nj) +
+                      " needs " + std::to_string(want));
       std::vector<double> v(want);
       check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0, h5path,
             "reading " + gname + "/" + nm);
@@ -336,7 +337,8 @@ void write_file(const std::string& h5path, const FileData& d, bool xdmf) {
 
 ImageCheck check_image(const std::string& bytes, const std::string& h5path) {
   if (bytes.compare(0, sizeof kMagic - 1, kMagic) == 0) {
-    if (bytes.size() < kUserBlock) throw IoError(h5path + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
+    if (bytes.size() < kUserBlock)
+      throw IoError(h5path + ": truncated (" + std::to_string(bytes.size()) + " bytes)");
     const std::string ub = bytes.substr(0, kUserBlock);
     const std::string size = block_value(ub, "bytes"), crc = block_value(ub, "crc32");
     if (size.empty() || crc.empty())
@@ -356,7 +358,8 @@ ImageCheck check_image(const std::string& bytes, const std::string& h5path) {
   }
   if (bytes.size() >= 8 && std::memcmp(bytes.data(), kHdf5Signature, 8) == 0)
     return ImageCheck::NoChecksum;
-  throw IoError(h5path + ": not a field file of osprey (no osprey header; damaged or another format)");
+  throw IoError(h5path +
+                ": not a field file of osprey (no osprey header; damaged or another format)");
 }
 
 FileData read_image(const std::string& bytes, const std::string& h5path) {

@@ -58,8 +58,8 @@ RecordFile parse_records(const std::string& bytes, const std::string& path,
     std::memcpy(&n, bytes.data() + p, sizeof n);
     p += sizeof n;
     if (n > bytes.size() - p)
-      throw IoError(path + ": truncated or damaged (a record " + what + " of " +
-                    std::to_string(n) + " bytes runs past the end)");
+      throw IoError(path + ": truncated or damaged (a record " + what + " of " + std::to_string(n) +
+                    " bytes runs past the end)");
     return static_cast<size_t>(n);
   };
   while (p < bytes.size()) {

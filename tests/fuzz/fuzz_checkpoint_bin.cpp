@@ -27,7 +27,8 @@ void read_state(io::RecordFile& f) {
     meta.integer("unconverged");
     meta.real("dtau");
     meta.real("circulation");
-    for (int k = 0; k < 3; ++k) meta.real(k == 0 ? "loads.cl" : k == 1 ? "loads.cm_ea" : "loads.cd");
+    for (int k = 0; k < 3; ++k)
+      meta.real(k == 0 ? "loads.cl" : k == 1 ? "loads.cm_ea" : "loads.cd");
     for (int k = 0; k < 6; ++k) meta.real("grid");
   }
   if (f.records.count("solver")) {
@@ -63,9 +64,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     f.records.erase("crc32");  // the checksum record's name is reserved in format 3
     std::vector<std::pair<std::string, std::string>> recs(f.records.begin(), f.records.end());
     const std::string again = io::pack_records(kMagic, 3, recs);
-    io::RecordFile g = fuzz::must_accept("the records pack back", [&] {
-      return io::parse_records(again, "again", kMagic, 3);
-    });
+    io::RecordFile g = fuzz::must_accept(
+        "the records pack back", [&] { return io::parse_records(again, "again", kMagic, 3); });
     FUZZ_CHECK(g.verified && g.records == f.records, "packed records read back differently");
     read_state(g);
   });

@@ -400,13 +400,13 @@ TEST(Unsteady, TwoRanksEqualOneRankAndRestartAcrossRankCounts) {
             "aero", kAeroCase, " --set unsteady.periods=0.25", " --set unsteady.periods=0.5"},
         {"forced", kForcedCase, " --set unsteady.periods=0.5", " --set unsteady.periods=1"}}) {
     const fs::path one = scratch(name + "_1"), two = scratch(name + "_2");
-    ASSERT_EQ(mpirun_limited(1, "run " + base + full + " -q -o " + one.string(),
-                             one.string() + ".log"),
-              0)
+    ASSERT_EQ(
+        mpirun_limited(1, "run " + base + full + " -q -o " + one.string(), one.string() + ".log"),
+        0)
         << slurp(one.string() + ".log");
-    ASSERT_EQ(mpirun_limited(2, "run " + base + full + " -q -o " + two.string(),
-                             two.string() + ".log"),
-              0)
+    ASSERT_EQ(
+        mpirun_limited(2, "run " + base + full + " -q -o " + two.string(), two.string() + ".log"),
+        0)
         << slurp(two.string() + ".log");
     for (const char* f : {"response.csv", "steps.csv", "surface.csv", "checkpoint.bin"})
       EXPECT_EQ(slurp(one / f), slurp(two / f)) << name << " " << f;
@@ -453,13 +453,13 @@ TEST(Faults, SigtermOnTwoRanksStopsAllAtOneCycle) {
   ASSERT_GT(at, 0);
   ASSERT_LT(at, 800);
   const fs::path rest = scratch("term_rest");
-  ASSERT_EQ(mpirun_limited(1,
-                           "run " + kDir + "small_case.toml --set run.residual_drop=20 -q -o " +
-                               rest.string() + " --set run.max_iterations=" +
-                               std::to_string(800 - at) + " --set run.restart=" +
-                               (cut / "checkpoint.h5").string(),
-                           rest.string() + ".log"),
-            0)
+  ASSERT_EQ(
+      mpirun_limited(1,
+                     "run " + kDir + "small_case.toml --set run.residual_drop=20 -q -o " +
+                         rest.string() + " --set run.max_iterations=" + std::to_string(800 - at) +
+                         " --set run.restart=" + (cut / "checkpoint.h5").string(),
+                     rest.string() + ".log"),
+      0)
       << slurp(rest.string() + ".log");
   const auto r = summary(rest), want = summary(ref);
   for (const char* k : {"cl", "cd", "cm", "iterations"}) EXPECT_EQ(r[k], want[k]) << k;
@@ -469,8 +469,8 @@ TEST(Faults, SigtermOnTwoRanksStopsAllAtOneCycle) {
 // data and its failure reaches every rank, so the run ends with exit 4 and no
 // hang or crash (before: a segfault in HDF5 at MPI_Finalize, or a hang).
 TEST(Faults, FullDiskOnTwoRanksEndsCleanly) {
-  const std::string shim = std::string("LD_PRELOAD=") + OSPREY_FAIL_WRITE_LIB +
-                           " ASAN_OPTIONS=verify_asan_link_order=0";
+  const std::string shim =
+      std::string("LD_PRELOAD=") + OSPREY_FAIL_WRITE_LIB + " ASAN_OPTIONS=verify_asan_link_order=0";
   for (const std::string file : {"checkpoint.h5", "surface.csv", "history.csv", "summary.json"}) {
     const fs::path o = scratch("full2_" + file);
     const int rc = mpirun_limited(
@@ -482,10 +482,9 @@ TEST(Faults, FullDiskOnTwoRanksEndsCleanly) {
     EXPECT_EQ(log.find("Segmentation"), std::string::npos) << log;
   }
   const fs::path a = scratch("full2_aero");
-  const int rc = mpirun_limited(2, "run " + kAeroCase + " --set unsteady.periods=0.25 -q -o " +
-                                       a.string(),
-                                a.string() + ".log", shim + " OSPREY_FAIL_WRITE=checkpoint.bin.tmp.",
-                                120);
+  const int rc =
+      mpirun_limited(2, "run " + kAeroCase + " --set unsteady.periods=0.25 -q -o " + a.string(),
+                     a.string() + ".log", shim + " OSPREY_FAIL_WRITE=checkpoint.bin.tmp.", 120);
   EXPECT_EQ(rc, 4) << slurp(a.string() + ".log");
 }
 

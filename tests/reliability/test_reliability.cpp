@@ -176,8 +176,8 @@ TEST(FaultInjection, SteadySignalsThenRestartEqualsTheUninterruptedRun) {
     EXPECT_EQ(std::count(h.begin(), h.end(), '\n'), at + 1);
     // run.max_iterations counts the cycles of one process: the rest of the 100.
     const fs::path rest = scratch("steady_rest" + std::to_string(sig));
-    ASSERT_EQ(run(kSteady + " -o " + rest.string() + " --set run.restart=" +
-                      (cut / "checkpoint.h5").string() +
+    ASSERT_EQ(run(kSteady + " -o " + rest.string() +
+                      " --set run.restart=" + (cut / "checkpoint.h5").string() +
                       " --set run.max_iterations=" + std::to_string(100 - at),
                   rest.string() + ".log"),
               0)
@@ -187,7 +187,8 @@ TEST(FaultInjection, SteadySignalsThenRestartEqualsTheUninterruptedRun) {
       EXPECT_EQ(r[k], want[k]) << k << " after the restart at iteration " << at;
     EXPECT_EQ(r["first_iteration"].get<long>(), at);
     // The history continues the checkpoint's: the same rows as the reference.
-    EXPECT_EQ(history_without_wall(rest / "history.csv"), history_without_wall(ref / "history.csv"));
+    EXPECT_EQ(history_without_wall(rest / "history.csv"),
+              history_without_wall(ref / "history.csv"));
     EXPECT_EQ(slurp(rest / "surface.csv"), slurp(ref / "surface.csv"));
   }
 }
@@ -202,16 +203,16 @@ TEST(FaultInjection, SteadyKilledRestartsFromItsLastCheckpoint) {
   const double t_ref = seconds_since(t0);
   for (int trial = 0; trial < 2; ++trial) {
     const fs::path cut = scratch("steady_kill" + std::to_string(trial));
-    ASSERT_EQ(interrupt(args + " -o " + cut.string(), cut.string() + ".log", SIGKILL, t_ref, 0.4,
-                        0.9),
-              128 + SIGKILL);
+    ASSERT_EQ(
+        interrupt(args + " -o " + cut.string(), cut.string() + ".log", SIGKILL, t_ref, 0.4, 0.9),
+        128 + SIGKILL);
     ASSERT_TRUE(fs::exists(cut / "checkpoint.h5")) << "killed before the first checkpoint";
     const long at = static_cast<long>(
         osprey::io::read_file((cut / "checkpoint.h5").string()).attributes.at("iteration"));
     ASSERT_EQ(at % 10, 0);
     const fs::path rest = scratch("steady_kill_rest" + std::to_string(trial));
-    ASSERT_EQ(run(args + " -o " + rest.string() + " --set run.restart=" +
-                      (cut / "checkpoint.h5").string() +
+    ASSERT_EQ(run(args + " -o " + rest.string() +
+                      " --set run.restart=" + (cut / "checkpoint.h5").string() +
                       " --set run.max_iterations=" + std::to_string(100 - at),
                   rest.string() + ".log"),
               0)
@@ -220,7 +221,8 @@ TEST(FaultInjection, SteadyKilledRestartsFromItsLastCheckpoint) {
     std::cout << "  restarted at iteration " << r["first_iteration"] << std::endl;
     for (const char* k : {"cl", "cd", "cm", "residual_drop", "iterations"})
       EXPECT_EQ(r[k], want[k]) << k;
-    EXPECT_EQ(history_without_wall(rest / "history.csv"), history_without_wall(ref / "history.csv"));
+    EXPECT_EQ(history_without_wall(rest / "history.csv"),
+              history_without_wall(ref / "history.csv"));
   }
 }
 
@@ -236,8 +238,8 @@ TEST(FaultInjection, AeroelasticSignalsThenRestartEqualsTheUninterruptedRun) {
   const double t_ref = seconds_since(t0);
   for (const int sig : {SIGTERM, SIGKILL}) {
     const fs::path cut = scratch("aero_sig" + std::to_string(sig));
-    const int rc = interrupt(args + " -o " + cut.string(), cut.string() + ".log", sig, t_ref, 0.5,
-                             0.85);
+    const int rc =
+        interrupt(args + " -o " + cut.string(), cut.string() + ".log", sig, t_ref, 0.5, 0.85);
     ASSERT_EQ(rc, 128 + sig) << slurp(cut.string() + ".log");
     ASSERT_TRUE(fs::exists(cut / "checkpoint.bin")) << "stopped before the first checkpoint";
     if (sig == SIGTERM) {
@@ -245,8 +247,8 @@ TEST(FaultInjection, AeroelasticSignalsThenRestartEqualsTheUninterruptedRun) {
       EXPECT_TRUE(fs::exists(cut / "response.csv"));
     }
     const fs::path rest = scratch("aero_rest" + std::to_string(sig));
-    ASSERT_EQ(run(args + " -o " + rest.string() + " --set unsteady.restart=" +
-                      (cut / "checkpoint.bin").string(),
+    ASSERT_EQ(run(args + " -o " + rest.string() +
+                      " --set unsteady.restart=" + (cut / "checkpoint.bin").string(),
                   rest.string() + ".log"),
               0)
         << slurp(rest.string() + ".log");
@@ -267,16 +269,18 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
   const double t_ref = seconds_since(t0);
   for (const int sig : {SIGTERM, SIGKILL}) {
     const fs::path cut = scratch("flutter_sig" + std::to_string(sig));
-    const int rc = interrupt(kFlutter + " -o " + cut.string() + " --case-set "
-                             "unsteady.checkpoint_interval=8",
+    const int rc = interrupt(kFlutter + " -o " + cut.string() +
+                                 " --case-set "
+                                 "unsteady.checkpoint_interval=8",
                              cut.string() + ".log", sig, t_ref, 0.3, 0.8);
     ASSERT_EQ(rc, 128 + sig) << slurp(cut.string() + ".log");
     if (sig == SIGTERM) {
       EXPECT_EQ(summary(cut)["status"], "interrupted");
     }
     const fs::path log = cut.string() + ".resume.log";
-    ASSERT_EQ(run(kFlutter + " -o " + cut.string() + " --resume --case-set "
-                  "unsteady.checkpoint_interval=8",
+    ASSERT_EQ(run(kFlutter + " -o " + cut.string() +
+                      " --resume --case-set "
+                      "unsteady.checkpoint_interval=8",
                   log),
               0)
         << slurp(log);
@@ -293,34 +297,32 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
   // A folder of another set-up is never taken for this one's: a resume with a
   // changed case runs everything again.
   const fs::path log = ref.string() + ".other.log";
-  ASSERT_EQ(run(kFlutter + " -o " + ref.string() + " --resume --case-set unsteady.inner_max=7",
-                log),
-            0);
+  ASSERT_EQ(
+      run(kFlutter + " -o " + ref.string() + " --resume --case-set unsteady.inner_max=7", log), 0);
   EXPECT_EQ(slurp(log).find("resumed from"), std::string::npos) << slurp(log);
 }
 
 // A full disk while writing each output: exit 4 with the file and the
 // system's reason, no temporary file left, nothing else broken.
 TEST(FaultInjection, FullDiskForEveryOutputKind) {
-  const std::string shim = std::string("LD_PRELOAD=") + OSPREY_FAIL_WRITE_LIB +
-                           " ASAN_OPTIONS=verify_asan_link_order=0";
+  const std::string shim =
+      std::string("LD_PRELOAD=") + OSPREY_FAIL_WRITE_LIB + " ASAN_OPTIONS=verify_asan_link_order=0";
   struct Probe {
     std::string what, args, file;
   };
   const fs::path tiny = scratch("fullish");
   // The inputs of ibl and analyze: outputs of small runs.
   const fs::path base = scratch("full_inputs");
-  ASSERT_EQ(run(kAero + " --set unsteady.periods=0.5 -o " + base.string(),
-                base.string() + ".log"),
+  ASSERT_EQ(run(kAero + " --set unsteady.periods=0.5 -o " + base.string(), base.string() + ".log"),
             0);
   const std::string steady = kSteady + " --set run.max_iterations=5";
   const std::string aero = kAero + " --set unsteady.periods=0.5";
   const fs::path sbase = scratch("full_inputs_steady");
-  ASSERT_EQ(run(kSteady + " --set run.max_iterations=30 -o " + sbase.string(),
-                sbase.string() + ".log"),
-            0);
-  const std::string ibl = "ibl " + (sbase / "surface.csv").string() +
-                          " --mach 0.8 --reynolds 6e6 --ncrit 9 --no-plots";
+  ASSERT_EQ(
+      run(kSteady + " --set run.max_iterations=30 -o " + sbase.string(), sbase.string() + ".log"),
+      0);
+  const std::string ibl =
+      "ibl " + (sbase / "surface.csv").string() + " --mach 0.8 --reynolds 6e6 --ncrit 9 --no-plots";
   const std::string analyze = "analyze " + (base / "response.csv").string() + " --no-plots";
   const std::vector<Probe> probes = {
       {"steady", steady, "case.toml"},       {"steady", steady, "checkpoint.h5"},
@@ -338,8 +340,8 @@ TEST(FaultInjection, FullDiskForEveryOutputKind) {
   for (const Probe& p : probes) {
     const fs::path out = scratch("full" + std::to_string(k++));
     const fs::path log = out.string() + ".log";
-    const int rc = run(p.args + " -o " + out.string(), log,
-                       shim + " OSPREY_FAIL_WRITE=" + p.file + ".tmp.");
+    const int rc =
+        run(p.args + " -o " + out.string(), log, shim + " OSPREY_FAIL_WRITE=" + p.file + ".tmp.");
     const std::string text = slurp(log);
     EXPECT_EQ(rc, 4) << p.what << " " << p.file << ":\n" << text;
     EXPECT_NE(text.find(p.file), std::string::npos) << p.what << " " << p.file << ":\n" << text;
@@ -364,8 +366,8 @@ TEST(FaultInjection, FullDiskForEveryOutputKind) {
             4);
   EXPECT_EQ(slurp(keep / "checkpoint.h5"), before);
   EXPECT_FALSE(has_temporaries(keep));
-  EXPECT_EQ(run(steady + " -o " + tiny.string() + " --set run.restart=" +
-                    (keep / "checkpoint.h5").string(),
+  EXPECT_EQ(run(steady + " -o " + tiny.string() +
+                    " --set run.restart=" + (keep / "checkpoint.h5").string(),
                 tiny.string() + ".log"),
             0);
 }
@@ -375,15 +377,13 @@ TEST(FaultInjection, TruncatedAndBitFlippedCheckpointsAreRefused) {
   const fs::path st = scratch("ck_steady"), ae = scratch("ck_aero");
   ASSERT_EQ(run(kSteady + " --set run.max_iterations=5 -o " + st.string(), st.string() + ".log"),
             0);
-  ASSERT_EQ(run(kAero + " --set unsteady.periods=0.25 -o " + ae.string(), ae.string() + ".log"),
-            0);
+  ASSERT_EQ(run(kAero + " --set unsteady.periods=0.25 -o " + ae.string(), ae.string() + ".log"), 0);
   struct File {
     fs::path path;
     std::string restart;  // the command and key that read it
   };
-  const std::vector<File> files = {
-      {st / "checkpoint.h5", kSteady + " --set run.restart="},
-      {ae / "checkpoint.bin", kAero + " --set unsteady.restart="}};
+  const std::vector<File> files = {{st / "checkpoint.h5", kSteady + " --set run.restart="},
+                                   {ae / "checkpoint.bin", kAero + " --set unsteady.restart="}};
   int k = 0;
   for (const File& f : files) {
     const std::string good = slurp(f.path);
@@ -418,9 +418,9 @@ TEST(FaultInjection, TruncatedAndBitFlippedCheckpointsAreRefused) {
 // named cell (0, 0) of an all-NaN field.
 TEST(FaultInjection, MultigridDivergenceNamesTheFirstBrokenCell) {
   const fs::path start = scratch("div_start"), out = scratch("div");
-  ASSERT_EQ(run(kSteady + " --set run.max_iterations=20 -o " + start.string(),
-                start.string() + ".log"),
-            0);
+  ASSERT_EQ(
+      run(kSteady + " --set run.max_iterations=20 -o " + start.string(), start.string() + ".log"),
+      0);
   const int rc = run(kSteady + " --set numerics.cfl=10 --set run.restart=" +
                          (start / "checkpoint.h5").string() + " -o " + out.string(),
                      out.string() + ".log");
