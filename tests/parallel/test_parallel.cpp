@@ -265,7 +265,8 @@ TEST(FlutterBoundary, MachCaseSetsApplyAtTheirMachNumberOnly) {
           "'flutter.mach_case_set': entry 'x: unsteady.periods=3': 'x' before the colon is not a "
           "Mach number");
   refused("0.6 unsteady.periods=3", "expected MACH: KEY=VALUE");
-  refused("0.7: unsteady.period=3", "overrides at M 0.7: --set: key 'unsteady.period'");
+  refused("0.7: unsteady.period=3",
+          "overrides at M 0.7: --set 'unsteady.period=3': key 'unsteady.period'");
 }
 
 // Forces of a decomposed run against the serial run: 1e-12 relative is the
