@@ -30,8 +30,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
     // coarsens like the grid it comes from.
-    if (opt_.viscous.viscous())
-      throw InputError("viscous flow runs on one rank only (the decomposition covers Euler flow)");
     const int multiple = 1 << (std::max(opt_.mg.levels, 1) - 1);
     decomp_ = std::make_shared<const Decomposition>(grid, par::size(), par::rank(), multiple);
     fine->g = build_geometry(decomp_->local);
@@ -474,7 +472,7 @@ std::string FlowSolver::update_transition(bool geometric) {
   if (!turbulent() || !opt_.viscous.transition.active()) return "";
   if (!geometric) update_auxiliary();
   const std::string d = update_intermittency(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
-                                             opt_.viscous, opt_.bc, geometric);
+                                             opt_.viscous, opt_.bc, geometric, decomp_.get());
   restrict_intermittency_levels();
   return d;
 }

@@ -193,34 +193,41 @@ io::FileData read_field_file(const std::string& path, bool* verified) {
   return d;
 }
 
-WallFaceData gather_wall_faces(FlowSolver& s, const WallFaceData& mine) {
-  const Decomposition& dc = *s.decomposition();
-  const std::vector<int>& keys = halo_wall_keys(s.geometry());
-  const int total = halo_wall_total(s.geometry());
-  constexpr int NV = 6;  // key, x, y, sx, sy, p_w
+std::vector<double> gather_wall_values(const Geometry& g, const std::vector<double>& mine, int nv) {
+  const std::vector<int>& keys = halo_wall_keys(g);
+  const int total = halo_wall_total(g);
   std::vector<double> buf;
-  for (size_t k = 0; k < keys.size(); ++k)
-    for (double v :
-         {static_cast<double>(keys[k]), mine.x[k], mine.y[k], mine.sx[k], mine.sy[k], mine.pw[k]})
-      buf.push_back(v);
-  std::vector<double> all = buf;
-#ifdef OSPREY_HAVE_MPI
-  const int nr = par::size();
-  std::vector<int> counts(nr), displs(nr, 0);
-  int mc = static_cast<int>(buf.size());
-  MPI_Allgather(&mc, 1, MPI_INT, counts.data(), 1, MPI_INT, par::comm());
-  for (int r = 1; r < nr; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-  all.resize(static_cast<size_t>(displs[nr - 1] + counts[nr - 1]));
-  MPI_Allgatherv(buf.data(), mc, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                 par::comm());
-#endif
+  for (size_t k = 0; k < keys.size(); ++k) {
+    buf.push_back(static_cast<double>(keys[k]));
+    for (int v = 0; v < nv; ++v) buf.push_back(mine[k * nv + v]);
+  }
+  const std::vector<double> all = par::all_gather(buf);
+  std::vector<double> out(static_cast<size_t>(total) * nv, 0.0);
+  for (size_t k = 0; k + nv < all.size(); k += nv + 1) {
+    const auto key = static_cast<size_t>(all[k]);
+    for (int v = 0; v < nv; ++v) out[key * nv + v] = all[k + 1 + v];
+  }
+  return out;
+}
+
+WallFaceData gather_wall_faces(FlowSolver& s, const WallFaceData& mine) {
+  return gather_wall_faces(s.geometry(), *s.decomposition(), mine);
+}
+
+WallFaceData gather_wall_faces(const Geometry& g, const Decomposition& dc,
+                               const WallFaceData& mine) {
+  constexpr int NV = 5;  // x, y, sx, sy, p_w
+  std::vector<double> buf;
+  for (size_t k = 0; k < mine.x.size(); ++k)
+    for (double v : {mine.x[k], mine.y[k], mine.sx[k], mine.sy[k], mine.pw[k]}) buf.push_back(v);
+  const std::vector<double> all = gather_wall_values(g, buf, NV);
+  const size_t total = all.size() / NV;
   WallFaceData out;
   out.x.resize(total), out.y.resize(total), out.sx.resize(total), out.sy.resize(total);
   out.pw.resize(total);
-  for (size_t k = 0; k + NV - 1 < all.size(); k += NV) {
-    const auto key = static_cast<size_t>(all[k]);
-    out.x[key] = all[k + 1], out.y[key] = all[k + 2], out.sx[key] = all[k + 3];
-    out.sy[key] = all[k + 4], out.pw[key] = all[k + 5];
+  for (size_t k = 0; k < total; ++k) {
+    out.x[k] = all[NV * k], out.y[k] = all[NV * k + 1], out.sx[k] = all[NV * k + 2];
+    out.sy[k] = all[NV * k + 3], out.pw[k] = all[NV * k + 4];
   }
   // Block, segment and cell of each face, as the serial wall face list runs.
   for (size_t b = 0; b < dc.global.blocks.size(); ++b) {

@@ -37,6 +37,11 @@ io::FileData read_field_file(const std::string& path, bool* verified = nullptr);
 // The wall faces of all ranks in the order and indexing of the undivided grid
 // (block, segment, t of its blocks), on every rank.
 WallFaceData gather_wall_faces(FlowSolver& s, const WallFaceData& mine);
+WallFaceData gather_wall_faces(const Geometry& g, const Decomposition& dc,
+                               const WallFaceData& mine);
+// Per-face values of this rank's wall faces (nv per face, face-list order)
+// for all wall faces of the undivided grid in its order, on every rank.
+std::vector<double> gather_wall_values(const Geometry& g, const std::vector<double>& mine, int nv);
 
 // The state of this rank's pieces from a file of the whole grid.
 void load_state_decomposed(FlowSolver& s, const io::FileData& d, const std::string& file);

@@ -74,7 +74,11 @@ void load_state(FlowSolver& s, const std::string& file) {
 }
 
 void load_state(FlowSolver& s, const io::FileData& d, const std::string& file) {
-  if (s.decomposition()) return load_state_decomposed(s, d, file);  // pieces of the whole grid
+  if (s.decomposition()) {  // pieces of the whole grid
+    load_state_decomposed(s, d, file);
+    load_viscous_state(s, d);
+    return;
+  }
   const Geometry& g = s.geometry();
   if (static_cast<int>(d.blocks.size()) != g.ext.nb)
     throw InputError(file + ": " + std::to_string(d.blocks.size()) + " blocks, the grid has " +
@@ -139,13 +143,14 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
   WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
   // Decomposed: every rank's faces, in the serial order; rank 0 writes.
   if (s.decomposition()) wd = gather_wall_faces(s, wd);
+  // Viscous runs add skin friction, y+ and the boundary-layer integrals
+  // (collective; on rank 0 when decomposed).
+  const ViscousSurface vs = viscous_surface(s);
   // Rank 0 writes; a failure reaches every rank (no rank waits for it later).
   par::root_only([&] {
     const FreeStream fs = s.options().bc.far.fs;
     std::ostringstream os;
     os.precision(10);
-    // Viscous runs add skin friction, y+ and the boundary-layer integrals.
-    const ViscousSurface vs = viscous_surface(s);
     const bool visc = !vs.cf.empty();
     os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "") << "\n";
     double arc = 0;
@@ -161,7 +166,7 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
       os << "\n";
       arc += 0.5 * len;
     }
-  write_file_atomic(path, os.str());
+    write_file_atomic(path, os.str());
   });
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "driver/parallel_outputs.hpp"
+#include "kernels/halo.hpp"
 #include "kernels/transfer.hpp"
 #include "kernels/wall_distance.hpp"
 #include "transition/edge_state.hpp"
@@ -123,9 +125,10 @@ void surface_intermittency(const std::vector<int>& faces, const std::vector<doub
 }  // namespace
 
 std::string update_intermittency(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                                 const ViscousOptions& o, const BoundaryParams& bp,
-                                 bool geometric) {
-  const WallFaceData wd = wall_face_data(g, f, bp);
+                                 const ViscousOptions& o, const BoundaryParams& bp, bool geometric,
+                                 const Decomposition* d) {
+  const WallFaceData wd =
+      d ? gather_wall_faces(g, *d, wall_face_data(g, f, bp)) : wall_face_data(g, f, bp);
   tr::FreeStream fs;
   fs.mach = bp.far.fs.mach;
   fs.reynolds = o.reynolds;
@@ -135,6 +138,27 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
   fs.rho_inf = bp.far.fs.rho;
   auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
   Kokkos::deep_copy(gh, 1.0);
+  // The blocks the wall data indexes: this rank's, or the undivided grid's
+  // (then each rank keeps the cells of its pieces).
+  auto block_ni = [&](int b) { return d ? d->global.blocks[b].ni : g.ext.ni_h(b); };
+  auto block_nj = [&](int b) { return d ? d->global.blocks[b].nj : g.ext.nj_h(b); };
+  auto set_cells = [&](int b, const std::vector<double>& cells) {
+    const int ni = block_ni(b);
+    auto at = [&](int j, int i) {
+      return cells[static_cast<std::size_t>(i) + static_cast<std::size_t>(ni) * j];
+    };
+    if (!d) {
+      for (int j = 0; j < block_nj(b); ++j)
+        for (int i = 0; i < ni; ++i) gh(b, 0, j + NG, i + NG) *= at(j, i);
+      return;
+    }
+    for (const auto& pc : d->part.pieces) {
+      if (pc.rank != d->rank || pc.block != b) continue;
+      for (int j = pc.j0; j < pc.j1; ++j)
+        for (int i = pc.i0; i < pc.i1; ++i)
+          gh(pc.local, 0, j - pc.j0 + NG, i - pc.i0 + NG) *= at(j, i);
+    }
+  };
   std::ostringstream os;
   const std::size_t n = wd.x.size();
   for (std::size_t k0 = 0; k0 < n;) {
@@ -189,12 +213,7 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
     surface_intermittency(up, xi_up, ue_up, x_c, o.transition.xtr_upper, fs, gamma, os, "upper");
     surface_intermittency(lo, xi_lo, ue_lo, x_c, o.transition.xtr_lower, fs, gamma, os, "lower");
     // Faces at the stagnation point itself stay laminar (gamma 0 from the init above).
-    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
-    const std::vector<double> cells = tr::column_intermittency(gamma, wd.t[k0], ni, nj);
-    for (int j = 0; j < nj; ++j)
-      for (int i = 0; i < ni; ++i)
-        gh(b, 0, j + NG, i + NG) *=
-            cells[static_cast<std::size_t>(i) + static_cast<std::size_t>(ni) * j];
+    set_cells(b, tr::column_intermittency(gamma, wd.t[k0], block_ni(b), block_nj(b)));
     os << ";";
     k0 = k1;
   }
@@ -210,6 +229,22 @@ WallForces wall_friction_forces(const Geometry& g, const FlowFields& f, const Vi
   viscous_node_values(g, L.v);
   const WallShear ws = wall_shear(g, L.v, f, o.transport);
   WallForces out;
+  if (g.halo) {
+    // The serial sum, face after face in the undivided grid's order.
+    const std::size_t n = ws.fx.size();
+    Kokkos::View<Real* [3], Layout, MemSpace> terms("friction_terms", n);
+    auto h = Kokkos::create_mirror_view(terms);
+    for (std::size_t k = 0; k < n; ++k) {
+      h(k, 0) = ws.fx[k];
+      h(k, 1) = ws.fy[k];
+      h(k, 2) = (ws.x[k] - xref) * ws.fy[k] - (ws.y[k] - yref) * ws.fx[k];
+    }
+    Kokkos::deep_copy(terms, h);
+    Real tot[3];
+    halo_ordered_wall_sum(g, terms, tot);
+    out.fx = tot[0], out.fy = tot[1], out.mz = tot[2];
+    return out;
+  }
   for (std::size_t k = 0; k < ws.fx.size(); ++k) {
     out.fx += ws.fx[k];
     out.fy += ws.fy[k];

@@ -24,6 +24,10 @@
 #include "kernels/reductions.hpp"
 #include "kernels/turbulence.hpp"
 
+namespace osprey {
+struct Decomposition;  // kernels/halo.hpp
+}
+
 namespace osprey::driver {
 
 enum class FlowModel { Euler, Laminar, RansSa };
@@ -99,14 +103,20 @@ void set_wall_distance(const Geometry& g, const ViscousLevel& L, const Geometry*
 // pressure has no usable stagnation point yet, with the surfaces split at the
 // leading edge (smallest x) and U_e = U_inf. Cells above a wall face take its
 // gamma, wake and other cells 1. Returns a one-line description.
+// On a decomposed level `d` is the decomposition: the wall data of all ranks
+// is gathered (in the undivided grid's order), the intermittency computed for
+// the undivided blocks on every rank and each rank keeps its pieces' cells.
 std::string update_intermittency(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                                 const ViscousOptions& o, const BoundaryParams& bp, bool geometric);
+                                 const ViscousOptions& o, const BoundaryParams& bp, bool geometric,
+                                 const Decomposition* d = nullptr);
 // Volume-weighted restriction of gamma_tr to a coarser level.
 void restrict_intermittency(const Geometry& fine, const ViscousLevel& lf, const Geometry& coarse,
                             const ViscousLevel& lc);
 
 // Viscous force on the walls and its moment about (xref, yref) (positive
-// counter-clockwise), from the current state (boundary conditions applied).
+// counter-clockwise), from the current state (boundary conditions applied);
+// on a decomposed level summed over the ranks in the undivided grid's face
+// order, so that it does not depend on the rank count.
 WallForces wall_friction_forces(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
                                 const ViscousOptions& o, Real xref, Real yref);
 

@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
+#include "driver/parallel_outputs.hpp"
+#include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
 #include "transition/edge_state.hpp"
 
 namespace osprey::driver {
@@ -17,10 +21,54 @@ ViscousSurface viscous_surface(FlowSolver& s) {
   const Geometry& g = s.geometry();
   const FlowFields& f = s.fields();
   const SolverOptions& o = s.options();
-  const WallFaceData wd = wall_face_data(g, f, o.bc);
-  const WallShear ws = wall_shear(g, s.viscous_level().v, f, o.viscous.transport);
-  auto w = Kokkos::create_mirror_view_and_copy(HostSpace(), f.w.view());
-  auto xc = Kokkos::create_mirror_view_and_copy(HostSpace(), g.xc.view());
+  WallFaceData wd = wall_face_data(g, f, o.bc);
+  WallShear ws = wall_shear(g, s.viscous_level().v, f, o.viscous.transport);
+  // The state and centroids along the wall-normal grid lines. Decomposed:
+  // the faces, their shear and the fields of the undivided grid, gathered
+  // (the lines cross the cuts), and the profiles integrated on rank 0.
+  std::function<double(int, int, int, int)> W, XC;
+  std::function<int(int)> block_ni, block_nj;
+  Kokkos::View<Real****, Layout, HostSpace> wh, xh;
+  std::vector<double> wg, xg;
+  std::vector<size_t> off;
+  if (const Decomposition* dc = s.decomposition()) {
+    wd = gather_wall_faces(s, wd);
+    std::vector<double> mine;
+    for (std::size_t k = 0; k < ws.fx.size(); ++k)
+      for (double v : {ws.fx[k], ws.fy[k], ws.rho[k], ws.mu[k], ws.h[k]}) mine.push_back(v);
+    const std::vector<double> all = gather_wall_values(g, mine, 5);
+    const std::size_t n = all.size() / 5;
+    ws.fx.resize(n), ws.fy.resize(n), ws.rho.resize(n), ws.mu.resize(n), ws.h.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      ws.fx[k] = all[5 * k], ws.fy[k] = all[5 * k + 1], ws.rho[k] = all[5 * k + 2];
+      ws.mu[k] = all[5 * k + 3], ws.h[k] = all[5 * k + 4];
+    }
+    wg = gather_field(s, f.w);
+    xg = gather_field(s, g.xc);
+    if (!par::root()) return out;
+    size_t at = 0;
+    for (const auto& b : dc->global.blocks) {
+      off.push_back(at);
+      at += static_cast<size_t>(b.ni) * b.nj;
+    }
+    block_ni = [dc](int b) { return dc->global.blocks[b].ni; };
+    block_nj = [dc](int b) { return dc->global.blocks[b].nj; };
+    W = [&, dc](int b, int v, int j, int i) {
+      const auto& B = dc->global.blocks[b];
+      return wg[4 * off[b] + (static_cast<size_t>(v) * B.nj + j) * B.ni + i];
+    };
+    XC = [&, dc](int b, int v, int j, int i) {
+      const auto& B = dc->global.blocks[b];
+      return xg[2 * off[b] + (static_cast<size_t>(v) * B.nj + j) * B.ni + i];
+    };
+  } else {
+    wh = Kokkos::create_mirror_view_and_copy(HostSpace(), f.w.view());
+    xh = Kokkos::create_mirror_view_and_copy(HostSpace(), g.xc.view());
+    block_ni = [&g](int b) { return g.ext.ni_h(b); };
+    block_nj = [&g](int b) { return g.ext.nj_h(b); };
+    W = [&](int b, int v, int j, int i) { return wh(b, v, j + NG, i + NG); };
+    XC = [&](int b, int v, int j, int i) { return xh(b, v, j + NG, i + NG); };
+  }
   const FreeStream& fs = o.bc.far.fs;
   tr::FreeStream tfs;
   tfs.mach = fs.mach;
@@ -32,7 +80,7 @@ ViscousSurface viscous_surface(FlowSolver& s) {
   const double q_inf = fs.q();
   for (std::size_t k = 0; k < wd.x.size(); ++k) {
     const int b = wd.block[k], sd = wd.side[k], t = wd.t[k];
-    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
+    const int ni = block_ni(b), nj = block_nj(b);
     const double len = std::hypot(wd.sx[k], wd.sy[k]);
     const double nx = -wd.sx[k] / len, ny = -wd.sy[k] / len;  // into the fluid
     double tx = -ny, ty = nx;
@@ -46,10 +94,9 @@ ViscousSurface viscous_surface(FlowSolver& s) {
     for (int l = 0; l < nl; ++l) {
       int j, i;
       interior_cell(sd, t, l, ni, nj, j, i);
-      const double r = w(b, 0, j + NG, i + NG);
-      eta.push_back((xc(b, 0, j + NG, i + NG) - wd.x[k]) * nx +
-                    (xc(b, 1, j + NG, i + NG) - wd.y[k]) * ny);
-      u.push_back((w(b, 1, j + NG, i + NG) * tx + w(b, 2, j + NG, i + NG) * ty) / r);
+      const double r = W(b, 0, j, i);
+      eta.push_back((XC(b, 0, j, i) - wd.x[k]) * nx + (XC(b, 1, j, i) - wd.y[k]) * ny);
+      u.push_back((W(b, 1, j, i) * tx + W(b, 2, j, i) * ty) / r);
       rho.push_back(r);
     }
     int edge = -1;
@@ -126,6 +173,18 @@ void load_viscous_state(FlowSolver& s, const io::FileData& d) {
   // Copies one scalar cell field of the file into `f` (component 0); false
   // when the file does not have it.
   auto load = [&](const char* field, const Field4& f) {
+    if (s.decomposition()) {
+      // The file holds the undivided grid: each rank takes its pieces' cells.
+      std::vector<double> all;
+      for (const io::BlockData& k : d.blocks) {
+        bool found = false;
+        for (auto& [name, vals] : k.cell_fields)
+          if (name == field) all.insert(all.end(), vals.begin(), vals.end()), found = true;
+        if (!found) return false;
+      }
+      scatter_field(s, f, all, std::string("field '") + field + "'");
+      return true;
+    }
     auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), f.view());
     bool any = false;
     for (int b = 0; b < g.ext.nb && b < static_cast<int>(d.blocks.size()); ++b) {
@@ -154,8 +213,10 @@ void load_viscous_state(FlowSolver& s, const io::FileData& d) {
 
 std::optional<double> skin_friction_at(FlowSolver& s, double x) {
   if (!s.viscous()) return std::nullopt;
-  const ViscousSurface vs = viscous_surface(s);
-  const WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  const ViscousSurface vs = viscous_surface(s);  // collective
+  WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
+  if (s.decomposition()) wd = gather_wall_faces(s, wd);
+  if (vs.cf.size() != wd.x.size()) return std::nullopt;  // decomposed: rank 0 has the surface
   std::vector<std::pair<double, double>> pts;
   for (std::size_t k = 0; k < wd.x.size(); ++k)
     if (wd.block[k] == wd.block[0] && wd.seg[k] == wd.seg[0]) pts.emplace_back(wd.x[k], vs.cf[k]);

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "kernels/parallel.hpp"
 #include "kernels/phase_timer.hpp"
+#include "kernels/viscous.hpp"
 
 namespace osprey {
 
@@ -554,18 +555,16 @@ struct LineBackward {
 };
 
 // Runs the tasks of L, each as soon as its carries are there (in priority
-// order among those ready), sending its own carries on at once.
-void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, const Field4& dprime,
-                 const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me,
-                 int level) {
+// order among those ready), sending its own carries on at once. `fwd` and
+// `bwd` are the forward and backward functors of the line system (indexed by
+// local segment), which read and write the carries cin / cout of L (NVAR + 1
+// values per segment: c' and d', or the first value of the part after).
+template <class Fwd, class Bwd>
+void run_line_tasks(const Lines& L, const Fwd& fwd, const Bwd& bwd, const char* fname,
+                    const char* bname, int me, int level) {
   if (L.tasks.empty()) return;
   prof::Scope timer(L.jdir ? "lines_j" : "lines_i", level);
   constexpr int NC = NVAR + 1;
-  const LineSegments seg{L.b, L.fixed, L.start, L.dir, L.count, L.first, L.last};
-  const LineForward<true> fwd_j{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout};
-  const LineForward<false> fwd_i{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout};
-  const LineBackward<true> bwd_j{seg, res, dprime, cprime, L.cin, L.cout};
-  const LineBackward<false> bwd_i{seg, res, dprime, cprime, L.cin, L.cout};
   const size_t nm = L.msgs.size();
   std::vector<std::vector<Real>> buf(nm);
   std::vector<char> arrived(nm, 0);
@@ -605,14 +604,10 @@ void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, c
     if (!t.in.empty()) Kokkos::deep_copy(L.cin, L.cin_h);
     const Kokkos::RangePolicy<ExecSpace> range(t.seg0, t.seg1);
     prof::Scope tk(t.backward ? "line_kernel_b" : "line_kernel_f", level);
-    if (t.backward && L.jdir)
-      Kokkos::parallel_for("residual_smoothing_lines_backward_j", range, bwd_j);
-    else if (t.backward)
-      Kokkos::parallel_for("residual_smoothing_lines_backward_i", range, bwd_i);
-    else if (L.jdir)
-      Kokkos::parallel_for("residual_smoothing_lines_forward_j", range, fwd_j);
+    if (t.backward)
+      Kokkos::parallel_for(bname, range, bwd);
     else
-      Kokkos::parallel_for("residual_smoothing_lines_forward_i", range, fwd_i);
+      Kokkos::parallel_for(fname, range, fwd);
     tk.stop();
     if (t.out.empty()) return;
     Kokkos::deep_copy(L.cout_h, L.cout);  // fences
@@ -850,14 +845,20 @@ void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int
   phase_geometry(plan->jcut, g, me, lev);
 }
 
-void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
+void halo_exchange(const Geometry& g, const Field4& w, int nvar, Corners corners) {
   if (!g.halo) return;
   const HaloPlan& h = *g.halo;
   prof::Scope t("halo_exchange", h.level);
   Kokkos::fence();
+  auto corner_rule = [&] {
+    if (corners == Corners::Copy)
+      fill_scalar_corners(g, w);
+    else
+      fill_corner_ghosts(g, w, nvar);
+  };
   if (!h.one_round_icut) {
     phase_field(h.conn, w, nvar, h.rank, h.level);
-    fill_corner_ghosts(g, w, nvar);
+    corner_rule();
     phase_field(h.icut, w, nvar, h.rank, h.level);
     phase_field(h.jcut, w, nvar, h.rank, h.level);
     return;
@@ -874,7 +875,7 @@ void halo_exchange(const Geometry& g, const Field4& w, int nvar) {
   if (with_j) post_buffers(h.jcut, nvar, h.jcut.sbuf, h.jcut.rbuf, h.rank, 74, tc);
   complete_buffers(h.conn.rbuf, ta, h.level);
   unpack_field(h.conn, w, nvar);
-  fill_corner_ghosts(g, w, nvar);
+  corner_rule();
   complete_buffers(h.icut.rbuf, tb, h.level);
   unpack_field(h.icut, w, nvar);
   if (with_j) {
@@ -899,17 +900,7 @@ void halo_ordered_wall_sum(const Geometry& g,
     mine[4 * k] = h.wall_key[k];
     for (int c = 0; c < 3; ++c) mine[4 * k + 1 + c] = t(k, c);
   }
-  std::vector<Real> all = mine;
-#ifdef OSPREY_HAVE_MPI
-  const int nr = par::size();
-  std::vector<int> counts(nr), displs(nr, 0);
-  int mc = static_cast<int>(mine.size());
-  MPI_Allgather(&mc, 1, MPI_INT, counts.data(), 1, MPI_INT, par::comm());
-  for (int r = 1; r < nr; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-  all.resize(static_cast<size_t>(displs[nr - 1] + counts[nr - 1]));
-  MPI_Allgatherv(mine.data(), mc, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                 par::comm());
-#endif
+  const std::vector<Real> all = par::all_gather(mine);
   std::vector<Real> ordered(3 * static_cast<size_t>(h.wall_total), 0.0);
   for (size_t k = 0; k + 3 < all.size(); k += 4) {
     const int key = static_cast<int>(all[k]);
@@ -925,6 +916,144 @@ const std::vector<int>& halo_wall_keys(const Geometry& g) {
 }
 int halo_wall_total(const Geometry& g) {
   return g.halo->wall_total;
+}
+
+namespace {
+
+// The residual smoothing's tridiagonal systems along the lines of L.
+void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, const Field4& dprime,
+                 const Field3& cprime, const Field3& lam_this, const Field3& lam_other, int me,
+                 int level) {
+  const LineSegments seg{L.b, L.fixed, L.start, L.dir, L.count, L.first, L.last};
+  if (L.jdir)
+    run_line_tasks(L, LineForward<true>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
+                   LineBackward<true>{seg, res, dprime, cprime, L.cin, L.cout},
+                   "residual_smoothing_lines_forward_j", "residual_smoothing_lines_backward_j", me,
+                   level);
+  else
+    run_line_tasks(L, LineForward<false>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
+                   LineBackward<false>{seg, res, dprime, cprime, L.cin, L.cout},
+                   "residual_smoothing_lines_forward_i", "residual_smoothing_lines_backward_i", me,
+                   level);
+}
+
+}  // namespace
+
+namespace {
+
+// The Spalart-Allmaras backward-Euler system (turbulence.cpp,
+// sa_implicit_update): diagonal vol / (ratio dt) + lhs_1, neighbours lhs_0 /
+// lhs_2 along j and lhs_3 / lhs_4 along i; rhs -R on the j pass, D y on the
+// i pass of the approximate factorisation.
+struct SaSystem {
+  Field4 nt, res, lhs, tmp;
+  Field3 dt, vol;
+  Real ratio;
+  bool neg, adi;
+  KOKKOS_INLINE_FUNCTION Real dia(int b, int j, int i) const {
+    return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
+  }
+  // The solution x of cell (j, i): y of the j pass (tmp 2) before an i pass,
+  // else the update of rho nu~ (clipped at 0 for the standard model).
+  template <bool JDir>
+  KOKKOS_INLINE_FUNCTION void store(int b, int j, int i, Real x) const {
+    if (JDir && adi) {
+      tmp(b, 2, j, i) = x;
+      return;
+    }
+    const Real v = nt(b, 0, j, i) + x;
+    nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+  }
+};
+
+// Back substitution of a part from the first value `x` of the part after.
+template <bool JDir>
+KOKKOS_INLINE_FUNCTION Real sa_backward_part(const SaSystem& s, const LinePart& p, Real x) {
+  for (int k = p.n - 1; k >= 0; --k) {
+    int j, i;
+    p.at<JDir>(k, j, i);
+    x = s.tmp(p.b, 1, j, i) - s.tmp(p.b, 0, j, i) * x;
+    s.store<JDir>(p.b, j, i, x);
+  }
+  return x;
+}
+
+// The forward sweep of sa_implicit_update over a task's segments, in the
+// order and arithmetic of the undivided line (a part walking down a column,
+// dir = -1, the partner column of a joined line, has its neighbours swapped),
+// then the back substitution of segments that end their line.
+template <bool JDir>
+struct SaLineForward {
+  SaSystem s;
+  LineSegments seg;
+  Kokkos::View<Real*, Layout, MemSpace> cin, cout;
+  static constexpr int NC = NVAR + 1;
+  KOKKOS_INLINE_FUNCTION void operator()(int sg) const {
+    const LinePart p = seg.part(sg);
+    const bool f = seg.first(sg) != 0, l = seg.last(sg) != 0;
+    Real cp = f ? 0.0 : cin(sg * NC), dp = f ? 0.0 : cin(sg * NC + 1);
+    for (int k = 0; k < p.n; ++k) {
+      int j, i;
+      p.at<JDir>(k, j, i);
+      const int b = p.b;
+      Real a, c;
+      if (JDir) {
+        const Real lo = s.lhs(b, 0, j, i), hi = s.lhs(b, 2, j, i);
+        a = p.dir > 0 ? lo : hi;
+        c = p.dir > 0 ? hi : lo;
+      } else {
+        a = s.lhs(b, 3, j, i);
+        c = s.lhs(b, 4, j, i);
+      }
+      if (f && k == 0) a = 0.0;
+      if (l && k == p.n - 1) c = 0.0;
+      const Real d = s.dia(b, j, i);
+      const Real m = d - a * cp;
+      cp = c / m;
+      dp = ((JDir ? -s.res(b, 0, j, i) : d * s.tmp(b, 2, j, i)) - a * dp) / m;
+      s.tmp(b, 0, j, i) = cp;
+      s.tmp(b, 1, j, i) = dp;
+    }
+    if (!l) {
+      cout(sg * NC) = cp;
+      cout(sg * NC + 1) = dp;
+      return;
+    }
+    cout(sg * NC + 1) = sa_backward_part<JDir>(s, p, 0.0);
+  }
+};
+
+template <bool JDir>
+struct SaLineBackward {
+  SaSystem s;
+  LineSegments seg;
+  Kokkos::View<Real*, Layout, MemSpace> cin, cout;
+  static constexpr int NC = NVAR + 1;
+  KOKKOS_INLINE_FUNCTION void operator()(int sg) const {
+    if (seg.last(sg) != 0) return;
+    cout(sg * NC + 1) = sa_backward_part<JDir>(s, seg.part(sg), cin(sg * NC + 1));
+  }
+};
+
+}  // namespace
+
+void halo_sa_line_update(const Geometry& g, const Field4& nt, const Field4& res, const Field4& lhs,
+                         const Field4& tmp, const Field3& dt, Real ratio, bool negative,
+                         bool adi) {
+  const HaloPlan& h = *g.halo;
+  Kokkos::fence();
+  const SaSystem s{nt, res, lhs, tmp, dt, g.vol, ratio, negative, adi};
+  const Lines& J = h.jlines;
+  const LineSegments sj{J.b, J.fixed, J.start, J.dir, J.count, J.first, J.last};
+  run_line_tasks(J, SaLineForward<true>{s, sj, J.cin, J.cout},
+                 SaLineBackward<true>{s, sj, J.cin, J.cout}, "sa_line_implicit_j_forward",
+                 "sa_line_implicit_j_backward", h.rank, h.level);
+  if (!adi) return;
+  const Lines& I = h.ilines;
+  const LineSegments si{I.b, I.fixed, I.start, I.dir, I.count, I.first, I.last};
+  run_line_tasks(I, SaLineForward<false>{s, si, I.cin, I.cout},
+                 SaLineBackward<false>{s, si, I.cin, I.cout}, "sa_line_implicit_i_forward",
+                 "sa_line_implicit_i_backward", h.rank, h.level);
 }
 
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp) {

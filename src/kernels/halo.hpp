@@ -46,9 +46,15 @@ struct HaloPlan;  // halo.cpp
 // coarsening), attaches it to g and fills the ghost geometry across halos.
 void attach_halo(Geometry& g, const std::shared_ptr<const Decomposition>& d, int level);
 
+// How the corner ghosts of a block are filled between the phases: the
+// extrapolation of the state (fill_corner_ghosts) or the copy of the side
+// ghost of scalars (fill_scalar_ghosts, viscous.hpp).
+enum class Corners { Extrapolate, Copy };
+
 // Ghost exchange of a cell field (no-op without a plan): after the local
 // boundary conditions of every piece.
-void halo_exchange(const Geometry& g, const Field4& w, int nvar);
+void halo_exchange(const Geometry& g, const Field4& w, int nvar,
+                   Corners corners = Corners::Extrapolate);
 
 // Sum over all ranks of per-wall-face terms (n faces x 3, this rank's wall
 // face list of the level) in the face order of the undivided grid, one term
@@ -65,5 +71,12 @@ int halo_wall_total(const Geometry& g);
 
 // Residual smoothing along the global lines (smooth_residual on a decomposed level).
 void halo_smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingParams& sp);
+
+// The Spalart-Allmaras line-implicit update (sa_implicit_update) on a
+// decomposed level: the j lines (joined through the C-grid wake cut, as the
+// undivided grid's) and, with `adi`, the i lines, solved through the cuts by
+// the same pipeline, bitwise as on one rank.
+void halo_sa_line_update(const Geometry& g, const Field4& nt, const Field4& res, const Field4& lhs,
+                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi);
 
 }  // namespace osprey

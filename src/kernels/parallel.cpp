@@ -78,6 +78,18 @@ std::vector<double> gather_to_root(const std::vector<double>& mine, std::vector<
   if (counts) *counts = cnt;
   return all;
 }
+std::vector<double> all_gather(const std::vector<double>& mine) {
+  const int n = size();
+  if (n == 1) return mine;
+  std::vector<int> cnt(n, 0), displs(n, 0);
+  int mc = static_cast<int>(mine.size());
+  MPI_Allgather(&mc, 1, MPI_INT, cnt.data(), 1, MPI_INT, comm());
+  for (int r = 1; r < n; ++r) displs[r] = displs[r - 1] + cnt[r - 1];
+  std::vector<double> all(static_cast<size_t>(displs[n - 1]) + cnt[n - 1]);
+  MPI_Allgatherv(mine.data(), mc, MPI_DOUBLE, all.data(), cnt.data(), displs.data(), MPI_DOUBLE,
+                 comm());
+  return all;
+}
 void broadcast(std::string& s) {
   if (size() == 1) return;
   unsigned long long len = s.size();
@@ -109,6 +121,9 @@ int max(int v) {
 }
 std::vector<double> gather_to_root(const std::vector<double>& mine, std::vector<int>* counts) {
   if (counts) *counts = {static_cast<int>(mine.size())};
+  return mine;
+}
+std::vector<double> all_gather(const std::vector<double>& mine) {
   return mine;
 }
 void broadcast(std::string&) {}

@@ -33,6 +33,8 @@ int max(int v);
 // (`counts`: how many came from each rank); the other ranks get nothing.
 std::vector<double> gather_to_root(const std::vector<double>& mine,
                                    std::vector<int>* counts = nullptr);
+// The values of every rank one after the other in rank order, on every rank.
+std::vector<double> all_gather(const std::vector<double>& mine);
 // Rank 0's string on every rank.
 void broadcast(std::string& s);
 

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "kernels/halo.hpp"
+#include "kernels/parallel.hpp"
 #include "kernels/reductions.hpp"
 
 namespace osprey {
@@ -189,6 +191,7 @@ void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const Turbul
   fill(g.bc.farfield, 3);
   apply_connections(g, nt, 1);
   fill_corner_ghosts(g, nt, 1);
+  halo_exchange(g, nt, 1);  // decomposed levels: cuts and connections across pieces
 }
 
 void sa_eddy_viscosity(const Geometry& g, const ViscousFields& v, const TurbulenceFields& t,
@@ -235,14 +238,17 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   // residual smoothing: the wake cells on either side of the cut are coupled
   // mostly to each other (thin cells, normal diffusion), and lagging that
   // neighbour turns their update into a Jacobi iteration with a factor near 1
-  // (the SA residual then stalls there). Decomposed levels keep the lagged
-  // neighbour (RANS runs on one rank; docs/parallel.md).
+  // (the SA residual then stalls there). A decomposed level solves the same
+  // lines through its cuts (halo.hpp).
+  if (g.halo) {
+    halo_sa_line_update(g, nt, res, lhs, tmp, dt, ratio, neg, adi);
+    return;
+  }
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
-  const bool join = !g.halo;
   for_each_line(
       "sa_line_implicit_j", g.ext.nb, g.ext.ni_max, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;
-        const int bd = join ? pb(b, i) : -1, id = join ? pc(b, i) : -1;
+        const int bd = pb(b, i), id = pc(b, i);
         if (bd >= 0 && !(b < bd || (b == bd && i < id))) return;  // the partner solves it
         const int njd = bd >= 0 ? nj(bd) : 0, n = njd + nj(b);
         // Line position k: down the partner column (j = njd-1 .. 0), then up (b, i).
@@ -329,6 +335,10 @@ Real sa_residual_norm(const Geometry& g, const TurbulenceFields& t) {
       s);
   long n = 0;
   for (int b = 0; b < g.ext.nb; ++b) n += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
+  if (g.halo) {  // decomposed: over all ranks
+    s = par::sum(s);
+    n = par::sum(n);
+  }
   return std::sqrt(s / static_cast<Real>(n));
 }
 

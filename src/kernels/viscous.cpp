@@ -2,6 +2,8 @@
 // fluxes, the viscous time step, scalar ghost cells and the wall shear.
 #include "kernels/viscous.hpp"
 
+#include "kernels/halo.hpp"
+
 namespace osprey {
 namespace {
 
@@ -174,6 +176,12 @@ void fill_scalar_ghosts(const Geometry& g, const Field4& s) {
         });
   }
   apply_connections(g, s, 1);
+  fill_scalar_corners(g, s);
+  halo_exchange(g, s, 1, Corners::Copy);  // decomposed levels: cuts and connections
+}
+
+void fill_scalar_corners(const Geometry& g, const Field4& s) {
+  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   for_each_cell(
       "scalar_ghosts_corners", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         const bool io = i < 0 || i >= ni(b), jo = j < 0 || j >= nj(b);

@@ -170,6 +170,8 @@ void viscous_local_time_step(const Geometry& g, const FlowFields& f, const Visco
 // across physical boundaries, the donor across connections, the nearest side
 // ghost in corners.
 void fill_scalar_ghosts(const Geometry& g, const Field4& s);
+// The corner rule of fill_scalar_ghosts alone: the nearest side ghost.
+void fill_scalar_corners(const Geometry& g, const Field4& s);
 
 // Per wall face (face-list order): the viscous traction on the body, the wall
 // density and viscosity, and the first-cell height (the distance from the
