@@ -513,3 +513,88 @@ TEST(Faults, DivergenceOnTwoRanksNamesTheSerialCell) {
   }
   EXPECT_EQ(where[0], where[1]);
 }
+
+// --- viscous and RANS-SA on several ranks (issue 25) -------------------------
+
+namespace {
+
+// surface.csv, history.csv (without its wall-clock column) and summary.json's
+// forces of an `osprey run` on n ranks.
+struct RunFiles {
+  std::string surface, history;
+  nlohmann::json summary;
+};
+RunFiles run_on(int n, const std::string& args, const fs::path& out, const std::string& env = "") {
+  EXPECT_EQ(mpirun_limited(n, "run " + args + " -q -o " + out.string(), out.string() + ".log", env),
+            0)
+      << slurp(out.string() + ".log");
+  RunFiles r;
+  r.surface = slurp(out / "surface.csv");
+  std::istringstream in(slurp(out / "history.csv"));
+  for (std::string line; std::getline(in, line);) {
+    const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    r.history += line.substr(0, b) + line.substr(c) + "\n";
+  }
+  r.summary = summary(out);
+  return r;
+}
+
+const std::string kRansCase = kInputs +
+                              "rae2822_case9_sa.toml --set grid.cells_airfoil=64 --set "
+                              "grid.cells_wake=16 --set grid.cells_normal=32 --set grid.levels=2 "
+                              "--set multigrid.levels=2 --set run.max_iterations=12 --set "
+                              "run.residual_drop=20 --set output.plots=false";
+
+}  // namespace
+
+// RANS-SA with forced transition (RAE 2822 case 9, coarse): on 2, 3 and 4
+// ranks, with cuts along i and along j (the SA lines and the wall-normal
+// viscous stencil cross them), the surface (C_p, C_f, y+, delta*, theta),
+// every residual of history.csv and the forces equal the 1-rank run bit for
+// bit (1e-12 is the requirement); a checkpoint restarts on another rank count
+// to the same continuation. A laminar flat plate and a forced-pitch RANS run
+// (dual time, SA with its BDF2 history) likewise.
+TEST(Viscous, RansRankIndependentAndRestartsAcrossRankCounts) {
+  const fs::path one = scratch("rans1");
+  const RunFiles ref = run_on(1, kRansCase, one);
+  for (const auto& [n, env] : {std::pair<int, std::string>{2, ""},
+                               {3, ""},
+                               {2, "OSPREY_PIECES_J=2"},
+                               {4, "OSPREY_PIECES_J=2"}}) {
+    const fs::path o = scratch("rans" + std::to_string(n) + (env.empty() ? "" : "j"));
+    const RunFiles r = run_on(n, kRansCase, o, env);
+    EXPECT_EQ(r.surface, ref.surface) << n << " ranks " << env;
+    EXPECT_EQ(r.history, ref.history) << n << " ranks " << env;
+    for (const char* k : {"cl", "cd", "cm", "cd_friction"}) {
+      EXPECT_LE(rel(ref.summary[k].get<double>(), r.summary[k].get<double>()), 1e-12) << k;
+      EXPECT_EQ(ref.summary[k], r.summary[k]) << n << " ranks " << env << ": " << k;
+    }
+  }
+  // Restarts: 12 more cycles from the 1-rank checkpoint, on 1 and on 3 ranks.
+  const std::string more = kRansCase + " --set run.restart=" + (one / "checkpoint.h5").string();
+  const RunFiles a = run_on(1, more, scratch("rans_rest1"));
+  const RunFiles b = run_on(3, more, scratch("rans_rest3"));
+  EXPECT_EQ(a.surface, b.surface);
+  EXPECT_EQ(a.summary["cl"], b.summary["cl"]);
+  EXPECT_EQ(a.summary["iterations"].get<long>(), 24);
+
+  const std::string plate = kInputs +
+                            "flatplate_laminar.toml --set run.max_iterations=15 --set "
+                            "run.residual_drop=20 --set output.plots=false";
+  EXPECT_EQ(run_on(1, plate, scratch("plate1")).surface,
+            run_on(2, plate, scratch("plate2")).surface);
+
+  const std::string ct5 = "run " + kInputs +
+                          "naca0012_ct5_sa.toml --set grid.cells_airfoil=64 --set "
+                          "grid.cells_wake=16 --set grid.cells_normal=32 --set grid.levels=2 "
+                          "--set multigrid.levels=2 --set run.max_iterations=30 --set "
+                          "unsteady.steps_per_period=16 --set unsteady.periods=0.25 --set "
+                          "unsteady.inner_max=6 --set output.plots=false -q -o ";
+  const fs::path u1 = scratch("ct5sa1"), u2 = scratch("ct5sa2");
+  ASSERT_EQ(mpirun_limited(1, ct5 + u1.string(), u1.string() + ".log"), 0)
+      << slurp(u1.string() + ".log");
+  ASSERT_EQ(mpirun_limited(2, ct5 + u2.string(), u2.string() + ".log"), 0)
+      << slurp(u2.string() + ".log");
+  for (const char* f : {"response.csv", "steps.csv", "checkpoint.bin"})
+    EXPECT_EQ(slurp(u1 / f), slurp(u2 / f)) << f;
+}
