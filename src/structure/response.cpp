@@ -29,6 +29,16 @@ std::vector<std::string> split(const std::string& line) {
   return f;
 }
 
+// The shortest %g text (12 to 17 digits) that reads back as `v`.
+std::string exact_text(double v) {
+  char b[40];
+  for (int prec = 12; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+
 bool all_nan(const std::vector<double>& v) {
   for (double x : v)
     if (!std::isnan(x)) return false;
@@ -63,9 +73,11 @@ std::string response_csv_text(const ResponseSeries& r) {
     double l1 = r.has_loads ? r.cl[i] : nan, l2 = r.has_loads ? r.cm[i] : nan,
            l3 = r.has_loads ? r.cd[i] : nan;
     // 12 significant digits: far below any physical resolution, and a fitted
-    // growth rate survives the round trip to ~1e-10 relative.
-    std::snprintf(buf, sizeof buf, "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", r.tau[i],
-                  r.h_over_b[i], r.alpha_deg[i], e1, e2, l1, l2, l3);
+    // growth rate survives the round trip to ~1e-10 relative. tau gets the
+    // digits that read back exactly: at 12, times closer than 1e-12 relative
+    // merge and the file would not read back (times must increase strictly).
+    std::snprintf(buf, sizeof buf, "%s,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                  exact_text(r.tau[i]).c_str(), r.h_over_b[i], r.alpha_deg[i], e1, e2, l1, l2, l3);
     out += buf;
   }
   return out;

@@ -161,8 +161,8 @@ osprey_add_fuzz_target(surface_csv
 osprey_add_fuzz_target(response_csv READERS src/structure/response.cpp LIBS osprey_structure)
 
 # The defects the fuzz targets found, as unit tests.
-osprey_add_test(NAME reader_regressions SOURCES test_reader_regressions.cpp LIBS osprey_mesh
-                LABELS unit TIMEOUT 60)
+osprey_add_test(NAME reader_regressions SOURCES test_reader_regressions.cpp
+                LIBS osprey_mesh osprey_structure LABELS unit TIMEOUT 60)
 
 # The input errors the command line must give (exit code 2, the key and the
 # --set argument named, case.name kept inside out/).

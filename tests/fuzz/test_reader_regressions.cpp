@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "mesh/plot3d.hpp"
+#include "structure/response.hpp"
 
 namespace fs = std::filesystem;
 using namespace osprey;
@@ -82,4 +83,16 @@ TEST(Plot3dReader, UnformattedDimensionsMustFitTheRecord) {
   put_u32(s, 16);
   const std::string m = error_of(write("huge.x", s));
   EXPECT_NE(m.find("cannot hold them"), std::string::npos) << m;
+}
+
+// response.csv (osprey analyze and run write it) had tau at 12 digits: times
+// closer than that merged and the file did not read back.
+TEST(ResponseCsv, TheWrittenFileReadsBackWithCloseTimes) {
+  const std::string text =
+      "tau,h_over_b,alpha_deg\n1.0000000000001,0,1\n1.0000000000002,0.1,-1\n"
+      "1.0000000000003,0,1\n";
+  const structure::ResponseSeries r = structure::parse_response_csv(text, "in.csv");
+  const structure::ResponseSeries back =
+      structure::parse_response_csv(structure::response_csv_text(r), "written.csv");
+  EXPECT_EQ(back.tau, r.tau);
 }
