@@ -274,10 +274,13 @@ OptValue convert(const std::string& src, const OptionSpec& s, const toml::node& 
 // recursion, one level per part: some 60 000 parts (a 120 KB line) overflow
 // the stack. Osprey's keys have two parts; a line whose keys have more than
 // kMaxKeyDots dots is refused before toml++ sees it. The scan skips comments
-// and strings and leaves the one decimal point of a number (1.5, 07:32:00.5).
+// and strings and leaves the one decimal point of a number (1.5, 07:32:00.5);
+// a line is enough, since TOML keys and inline tables do not span lines.
 constexpr int kMaxKeyDots = 64;
 
-void check_key_depth(const std::string& text, const std::string& name) {
+}  // namespace
+
+void check_toml_key_depth(const std::string& text, const std::string& name) {
   auto digit = [](char c) { return c >= '0' && c <= '9'; };
   int line = 1, dots = 0, token_dots = 0;
   char token_first = 0;
@@ -320,6 +323,8 @@ void check_key_depth(const std::string& text, const std::string& name) {
     }
   }
 }
+
+namespace {
 
 // Flattens a TOML table to dotted keys; sub-tables become prefixes.
 void flatten(const toml::table& t, const std::string& prefix,
@@ -439,7 +444,7 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
   // culprits, so source() names them too (origin() tells each key's).
   for (size_t k = 0; k < overrides.size(); ++k)
     c.source_ += (k == 0 ? " with " : " ") + set_arg(overrides[k]);
-  check_key_depth(text, name);
+  check_toml_key_depth(text, name);
   toml::table tbl;
   try {
     tbl = toml::parse(text, name);
@@ -479,7 +484,7 @@ Config Config::parse(const Schema& schema, const std::string& text, const std::s
     if (eq == std::string::npos || eq == 0)
       throw InputError(set_arg(o) + ": expected section.key=value");
     std::string key = o.substr(0, eq), val = o.substr(eq + 1);
-    check_key_depth(val, set_arg(o));
+    check_toml_key_depth(val, set_arg(o));
     toml::table t;
     try {
       t = toml::parse("v = " + val);

@@ -100,6 +100,12 @@ class OptionBuilder {
   OptionSpec& s_;
 };
 
+// Refuses (InputError "name:line: ...") TOML text whose keys have more than 65
+// dotted parts: toml++ 3.3 parses them by recursion and overflows the stack
+// (a segfault) at some 60 000. Config::parse calls it; code that hands other
+// TOML to toml++ itself should too.
+void check_toml_key_depth(const std::string& text, const std::string& name);
+
 class Schema {
  public:
   // Sections are documented once; options belong to the section of their key prefix.
