@@ -29,6 +29,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "driver/commands.hpp"
 #include "driver/ensemble.hpp"
@@ -110,6 +111,9 @@ void flatten(const toml::table& t, const std::string& prefix,
 SweepPlan read_plan(const SweepArgs& a) {
   toml::table t;
   try {
+    // toml++ recurses once per dotted key part: a key of tens of thousands of
+    // parts overflows the stack (tests/fuzz/README.md); refused before it.
+    check_toml_key_depth(read_file_bytes(a.file), a.file);
     t = toml::parse_file(a.file);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;

@@ -177,6 +177,9 @@ void put_series(StateWriter& w, const std::string& key, const std::vector<double
 
 std::vector<double> get_series(StateReader& r, const std::string& key) {
   const long long n = r.integer(key + ".n");
+  if (n < 0 || static_cast<unsigned long long>(n) > r.remaining())
+    throw InputError(r.what() + ": damaged (the series '" + key + "' has " + std::to_string(n) +
+                     " values, " + std::to_string(r.remaining()) + " are left)");
   std::vector<double> v(static_cast<size_t>(n));
   for (auto& x : v) x = r.real(key);
   return v;
@@ -209,6 +212,15 @@ ResponseSeries read_response_state(StateReader& r) {
   s.cl = get_series(r, "cl");
   s.cm = get_series(r, "cm");
   s.cd = get_series(r, "cd");
+  // One sample per step in every series the record has.
+  const size_t n = s.tau.size();
+  auto fits = [&](const std::vector<double>& v, bool optional) {
+    return v.size() == n || (optional && v.empty());
+  };
+  if (!fits(s.h_over_b, false) || !fits(s.alpha_deg, false) || !fits(s.eta1, !s.has_eta) ||
+      !fits(s.eta2, !s.has_eta) || !fits(s.cl, !s.has_loads) || !fits(s.cm, !s.has_loads) ||
+      !fits(s.cd, !s.has_loads))
+    throw InputError(r.what() + ": damaged (the response series have different lengths)");
   return s;
 }
 

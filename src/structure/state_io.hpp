@@ -26,6 +26,10 @@ class StateReader {
   double real(const std::string& key);
   long long integer(const std::string& key);
   std::string word(const std::string& key);
+  // Key-value pairs left to read (a count read from the file is checked
+  // against it before anything is sized by it).
+  size_t remaining() const { return (tokens_.size() - pos_) / 2; }
+  const std::string& what() const { return what_; }
 
  private:
   std::string next(const std::string& key);
