@@ -105,14 +105,27 @@ KOKKOS_INLINE_FUNCTION SaSource sa_source(const SaConstants& c, Real rho, Real n
                                         : omega + omega * (c.c2 * c.c2 * omega + c.c3 * sbar) /
                                                       ((c.c3 - 2.0 * c.c2) * omega - sbar);
   Real r = 10.0;
-  if (st > 0.0) r = kmath::fmin(nut / (st * k2d2), 10.0);
-  const Real g = r + c.cw2 * (r * r * r * r * r * r - r);
+  bool r_free = false;  // r below its cap: r grows with nu~
+  if (st > 0.0) {
+    r = nut / (st * k2d2);
+    r_free = r < 10.0;
+    r = kmath::fmin(r, 10.0);
+  }
+  const Real r5 = r * r * r * r * r;
+  const Real g = r + c.cw2 * (r5 * r - r);
   const Real g6 = g * g * g * g * g * g, cw36 = c.cw3 * c.cw3 * c.cw3 * c.cw3 * c.cw3 * c.cw3;
   const Real fw = g * kmath::pow((1.0 + cw36) / (g6 + cw36), 1.0 / 6.0);
   const Real ft2 = c.ct3 * kmath::exp(-c.ct4 * chi * chi);
   const Real pc = c.cb1 * (1.0 - ft2) * st;                                      // P / nu~
   const Real dc = (c.cw1() * fw - c.cb1 * ft2 / (c.kappa * c.kappa)) / (d * d);  // D / nu~^2
-  const Real jac = kmath::fmax(0.0, 2.0 * dc * nut) + kmath::fmax(0.0, -pc);
+  // d fw / d r (g >= 0): fw / g cw3^6 / (g^6 + cw3^6) d g / d r, and
+  // d r / d nu~ = r / nu~ at fixed S~: with r < 1, fw ~ r ~ nu~ and the
+  // destruction grows like nu~^3, 1.5 times the 2 D / nu~ of fixed fw
+  // (docs/viscous.md: without it the implicit update overshoots near the wall).
+  const Real dfw =
+      r_free && g > 0.0 ? fw / g * cw36 / (g6 + cw36) * (1.0 + c.cw2 * (6.0 * r5 - 1.0)) : 0.0;
+  const Real jac =
+      kmath::fmax(0.0, 2.0 * dc * nut + c.cw1() * dfw * r * nut / (d * d)) + kmath::fmax(0.0, -pc);
   return {rho * (pc * nut - dc * nut * nut), jac};
 }
 

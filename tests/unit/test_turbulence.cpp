@@ -53,6 +53,37 @@ TEST(SpalartAllmaras, SourceMatchesHandComputation) {
   EXPECT_NEAR(sa_diffusivity(c, 1e-5, chi * 1e-5), 1e-5 + chi * 1e-5 * fn, 1e-18);
 }
 
+// The implicit operator's source part is -d(P - D)/d nu~ of the destruction
+// (production grows with nu~ here and is left out): D = cw1 fw(r) nu~^2 / d^2
+// with r = nu~ / (S~ kappa^2 d^2), so jac = 2 D / nu~ + cw1 nu~^2 / d^2
+// dfw/dr r / nu~ at fixed S~. The state: chi = 1000 (ft2 = 0, fv2 ~ 1e-3, so
+// S~ = Omega (1 + 5e-4) barely moves with nu~) and r = 0.5, where fw ~ r and
+// D ~ nu~^3: the derivative is 1.5 times 2 D / nu~ (the operator without
+// dfw/dr, which let the update overshoot, docs/viscous.md). Expected: the
+// central difference of -(P - D) plus the production's own derivative
+// (cb1 d(S~ nu~)/d nu~, from the TMR formulas); the one term jac leaves out,
+// r's dependence on S~, is of relative size (S~ - Omega) / Omega = 5e-4.
+TEST(SpalartAllmaras, DestructionJacobianIsItsDerivative) {
+  const SaConstants c;
+  const double rho = 1.0, nu = 1e-8, nut = 1e-5, om = 100.0;
+  const double d = std::sqrt(2.0 * nut / om) / c.kappa;  // r = 0.5 at S~ = Omega
+  auto st = [&](double n) {
+    const double chi = n / nu;
+    const double fv2 = 1.0 - chi / (1.0 + chi * sa_fv1(c, chi));
+    return om + n * fv2 / (c.kappa * c.kappa * d * d);
+  };
+  auto minus_source = [&](double n) { return -sa_source(c, rho, n, nu, om, d).s / rho; };
+  const double h = 1e-4 * nut;
+  const double fd = (minus_source(nut + h) - minus_source(nut - h)) / (2.0 * h);
+  const double prod = c.cb1 * (st(nut + h) * (nut + h) - st(nut - h) * (nut - h)) / (2.0 * h);
+  const double expected = fd + prod;
+  const SaSource s = sa_source(c, rho, nut, nu, om, d);
+  EXPECT_NEAR(s.jac, expected, 1e-3 * expected);
+  // 2 D / nu~ alone is a third short of it.
+  const double dest = (minus_source(nut) + c.cb1 * st(nut) * nut) / nut;  // D / nu~
+  EXPECT_GT(s.jac, 1.4 * 2.0 * dest);
+}
+
 TEST(SpalartAllmaras, DiffusionFluxOfLinearFieldOnDistortedGrid) {
   // rho = 1 at rest, nu~ = a + b x + c y, node values exact: every interior
   // face flux is -(1/sigma) (mu + rho nu~_face) grad(nu~) . S exactly.
