@@ -17,6 +17,7 @@
 #include "driver/case_options.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/free_transition.hpp"
 #include "driver/interrupt.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "driver/plotting.hpp"
@@ -67,9 +68,10 @@ std::vector<std::string> case_inputs(const Schema& schema, const Config& cfg,
   return in;
 }
 const std::vector<std::string> kRunOutputs = {
-    "case.toml",   "summary.json",   "history.csv",   "surface.csv",   "flow.h5",
-    "flow.xdmf",   "checkpoint.h5",  "diverged.h5",   "diverged.xdmf", "cp.png",
-    "convergence.png", "response.csv", "steps.csv",   "peaks.csv",     "checkpoint.bin"};
+    "case.toml",       "summary.json",  "history.csv", "surface.csv",   "flow.h5",
+    "flow.xdmf",       "checkpoint.h5", "diverged.h5", "diverged.xdmf", "cp.png",
+    "convergence.png", "response.csv",  "steps.csv",   "peaks.csv",     "checkpoint.bin",
+    "transition.csv",  "transition.png"};
 
 int run_case(const RunArgs& a) {
   using clock = std::chrono::steady_clock;
@@ -123,6 +125,7 @@ int run_case(const RunArgs& a) {
                                                                          : hist_header);
     say("restarted from " + rc.restart_file + " at iteration " + std::to_string(it0) +
         (rs.verified ? "" : " (the file has no checksum: written by an older osprey)"));
+    if (!rs.note.empty()) say("note: " + rs.note);
   } else {
     hist << hist_header;
     solver.full_multigrid_start();
@@ -137,9 +140,16 @@ int run_case(const RunArgs& a) {
   auto last_print = clock::now();
   const double t_loop0 = std::chrono::duration<double>(clock::now() - t0).count();
   auto write_history = [&] { par::root_only([&] { write_file_atomic(out + "/history.csv", hist.str()); }); };
+  // Free transition: one row per update (transition.csv), written with the
+  // history (the checkpoint holds the same text).
+  auto write_transition = [&] {
+    if (const FreeTransition* ft = solver.free_transition())
+      par::root_only([&] { write_file_atomic(out + "/transition.csv", ft->csv()); });
+  };
   auto write_checkpoint = [&] {
     write_steady_checkpoint(solver, ckpt, it, iter.reference(), hist.str());
     write_history();  // a kill loses no more of history.csv than of the run
+    write_transition();
   };
   // summary.json; `status`: completed, interrupted (signal) or diverged.
   auto write_summary = [&](const std::string& status, const std::string& why) {
@@ -157,7 +167,7 @@ int run_case(const RunArgs& a) {
     j["work_units"] = solver.work_units();
     j["residual_drop"] = drop;
     j["rate_per_cycle"] = iters > 0 ? std::pow(10.0, -drop / static_cast<double>(iters)) : 1.0;
-    j["converged"] = drop >= rc.target_drop;
+    j["converged"] = drop >= rc.target_drop && solver.transition_settled();
     j["cl"] = co.cl;
     j["cd"] = co.cd;
     j["cm"] = co.cm;
@@ -170,6 +180,7 @@ int run_case(const RunArgs& a) {
       if (cfg.string("grid.source") == "flatplate")
         if (auto cf = skin_friction_at(solver, 0.97)) j["cf_x097"] = *cf;
     }
+    add_transition_summary(solver, j, wall);
     j["mach"] = opt.bc.far.fs.mach;
     j["alpha_deg"] = cfg.real("flow.alpha_deg");
     j["wall_seconds"] = wall;
@@ -182,7 +193,8 @@ int run_case(const RunArgs& a) {
     it = st.iteration;
     drop = st.drop;
     const ResidualNorms& n = st.norms;
-    const bool done = drop >= rc.target_drop || it == it0 + rc.max_iterations;
+    const bool done =
+        (drop >= rc.target_drop && solver.transition_settled()) || it == it0 + rc.max_iterations;
     const bool hist_row = (it - it0) % rc.history_interval == 0 || done;
     const auto now = clock::now();
     const bool print = tty ? std::chrono::duration<double>(now - last_print).count() > 0.25
@@ -236,6 +248,7 @@ int run_case(const RunArgs& a) {
     write_diverged_state(solver, out + "/diverged.h5", iter.fault());
     m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
     write_history();
+    write_transition();
     write_summary("diverged", e.what());
     throw DivergenceError(m.str());
   }
@@ -248,9 +261,15 @@ int run_case(const RunArgs& a) {
   write_summary("completed", "");
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   bool plots = false;
-  if (root && cfg.boolean("output.plots"))
+  if (root && cfg.boolean("output.plots")) {
     plots =
         run_plot_script("plot_case.py", {out + "/surface.csv", out + "/history.csv", out}, a.quiet);
+    if (solver.free_transition())
+      run_plot_script("plot_transition.py",
+                      {out + "/surface.csv", out + "/summary.json", out + "/transition.csv", out},
+                      a.quiet);
+  }
+  if (const FreeTransition* ft = solver.free_transition()) say(ft->describe());
   // The same counts as summary.json: iterations (of the whole run), cycles (of this process).
   say("done: " + std::to_string(it) + " iterations" +
       (it0 > 0 ? " (" + std::to_string(it - it0) + " in this run, restarted at " +

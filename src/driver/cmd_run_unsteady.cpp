@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "driver/case_options.hpp"
 #include "driver/environment.hpp"
+#include "driver/free_transition.hpp"
 #include "driver/interrupt.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
@@ -113,8 +114,10 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
   auto write_checkpoint = [&] {
     run.write_checkpoint(ckpt);
     par::root_only([&] {
-      st::write_response_csv(out + "/response.csv", run.response());
+      write_file_atomic(out + "/response.csv", run.response_csv());
       write_file_atomic(out + "/steps.csv", run.steps_csv());
+      if (const FreeTransition* ft = solver.free_transition())
+        write_file_atomic(out + "/transition.csv", ft->csv());
     });
   };
   int stopped_by = 0;
@@ -129,7 +132,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
       write_diverged_state(solver, out + "/diverged.h5", run.fault());
       m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
       par::root_only([&] {
-        st::write_response_csv(out + "/response.csv", run.response());
+        write_file_atomic(out + "/response.csv", run.response_csv());
         write_file_atomic(out + "/steps.csv", run.steps_csv());
       });
       throw DivergenceError(m.str());
@@ -227,6 +230,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
     j["seconds_per_step"] = run.steps_done() > first ? loop_s / (run.steps_done() - first) : 0.0;
     j["wall_seconds"] = std::chrono::duration<double>(clock::now() - t0).count();
     j["threads"] = compat::concurrency<ExecSpace>();
+    add_transition_summary(solver, j, std::chrono::duration<double>(clock::now() - t0).count());
     write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
     if (cfg.boolean("output.plots")) {
       if (type == "aeroelastic")
@@ -235,7 +239,10 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
                         quiet);
       else
         run_plot_script("plot_loops.py", {out + "/response.csv", out}, quiet);
+      if (solver.free_transition())  // x_tr(t) and its loops over alpha
+        run_plot_script("plot_transition_loops.py", {out + "/response.csv", out}, quiet);
     }
+    if (const FreeTransition* ft = solver.free_transition()) say(ft->describe());
     if (run.stopped_at_lco())
       say("stopped at the limit cycle (unsteady.stop_at_lco) after " +
           std::to_string(run.steps_done()) + " of " + std::to_string(run.total_steps()) + " steps");

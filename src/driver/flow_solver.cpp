@@ -5,7 +5,11 @@
 #include <limits>
 #include <sstream>
 
+#include <chrono>
+
 #include "core/error.hpp"
+#include "driver/free_transition.hpp"
+#include "driver/parallel_outputs.hpp"
 #include "kernels/halo.hpp"
 #include "kernels/parallel.hpp"
 #include "kernels/phase_timer.hpp"
@@ -64,6 +68,14 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   }
   fine_cells_ = static_cast<double>(local_cells());
   global_cells_ = decomp_ ? static_cast<long>(grid.cells()) : local_cells();
+  for (int b = 0; b < levels_[0]->g.ext.nb; ++b) {
+    std::pair<int, int> p{b, 0};
+    if (decomp_)
+      for (const auto& pc : decomp_->part.pieces)
+        if (pc.rank == decomp_->rank && pc.local == b) p = {pc.block, pc.i0};
+    pieces_.push_back(p);
+  }
+  frame_.chord = opt_.chord;
   setup_viscous();
   set_freestream();
 }
@@ -243,8 +255,14 @@ void FlowSolver::cycle(int l, ResidualNorms* norms, bool ghosts_current) {
 ResidualNorms FlowSolver::iterate() {
   keep_cycle_start();
   const TransitionForcing& tf = opt_.viscous.transition;
-  if (turbulent() && tf.active() && iterations_ > 0 && iterations_ % tf.interval == 0)
+  if (turbulent() && tf.free()) {
+    // The coarse hierarchies of the full-multigrid start keep the initial x_tr.
+    if (transition_cycles_ && !in_fmg_ && iterations_ >= tf.first_update &&
+        (iterations_ - tf.first_update) % tf.interval == 0)
+      update_free_transition(tf.coupling.relaxation, 0, std::nan(""));
+  } else if (turbulent() && tf.active() && iterations_ > 0 && iterations_ % tf.interval == 0) {
     update_transition();
+  }
   ++iterations_;
   aux_current_ = false;
   prof::Scope t("cycle");
@@ -405,6 +423,10 @@ void FlowSolver::keep_cycle_start() {
                          {nt.begin(3), nt.end(3) - 1});
     Kokkos::deep_copy(start_nt_.view(), nt.view());
   }
+  if (free_) {
+    if (!start_free_) start_free_ = std::make_shared<FreeTransition>(*free_);
+    *start_free_ = *free_;
+  }
   start_iterations_ = iterations_;
   start_work_ = work_units_;
   start_sa_residual_ = sa_residual_;
@@ -417,6 +439,7 @@ void FlowSolver::restore_cycle_start() {
   // (beta_1 = 1, so a zero R_d gives that stage exactly).
   for (auto& L : levels_) Kokkos::deep_copy(L->f.rd.view(), 0.0);
   if (turbulent()) Kokkos::deep_copy(levels_[0]->visc.t.nt.view(), start_nt_.view());
+  if (free_ && start_free_) *free_ = *start_free_;
   iterations_ = start_iterations_;
   work_units_ = start_work_;
   sa_residual_ = start_sa_residual_;
@@ -467,16 +490,65 @@ void FlowSolver::setup_viscous() {
   set_wall_distance(levels_[0]->g, levels_[0]->visc);
   for (int l = 1; l < levels(); ++l)
     set_wall_distance(levels_[l]->g, levels_[l]->visc, &levels_[l - 1]->g, &levels_[l - 1]->visc);
-  if (opt_.viscous.transition.active()) update_transition(true);
+  const TransitionForcing& tf = opt_.viscous.transition;
+  if (tf.free()) {
+    transition::FreeStream fs;
+    fs.mach = opt_.bc.far.fs.mach;
+    fs.reynolds = opt_.viscous.reynolds;
+    fs.gamma = opt_.gas.gamma;
+    fs.t_inf = opt_.viscous.t_inf;
+    fs.p_inf = opt_.bc.far.fs.p;
+    fs.rho_inf = opt_.bc.far.fs.rho;
+    free_ = std::make_shared<FreeTransition>(tf, fs);
+    check_free_transition_wall(wall_faces());
+  }
+  if (tf.active()) update_transition(true);
+}
+
+WallFaceData FlowSolver::wall_faces() {
+  const WallFaceData wd = wall_face_data(levels_[0]->g, levels_[0]->f, opt_.bc);
+  return decomp_ ? gather_wall_faces(*this, wd) : wd;
 }
 
 std::string FlowSolver::update_transition(bool geometric) {
-  if (!turbulent() || !opt_.viscous.transition.active()) return "";
+  const TransitionForcing& tf = opt_.viscous.transition;
+  if (!turbulent() || !tf.active()) return "";
+  // gather_wall_faces indexes the finest grid's faces: the coarse finest
+  // level of a decomposed full-multigrid start keeps the gamma_tr restricted
+  // from the geometric start.
+  if (decomp_ && in_fmg_) return "";
   if (!geometric) update_auxiliary();
-  const std::string d = update_intermittency(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
-                                             opt_.viscous, opt_.bc, geometric);
+  const WallFaceData wd = wall_faces();
+  std::optional<double> up = tf.xtr_upper, lo = tf.xtr_lower;
+  if (tf.free()) {
+    if (!geometric) return "";  // free transition updates through update_free_transition
+    up = lo = tf.xtr_initial;
+  }
+  const std::string d = update_intermittency(levels_[0]->g, wd, levels_[0]->visc, opt_.viscous,
+                                             opt_.bc, pieces_, up, lo, geometric);
   restrict_intermittency_levels();
   return d;
+}
+
+bool FlowSolver::transition_settled() const {
+  return !free_ || free_->settled(opt_.viscous.transition.xtr_tolerance);
+}
+
+bool FlowSolver::update_free_transition(double omega, long step, double tau) {
+  if (!free_) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  prof::Scope t("free_transition");
+  update_auxiliary();
+  const WallFaceData wd = wall_faces();
+  const transition::CouplingUpdate& u = free_->update(wd, frame_, omega, iterations_, step, tau);
+  if (u.ok) {
+    std::vector<double> fg(wd.x.size());
+    for (std::size_t k = 0; k < fg.size(); ++k) fg[k] = u.result.faces[k].gamma;
+    set_face_intermittency(levels_[0]->g, wd, levels_[0]->visc, pieces_, fg, "free transition");
+    restrict_intermittency_levels();
+  }
+  free_->add_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return u.ok;
 }
 
 void FlowSolver::restrict_intermittency_levels() {

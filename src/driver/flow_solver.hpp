@@ -26,6 +26,8 @@ struct Decomposition;  // kernels/halo.hpp
 
 namespace osprey::driver {
 
+class FreeTransition;  // driver/free_transition.hpp
+
 struct RkScheme {
   std::vector<Real> alpha{0.25, 0.1667, 0.375, 0.5, 1.0};  // seed table 2.1, central
   std::vector<Real> beta{1.0, 0.0, 0.56, 0.0, 0.44};
@@ -140,8 +142,38 @@ class FlowSolver {
   // Cell and node states and mu_T of the finest level for outputs (after update_auxiliary).
   void update_viscous_auxiliary();
   // Forced transition: recomputes gamma_tr from the current wall pressure
-  // (`geometric`: from the geometry alone); returns a description.
+  // (`geometric`: from the geometry alone); returns a description. Free
+  // transition, `geometric`: gamma_tr of the initial x_tr (the start).
   std::string update_transition(bool geometric = false);
+  // Free transition (transition.mode = "free"; driver/free_transition.hpp):
+  // null in the other modes.
+  const FreeTransition* free_transition() const { return free_.get(); }
+  FreeTransition* free_transition() { return free_.get(); }
+  // One free-transition update from the current flow with relaxation omega,
+  // then gamma_tr on every level (mu_T follows at the next step). A steady
+  // run makes it from iterate() every transition.update_interval cycles
+  // from cycle transition.first_update on (not in the full-multigrid start);
+  // an unsteady run once per real step (`step`, `tau` label the record).
+  // Collective (the wall faces are gathered). Returns whether it succeeded.
+  bool update_free_transition(double omega, long step, double tau);
+  // Steady convergence of the transition locations: true without free
+  // transition, else x_tr moved less than transition.xtr_tolerance over the
+  // last 10 updates (FreeTransition::settled).
+  bool transition_settled() const;
+  // Whether iterate() makes the steady free-transition updates (unsteady
+  // runs switch them off and update once per real step).
+  void set_transition_on_cycles(bool on) { transition_cycles_ = on; }
+  // Body frame of the airfoil (x/c of the transition locations); a moving
+  // grid sets it with every motion. Default: leading edge at the origin,
+  // chord options().chord, no rotation.
+  void set_body_frame(const transition::BodyFrame& f) { frame_ = f; }
+  const transition::BodyFrame& body_frame() const { return frame_; }
+  // Wall faces of the finest level in the order and indexing of the
+  // undivided grid (gather_wall_faces on several ranks; collective there),
+  // after update_auxiliary.
+  WallFaceData wall_faces();
+  // (block of the undivided grid, its first cell i) of each local block.
+  const std::vector<std::pair<int, int>>& pieces() const { return pieces_; }
   // RMS of the SA residual of the last fine-level step (0 without SA).
   Real turbulence_residual() const { return sa_residual_; }
 
@@ -192,6 +224,7 @@ class FlowSolver {
   void probe(int l, const std::string& phase, bool residual = false);
   StateFault locate(int l, const BadCell& b) const;
   Field4 start_w_, start_nt_;
+  std::shared_ptr<FreeTransition> start_free_;
   long start_iterations_ = 0;
   double start_work_ = 0;
   Real start_sa_residual_ = 0;
@@ -200,6 +233,10 @@ class FlowSolver {
 
   long iterations_ = 0;
   Real sa_residual_ = 0;
+  std::shared_ptr<FreeTransition> free_;
+  bool transition_cycles_ = true;
+  transition::BodyFrame frame_;
+  std::vector<std::pair<int, int>> pieces_;
   // More than one rank: this rank's pieces of the grid (kernels/halo.hpp).
   std::shared_ptr<const Decomposition> decomp_;
   long global_cells_ = 0;

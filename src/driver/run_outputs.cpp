@@ -10,6 +10,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "driver/environment.hpp"
+#include "driver/free_transition.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "driver/viscous_outputs.hpp"
 #include "kernels/halo.hpp"
@@ -112,6 +113,12 @@ void write_steady_checkpoint(FlowSolver& s, const std::string& path, long iterat
   // The solver's own count includes the full-multigrid start's coarse cycles.
   d.attributes["solver_cycles"] = static_cast<double>(s.iterations());
   d.attributes["work_units"] = s.work_units();
+  if (const FreeTransition* ft = s.free_transition()) {
+    // The coupling state (exact) and its record: a restart continues the
+    // x_tr relaxation where it stopped; gamma_tr is the intermittency field.
+    d.texts["transition_state"] = ft->state_text();
+    d.texts["transition_csv"] = ft->csv();
+  }
   write_flow_file(s, path, d, false);
 }
 
@@ -130,6 +137,18 @@ SteadyRestart restart_steady(FlowSolver& s, const std::string& file) {
                        ? static_cast<long>(d.attributes.at("solver_cycles"))
                        : r.iteration);
   if (d.attributes.count("work_units")) s.set_work_units(d.attributes.at("work_units"));
+  if (FreeTransition* ft = s.free_transition()) {
+    if (d.texts.count("transition_state") && d.texts.count("transition_csv")) {
+      ft->restore(d.texts.at("transition_state"), d.texts.at("transition_csv"), file);
+    } else {
+      // A checkpoint of a fully turbulent or forced run: its flow is the
+      // start, x_tr starts at transition.xtr_initial as in a fresh run.
+      s.update_transition(true);
+      r.note = file +
+               " holds no free-transition state (a run without transition.mode = "
+               "\"free\" wrote it): x_tr starts at transition.xtr_initial";
+    }
+  }
   if (s.options().bc.far.vortex) s.set_circulation_from_lift(s.coefficients().cl);
   return r;
 }
@@ -139,6 +158,12 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
   WallFaceData wd = wall_face_data(s.geometry(), s.fields(), s.options().bc);
   // Decomposed: every rank's faces, in the serial order; rank 0 writes.
   if (s.decomposition()) wd = gather_wall_faces(s, wd);
+  // Free transition: the IBL of the final flow at the applied x_tr (no update).
+  std::vector<transition::FaceResult> ibl_faces;
+  if (const FreeTransition* ft = s.free_transition()) {
+    const transition::CouplingUpdate u = ft->probe(wd, s.body_frame());
+    if (u.ok && u.result.faces.size() == wd.x.size()) ibl_faces = u.result.faces;
+  }
   // Rank 0 writes; a failure reaches every rank (no rank waits for it later).
   par::root_only([&] {
     const FreeStream fs = s.options().bc.far.fs;
@@ -147,7 +172,9 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
     // Viscous runs add skin friction, y+ and the boundary-layer integrals.
     const ViscousSurface vs = viscous_surface(s);
     const bool visc = !vs.cf.empty();
-    os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "") << "\n";
+    const bool ibl = !ibl_faces.empty();
+    os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "")
+       << (ibl ? ",x_c,ibl_n,ibl_h,ibl_theta,ibl_dstar,ibl_cf,gamma_tr,ibl_upper" : "") << "\n";
     double arc = 0;
     for (size_t k = 0; k < wd.x.size(); ++k) {
       const bool same = k > 0 && wd.block[k] == wd.block[k - 1] && wd.seg[k] == wd.seg[k - 1];
@@ -158,6 +185,11 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
       if (visc)
         os << "," << vs.cf[k] << "," << vs.cf_edge[k] << "," << vs.yplus[k] << "," << vs.dstar[k]
            << "," << vs.theta[k] << "," << vs.ue[k];
+      if (ibl) {
+        const transition::FaceResult& f = ibl_faces[k];
+        os << "," << f.x_c << "," << f.n << "," << f.h << "," << f.theta << "," << f.dstar << ","
+           << f.cf_inf << "," << f.gamma << "," << (f.side == transition::Side::Upper ? 1 : 0);
+      }
       os << "\n";
       arc += 0.5 * len;
     }

@@ -34,12 +34,16 @@ struct SteadyRestart {
   double residual_reference = 0;  // 0: not in the file
   std::string history;            // history.csv up to `iteration` (empty: not in the file)
   bool verified = false;          // false: a file without a checksum (older osprey)
+  std::string note;               // something the console should say (empty: nothing)
 };
 SteadyRestart restart_steady(FlowSolver& s, const std::string& file);
 
 // surface.csv: one row per wall face (block, segment, i-or-j index, x, y, s, cp),
 // s the arc length along each wall segment from its first face; viscous runs
-// add cf, cf_edge, yplus, dstar, theta, ue (viscous_outputs.hpp).
+// add cf, cf_edge, yplus, dstar, theta, ue (viscous_outputs.hpp); free
+// transition adds the IBL of the final flow at the applied x_tr: x_c (body
+// frame), ibl_n, ibl_h, ibl_theta, ibl_dstar, ibl_cf (tau_w / q_inf),
+// gamma_tr and ibl_upper (1 on the upper surface, 0 on the lower).
 void write_surface_csv(FlowSolver& s, const std::string& path);
 
 // Dumps the state the failing cycle started from (FlowSolver::diagnose_cycle

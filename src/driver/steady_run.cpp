@@ -53,7 +53,8 @@ SteadyResult converge(SteadyIterator& it, long max_cycles, double target_drop,
     const SteadyIterator::Step st = it.next();
     r.iterations = st.iteration;
     r.drop = st.drop;
-    r.converged = st.drop >= target_drop;
+    // Free transition: the transition locations must have settled too.
+    r.converged = st.drop >= target_drop && s.transition_settled();
     if (each && each(st, it) == SteadyAction::Stop) break;
     if (r.converged) break;
     if (stoppable) {

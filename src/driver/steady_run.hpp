@@ -58,7 +58,9 @@ enum class SteadyAction { Continue, Stop };
 using SteadyObserver = std::function<SteadyAction(const SteadyIterator::Step&, SteadyIterator&)>;
 
 // The steady loop: iterates `it` until the density residual has dropped
-// `target_drop` orders or `max_cycles` cycles have run (or `each` says Stop).
+// `target_drop` orders (with free transition: and x_tr has settled,
+// FlowSolver::transition_settled) or `max_cycles` cycles have run (or `each`
+// says Stop).
 // `stoppable`: a SIGTERM/SIGINT (interrupt.hpp) ends it after the current
 // cycle with osprey::Interrupted (callers with their own checkpoint handling
 // poll the signal in `each` instead).

@@ -7,10 +7,12 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "driver/free_transition.hpp"
 #include "driver/parallel_outputs.hpp"
 #include "io/record_file.hpp"
 #include "kernels/parallel.hpp"
@@ -141,8 +143,58 @@ UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
   dt_flow_ = units_.tflow_from_tau(dtau_);
   model_ = st::make_structural_model(section, vf, motion, dtau_, start);
   sa_column_ = s.turbulent();
+  xtr_columns_ = s.free_transition() != nullptr;
   steps_csv_ = std::string("step,tau,t_flow,cycles,drop,") + (sa_column_ ? "drop_sa," : "") +
-               "res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
+               "res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd" +
+               (xtr_columns_ ? ",xtr_upper,xtr_lower" : "") + "\n";
+}
+
+void UnsteadyRun::set_frame(const st::RigidGridMotion& m) {
+  transition::BodyFrame f;
+  const auto le = m.position(geo_.x_le, geo_.y_le);
+  f.x_le = le[0];
+  f.y_le = le[1];
+  f.chord = geo_.chord;
+  f.angle = m.theta;
+  s_.set_body_frame(f);
+}
+
+void UnsteadyRun::update_transition() {
+  const FreeTransition* ft = s_.free_transition();
+  if (!ft) return;
+  set_frame(flow_.motion());
+  s_.update_free_transition(s_.options().viscous.transition.unsteady_relaxation, step_,
+                            model_->tau());
+  xtr_upper_.push_back(ft->xtr_upper());
+  xtr_lower_.push_back(ft->xtr_lower());
+}
+
+std::string UnsteadyRun::response_csv() const {
+  const std::string base = st::response_csv_text(response_);
+  if (!s_.free_transition()) return base;
+  // One more pair of columns on every line (the series and x_tr have one
+  // sample per step, the steady start included).
+  std::string out;
+  out.reserve(base.size() + response_.size() * 40);
+  std::size_t at = 0, row = 0;
+  char buf[64];
+  while (at < base.size()) {
+    const std::size_t end = base.find('\n', at);
+    out.append(base, at, end - at);
+    if (row == 0) {
+      out += ",xtr_upper,xtr_lower";
+    } else {
+      const std::size_t k = row - 1;
+      const double u = k < xtr_upper_.size() ? xtr_upper_[k] : std::nan("");
+      const double l = k < xtr_lower_.size() ? xtr_lower_[k] : std::nan("");
+      std::snprintf(buf, sizeof buf, ",%.12g,%.12g", u, l);
+      out += buf;
+    }
+    out += '\n';
+    at = end + 1;
+    ++row;
+  }
+  return out;
 }
 
 double UnsteadyRun::free_from() const {
@@ -168,11 +220,21 @@ SteadyResult UnsteadyRun::start(long max_iterations, double target_drop) {
   g.theta_dot = g.vx = g.vy = 0.0;  // the steady state is at rest in the initial position
   flow_.move(g);
   flow_.stop();
+  set_frame(g);
+  // Free transition: steady updates during the start, one per real step after it.
+  s_.set_transition_on_cycles(true);
   SteadyResult r = converge(s_, max_iterations, target_drop, true);
+  s_.set_transition_on_cycles(false);
   flow_.reset_history();
   loads_ = current_loads();
   response_.clear();
   response_.append(m0, loads_);
+  xtr_upper_.clear();
+  xtr_lower_.clear();
+  if (const FreeTransition* ft = s_.free_transition()) {
+    xtr_upper_.push_back(ft->xtr_upper());
+    xtr_lower_.push_back(ft->xtr_lower());
+  }
   step_ = 0;
   return r;
 }
@@ -228,6 +290,7 @@ StepReport UnsteadyRun::step() {
     s_.set_circulation_from_lift(loads_.cl);
   r.tau = model_->tau();
   response_.append(model_->motion(), loads_);
+  update_transition();
   record(r);
   check_limit_cycle();
   return r;
@@ -246,8 +309,13 @@ void UnsteadyRun::record(const StepReport& r) {
     << r.drop << ",";
   if (sa_column_) o << r.drop_sa << ",";
   o << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
-    << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd
-    << "\n";
+    << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd;
+  if (xtr_columns_) {
+    const FreeTransition* ft = s_.free_transition();
+    o << "," << (ft ? ft->xtr_upper() : std::nan("")) << ","
+      << (ft ? ft->xtr_lower() : std::nan(""));
+  }
+  o << "\n";
   steps_csv_ += o.str();
 }
 
@@ -338,6 +406,14 @@ void UnsteadyRun::write_checkpoint(const std::string& path) const {
       {"w", doubles_bytes(gather_field(s_, s_.fields(0).w))},
       {"w_n", doubles_bytes(gather_field(s_, flow_.wn()))},
       {"w_nm1", doubles_bytes(gather_field(s_, flow_.wnm1()))}};
+  if (const FreeTransition* ft = s_.free_transition()) {
+    // Free transition: the coupling state, its record and x_tr per sample.
+    rec.push_back({"transition_state", ft->state_text()});
+    rec.push_back({"transition_csv", ft->csv()});
+    std::vector<double> series(xtr_upper_);
+    series.insert(series.end(), xtr_lower_.begin(), xtr_lower_.end());
+    rec.push_back({"transition_series", doubles_bytes(series)});
+  }
   if (s_.turbulent()) {
     const TurbulenceFields& t = s_.viscous_level(0).t;
     rec.push_back({"sa_nt", doubles_bytes(gather_field(s_, t.nt))});
@@ -387,6 +463,23 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
       for (const char* k : {"sa_nt", "sa_nt_n", "sa_nt_nm1", "sa_gamma"})
         if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   }
+  // Free transition: its records are there exactly when the case has it.
+  FreeTransition* ft = s_.free_transition();
+  const bool has_tr = rec.count("transition_state") > 0;
+  if (ft && !has_tr)
+    throw InputError(path +
+                     ": checkpoint lacks the free-transition records (written by a run "
+                     "without transition.mode = \"free\"); this case has free transition");
+  if (!ft && has_tr)
+    throw InputError(path +
+                     ": written by a transition.mode = \"free\" run; this case has "
+                     "another transition mode");
+  std::vector<double> series;
+  if (ft) {
+    for (const char* k : {"transition_csv", "transition_series"})
+      if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
+    series = bytes_doubles(rec["transition_series"], path);
+  }
   st::StateReader meta(rec["meta"], path);
   const long step = static_cast<long>(meta.integer("step"));
   const long total_cycles = static_cast<long>(meta.integer("total_cycles"));
@@ -409,6 +502,14 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   if (static_cast<long>(response.size()) != step + 1)
     throw InputError(path + ": the response holds " + std::to_string(response.size()) +
                      " samples for step " + std::to_string(step));
+  if (ft && series.size() != 2 * response.size())
+    throw InputError(path + ": the x_tr series holds " + std::to_string(series.size()) +
+                     " values for " + std::to_string(response.size()) + " samples");
+  std::optional<FreeTransition> restored_tr;
+  if (ft) {
+    restored_tr = *ft;
+    restored_tr->restore(rec["transition_state"], rec["transition_csv"], path);
+  }
   step_ = step;
   total_cycles_ = total_cycles;
   unconverged_ = unconverged;
@@ -430,6 +531,16 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   // The drop_sa column follows the restored header: a checkpoint written
   // before the column existed continues its steps.csv without it.
   sa_column_ = steps_csv_.substr(0, steps_csv_.find('\n')).find(",drop_sa,") != std::string::npos;
+  xtr_columns_ =
+      steps_csv_.substr(0, steps_csv_.find('\n')).find(",xtr_upper,") != std::string::npos;
+  if (ft) {
+    *ft = *restored_tr;
+    const std::size_t n = series.size() / 2;
+    xtr_upper_.assign(series.begin(), series.begin() + static_cast<long>(n));
+    xtr_lower_.assign(series.begin() + static_cast<long>(n), series.end());
+    s_.set_transition_on_cycles(false);
+    set_frame(g);
+  }
   set(s_.fields(0).w, "w");
   set(flow_.wn(), "w_n");
   set(flow_.wnm1(), "w_nm1");
@@ -441,6 +552,9 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
     set(flow_.sa_nm1(), "sa_nt_nm1");
     set(t.gamma, "sa_gamma");
     Kokkos::fence();
+    // The record holds interior cells; the ghosts as the intermittency
+    // update leaves them (mu_T of the boundary ghosts enters the face fluxes).
+    fill_scalar_ghosts(s_.geometry(), t.gamma);
     s_.restrict_intermittency_levels();
   }
   Kokkos::fence();

@@ -14,6 +14,9 @@
 //   structure.update(final loads), accept; W^(n-1) = W^n, W^n = W
 // RANS-SA: rho nu~ of the finest level (the only level that solves SA) has
 // its own history and BDF source with the same weights (TurbulenceFields::tsrc).
+// Free transition (quasi-steady, SPEC §10): after every real step the e^N
+// prediction is made from the step's converged flow in the moved body frame,
+// and its gamma_tr holds during the next step.
 #pragma once
 #include <memory>
 #include <string>
@@ -105,6 +108,9 @@ class UnsteadyRun {
   StepReport step();  // throws DivergenceError with the step, cycle and cell
 
   const structure::ResponseSeries& response() const { return response_; }
+  // response.csv: the series' columns, and with free transition the applied
+  // x_tr of each sample (xtr_upper, xtr_lower; `osprey analyze` reads past them).
+  std::string response_csv() const;
   std::string steps_csv() const { return steps_csv_; }
   structure::StructuralModel& structure() { return *model_; }
   const structure::AeroLoads& loads() const { return loads_; }
@@ -128,6 +134,10 @@ class UnsteadyRun {
   structure::AeroLoads current_loads();
   structure::RigidGridMotion rigid(const structure::SectionMotion& m) const;
   void record(const StepReport& r);
+  // Free transition: the body frame of the moved airfoil and, after a real
+  // step, the quasi-steady update from its converged flow.
+  void set_frame(const structure::RigidGridMotion& m);
+  void update_transition();
   structure::ResponseAnalysisOptions analysis_options() const;
   void check_limit_cycle();
 
@@ -145,6 +155,8 @@ class UnsteadyRun {
   structure::ResponseSeries response_;
   std::string steps_csv_;
   bool sa_column_ = false;  // steps.csv has the drop_sa column (RANS-SA)
+  bool xtr_columns_ = false;  // steps.csv has xtr_upper, xtr_lower (free transition)
+  std::vector<double> xtr_upper_, xtr_lower_;  // free transition: per response sample
   long lco_interval_ = 1;   // real steps between limit-cycle checks (half a period)
   bool lco_reached_ = false;
   StateFault fault_;

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "kernels/transfer.hpp"
 #include "kernels/wall_distance.hpp"
+#include "mesh/grid.hpp"
 #include "transition/edge_state.hpp"
 #include "transition/intermittency.hpp"
 #include "transition/surface.hpp"
@@ -122,10 +124,42 @@ void surface_intermittency(const std::vector<int>& faces, const std::vector<doub
 
 }  // namespace
 
-std::string update_intermittency(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
+void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
+                            const std::vector<std::pair<int, int>>& pieces,
+                            const std::vector<double>& face_gamma, const char* what) {
+  // gamma of each wall column (global block, i); segments on the same block
+  // multiply, as column_intermittency's products did.
+  std::map<std::pair<int, int>, double> column;
+  for (std::size_t k = 0; k < wd.x.size(); ++k) {
+    if (wd.side[k] != static_cast<int>(mesh::Side::JMin))
+      throw InputError(std::string(what) + ": wall segment " + std::to_string(wd.seg[k]) +
+                       " of block " + std::to_string(wd.block[k]) +
+                       " is not on a JMin side (the intermittency maps wall faces to the grid "
+                       "columns above a JMin wall)");
+    auto it = column.emplace(std::make_pair(wd.block[k], wd.t[k]), 1.0).first;
+    it->second *= face_gamma[k];
+  }
+  auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
+  Kokkos::deep_copy(gh, 1.0);
+  for (int b = 0; b < g.ext.nb; ++b) {
+    const auto [gb, i0] = pieces[static_cast<std::size_t>(b)];
+    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
+    for (int i = 0; i < ni; ++i) {
+      const auto it = column.find({gb, i0 + i});
+      if (it == column.end()) continue;
+      for (int j = 0; j < nj; ++j) gh(b, 0, j + NG, i + NG) = it->second;
+    }
+  }
+  Kokkos::deep_copy(L.t.gamma.view(), gh);
+  fill_scalar_ghosts(g, L.t.gamma);
+  Kokkos::fence();
+}
+
+std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
                                  const ViscousOptions& o, const BoundaryParams& bp,
+                                 const std::vector<std::pair<int, int>>& pieces,
+                                 std::optional<double> xtr_upper, std::optional<double> xtr_lower,
                                  bool geometric) {
-  const WallFaceData wd = wall_face_data(g, f, bp);
   tr::FreeStream fs;
   fs.mach = bp.far.fs.mach;
   fs.reynolds = o.reynolds;
@@ -133,18 +167,16 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
   fs.t_inf = o.t_inf;
   fs.p_inf = bp.far.fs.p;
   fs.rho_inf = bp.far.fs.rho;
-  auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
-  Kokkos::deep_copy(gh, 1.0);
   std::ostringstream os;
   const std::size_t n = wd.x.size();
+  std::vector<double> face_gamma(n, 1.0);
   for (std::size_t k0 = 0; k0 < n;) {
     // One wall segment: consecutive faces of the same block and segment.
     std::size_t k1 = k0;
     while (k1 < n && wd.block[k1] == wd.block[k0] && wd.seg[k1] == wd.seg[k0]) ++k1;
-    const int b = wd.block[k0];
     if (wd.side[k0] != static_cast<int>(mesh::Side::JMin))
       throw InputError("forced transition: wall segment " + std::to_string(wd.seg[k0]) +
-                       " of block " + std::to_string(b) +
+                       " of block " + std::to_string(wd.block[k0]) +
                        " is not on a JMin side (the intermittency maps wall faces to the grid "
                        "columns above a JMin wall)");
     tr::WallSurface ws;
@@ -155,7 +187,7 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
     }
     ws.free_stream = fs;
     const int m = static_cast<int>(k1 - k0);
-    std::vector<double> xi_all(m, 0.0), x_c(ws.x);
+    std::vector<double> x_c(ws.x);
     std::vector<int> up, lo;
     std::vector<double> xi_up, xi_lo, ue_up, ue_lo;
     bool split_ok = false;
@@ -186,21 +218,14 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
     }
     std::vector<double> gamma(m, 0.0);
     os << "segment " << wd.seg[k0] << (split_ok ? "" : " (split at the leading edge)") << ":";
-    surface_intermittency(up, xi_up, ue_up, x_c, o.transition.xtr_upper, fs, gamma, os, "upper");
-    surface_intermittency(lo, xi_lo, ue_lo, x_c, o.transition.xtr_lower, fs, gamma, os, "lower");
+    surface_intermittency(up, xi_up, ue_up, x_c, xtr_upper, fs, gamma, os, "upper");
+    surface_intermittency(lo, xi_lo, ue_lo, x_c, xtr_lower, fs, gamma, os, "lower");
     // Faces at the stagnation point itself stay laminar (gamma 0 from the init above).
-    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
-    const std::vector<double> cells = tr::column_intermittency(gamma, wd.t[k0], ni, nj);
-    for (int j = 0; j < nj; ++j)
-      for (int i = 0; i < ni; ++i)
-        gh(b, 0, j + NG, i + NG) *=
-            cells[static_cast<std::size_t>(i) + static_cast<std::size_t>(ni) * j];
+    for (int k = 0; k < m; ++k) face_gamma[k0 + static_cast<std::size_t>(k)] = gamma[k];
     os << ";";
     k0 = k1;
   }
-  Kokkos::deep_copy(L.t.gamma.view(), gh);
-  fill_scalar_ghosts(g, L.t.gamma);
-  Kokkos::fence();
+  set_face_intermittency(g, wd, L, pieces, face_gamma, "forced transition");
   return os.str();
 }
 

@@ -23,18 +23,36 @@
 
 #include "kernels/reductions.hpp"
 #include "kernels/turbulence.hpp"
+#include "transition/coupling.hpp"
 
 namespace osprey::driver {
 
 enum class FlowModel { Euler, Laminar, RansSa };
 
-// Forced transition (SPEC §10): Cebeci's intermittency from a given x/c on
-// each surface of every wall segment on a JMin side (C-grid airfoil, flat
-// plate); none on a surface: fully turbulent there.
+// Laminar-turbulent transition of RANS-SA (SPEC §10): fully turbulent,
+// forced (Cebeci's intermittency from a given x/c on each surface of every
+// wall segment on a JMin side: C-grid airfoil, flat plate; none on a surface:
+// fully turbulent there) or free (e^N prediction from the current wall
+// pressure, driver/free_transition.hpp; the xtr keys are then trips).
+enum class TransitionMode { Turbulent, Forced, Free };
+
 struct TransitionForcing {
+  TransitionMode mode = TransitionMode::Turbulent;
   std::optional<double> xtr_upper, xtr_lower;
   int interval = 25;  // cycles between updates of gamma_tr from the current wall pressure
-  bool active() const { return xtr_upper.has_value() || xtr_lower.has_value(); }
+  // Free transition: the IBL/e^N model, N_crit, trips and the relaxation of
+  // steady updates; the first steady update comes at cycle `first_update`
+  // (before it x_tr = xtr_initial on both surfaces); unsteady runs update
+  // once per real step with `unsteady_relaxation`.
+  transition::CouplingOptions coupling;
+  int first_update = 100;
+  double xtr_initial = 0.0;
+  double unsteady_relaxation = 1.0;
+  // A steady free-transition run has converged when, beside the residual
+  // drop, x_tr moved less than this over the last 10 updates (x/c).
+  double xtr_tolerance = 1e-3;
+  bool active() const { return mode != TransitionMode::Turbulent; }
+  bool free() const { return mode == TransitionMode::Free; }
 };
 
 struct ViscousOptions {
@@ -99,8 +117,22 @@ void set_wall_distance(const Geometry& g, const ViscousLevel& L, const Geometry*
 // pressure has no usable stagnation point yet, with the surfaces split at the
 // leading edge (smallest x) and U_e = U_inf. Cells above a wall face take its
 // gamma, wake and other cells 1. Returns a one-line description.
-std::string update_intermittency(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                                 const ViscousOptions& o, const BoundaryParams& bp, bool geometric);
+// `wd`: the wall faces in the order and indexing of the undivided grid
+// (gather_wall_faces on several ranks); `pieces`: this rank's blocks as
+// (global block, first i) pairs, in local block order (identity on one rank).
+std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
+                                 const ViscousOptions& o, const BoundaryParams& bp,
+                                 const std::vector<std::pair<int, int>>& pieces,
+                                 std::optional<double> xtr_upper, std::optional<double> xtr_lower,
+                                 bool geometric);
+
+// gamma_tr of the finest level from one value per wall face (`face_gamma`,
+// in the order of `wd`): cells above a JMin wall face take it, every other
+// cell (wake, other sides) 1. Throws InputError for a wall that is not on a
+// JMin side.
+void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
+                            const std::vector<std::pair<int, int>>& pieces,
+                            const std::vector<double>& face_gamma, const char* what);
 // Volume-weighted restriction of gamma_tr to a coarser level.
 void restrict_intermittency(const Geometry& fine, const ViscousLevel& lf, const Geometry& coarse,
                             const ViscousLevel& lc);

@@ -69,20 +69,75 @@ void declare_viscous_options(Schema& s) {
       .def("j-lines");
 
   s.section("transition",
-            "Forced laminar-turbulent transition by Cebeci's intermittency on the eddy viscosity "
-            "(SPEC §10); without xtr keys the flow is fully turbulent.");
+            "Laminar-turbulent transition of `rans-sa` by Cebeci's intermittency on the eddy "
+            "viscosity (SPEC §10; docs/transition.md): fully turbulent, forced at given x/c, or "
+            "free (e^N prediction from the current wall pressure).");
+  s.choice("transition.mode", {"turbulent", "forced", "free"},
+           "Fully turbulent, forced at xtr_upper/xtr_lower, or free: every update_interval "
+           "cycles (steady, from first_update on) or every real step (unsteady) the IBL and e^N "
+           "march on the current wall pressure predicts x_tr per surface, under-relaxed "
+           "(docs/transition.md §11); default: forced if an xtr key is given, else turbulent")
+      .optional();
   s.add("transition.xtr_upper", OptType::Real,
         "Forced transition at this body-frame x/c on the upper surface (Cebeci's x is the arc "
-        "length from the stagnation point)")
+        "length from the stagnation point); with mode = \"free\" a trip (free transition "
+        "ahead of it wins)")
       .optional()
       .range(0.0, 1.0);
-  s.add("transition.xtr_lower", OptType::Real, "Forced transition x/c on the lower surface")
+  s.add("transition.xtr_lower", OptType::Real,
+        "Forced transition (or, free mode, trip) x/c on the lower surface")
       .optional()
       .range(0.0, 1.0);
   s.add("transition.update_interval", OptType::Int,
         "Cycles between updates of the intermittency from the current wall pressure")
       .def(25)
       .range(1, 1000000);
+  s.add("transition.ncrit", OptType::Real,
+        "Free transition: critical amplification N_crit of the e^N method (the seed uses 7, "
+        "the classic e^9 method 9)")
+      .def(9.0)
+      .range(0.5, 20.0);
+  s.choice("transition.model", {"xfoil", "drela1987", "sturdza"},
+           "Free transition: IBL closure and envelope as `osprey ibl --model`: XFOIL 6.99's, "
+           "Drela & Giles 1987's, or DG87 with Sturdza's T_w/T_e factors (adiabatic wall)")
+      .def("xfoil");
+  s.choice("transition.closure", {"xfoil", "drela1987"},
+           "Free transition: override the model's closure")
+      .optional();
+  s.choice("transition.envelope", {"xfoil", "drela1987", "sturdza"},
+           "Free transition: override the model's amplification envelope")
+      .optional();
+  s.choice("transition.laminar_separation", {"transition", "bubble"},
+           "Free transition: a laminar separation before N_crit sets transition there (the "
+           "seed's direct method), or the laminar march continues through the bubble")
+      .def("transition");
+  s.add("transition.relaxation", OptType::Real,
+        "Free transition, steady runs: under-relaxation omega of x_tr, x_tr += omega "
+        "(predicted - x_tr) at every update")
+      .def(0.5)
+      .min(0.0, true)
+      .max(1.0);
+  s.add("transition.first_update", OptType::Int,
+        "Free transition, steady runs: cycle of the first prediction (before it x_tr = "
+        "xtr_initial); then every update_interval cycles")
+      .def(100)
+      .range(1, 1000000);
+  s.add("transition.xtr_initial", OptType::Real,
+        "Free transition: x/c of transition on both surfaces until the first prediction (0: "
+        "fully turbulent start)")
+      .def(0.0)
+      .range(0.0, 1.0);
+  s.add("transition.xtr_tolerance", OptType::Real,
+        "Free transition, steady runs: the run has converged when, beside run.residual_drop, "
+        "x_tr moved less than this (x/c) on both surfaces over the last 10 updates")
+      .def(1e-3)
+      .positive();
+  s.add("transition.unsteady_relaxation", OptType::Real,
+        "Free transition, unsteady runs: under-relaxation of the update made after every real "
+        "step (1: quasi-steady transition, no lag)")
+      .def(1.0)
+      .min(0.0, true)
+      .max(1.0);
 }
 
 void matrix_dissipation_options(const Config& c, DissipationParams& d) {
@@ -116,12 +171,76 @@ ViscousOptions viscous_options(const Config& c, double mach, double gamma) {
   o.sa.nut_inf = c.real("turbulence.farfield_ratio") * t.mu_inf;  // nu_inf = mu_inf / rho_inf
   o.sa.cfl_ratio = c.real("turbulence.cfl_ratio");
   o.sa.adi = c.string("turbulence.implicit") == "adi";
-  if (c.has("transition.xtr_upper")) o.transition.xtr_upper = c.real("transition.xtr_upper");
-  if (c.has("transition.xtr_lower")) o.transition.xtr_lower = c.real("transition.xtr_lower");
-  o.transition.interval = static_cast<int>(c.integer("transition.update_interval"));
-  if (o.transition.active() && !o.turbulent())
-    throw InputError(c.source() + ": [transition] keys need flow.model = \"rans-sa\"");
+  transition_options(c, o);
   return o;
+}
+
+void transition_options(const Config& c, ViscousOptions& o) {
+  namespace tr = osprey::transition;
+  TransitionForcing& t = o.transition;
+  if (c.has("transition.xtr_upper")) t.xtr_upper = c.real("transition.xtr_upper");
+  if (c.has("transition.xtr_lower")) t.xtr_lower = c.real("transition.xtr_lower");
+  t.interval = static_cast<int>(c.integer("transition.update_interval"));
+  const bool trips = t.xtr_upper || t.xtr_lower;
+  const std::string mode =
+      c.has("transition.mode") ? c.string("transition.mode") : (trips ? "forced" : "turbulent");
+  t.mode = mode == "free"     ? TransitionMode::Free
+           : mode == "forced" ? TransitionMode::Forced
+                              : TransitionMode::Turbulent;
+  if (t.mode == TransitionMode::Forced && !trips)
+    throw InputError(c.origin("transition.mode") +
+                     ": transition.mode = \"forced\" needs transition.xtr_upper or xtr_lower");
+  if (t.mode == TransitionMode::Turbulent && trips)
+    throw InputError(c.origin("transition.mode") +
+                     ": transition.mode = \"turbulent\" with transition.xtr_upper/xtr_lower "
+                     "given (use mode = \"forced\", or \"free\" to make them trips)");
+  // The free-transition keys do nothing in the other modes. Without a mode
+  // they say that "free" was meant and forgotten; with the mode chosen (a
+  // free case run fully turbulent for comparison) they are left unused.
+  if (!c.has("transition.mode"))
+    for (const char* k :
+         {"transition.ncrit", "transition.model", "transition.closure", "transition.envelope",
+          "transition.laminar_separation", "transition.relaxation", "transition.first_update",
+          "transition.xtr_initial", "transition.unsteady_relaxation", "transition.xtr_tolerance"})
+      if (c.has(k))
+        throw InputError(c.origin(k) + ": key '" + k +
+                         "' applies to transition.mode = \"free\" only, and transition.mode "
+                         "is not given (it would be \"" +
+                         mode + "\")");
+  if (t.active() && !o.turbulent())
+    throw InputError(c.source() + ": [transition] keys need flow.model = \"rans-sa\"");
+  if (t.mode != TransitionMode::Free) return;
+  if (c.string("grid.source") == "flatplate")
+    throw InputError(c.origin("transition.mode") +
+                     ": transition.mode = \"free\" needs an airfoil (a stagnation point and two "
+                     "surfaces); grid.source = \"flatplate\" has neither");
+  tr::TransitionOptions& p = t.coupling.prediction;
+  tr::BoundaryLayerModel& m = p.model;
+  const std::string model = c.string("transition.model");
+  // Presets as `osprey ibl --model`; closure and envelope override their half.
+  m.closure = model == "xfoil" ? tr::ClosureModel::Xfoil699 : tr::ClosureModel::DrelaGiles1987;
+  m.envelope = model == "xfoil"       ? tr::EnvelopeModel::Xfoil699
+               : model == "drela1987" ? tr::EnvelopeModel::DrelaGiles1987
+                                      : tr::EnvelopeModel::Sturdza;
+  if (c.has("transition.closure"))
+    m.closure = c.string("transition.closure") == "xfoil" ? tr::ClosureModel::Xfoil699
+                                                          : tr::ClosureModel::DrelaGiles1987;
+  if (c.has("transition.envelope")) {
+    const std::string e = c.string("transition.envelope");
+    m.envelope = e == "xfoil"       ? tr::EnvelopeModel::Xfoil699
+                 : e == "drela1987" ? tr::EnvelopeModel::DrelaGiles1987
+                                    : tr::EnvelopeModel::Sturdza;
+  }
+  m.n_crit = c.real("transition.ncrit");
+  m.laminar_bubbles = c.string("transition.laminar_separation") == "bubble";
+  m.viscosity = tr::ViscosityLaw::Sutherland;  // as the flow solver's laminar viscosity
+  p.forced_xtr_upper = t.xtr_upper;
+  p.forced_xtr_lower = t.xtr_lower;
+  t.coupling.relaxation = c.real("transition.relaxation");
+  t.first_update = static_cast<int>(c.integer("transition.first_update"));
+  t.xtr_initial = c.real("transition.xtr_initial");
+  t.unsteady_relaxation = c.real("transition.unsteady_relaxation");
+  t.xtr_tolerance = c.real("transition.xtr_tolerance");
 }
 
 }  // namespace osprey::driver

@@ -21,4 +21,9 @@ void matrix_dissipation_options(const Config& c, DissipationParams& d);
 // Throws InputError naming the key when a viscous model lacks flow.reynolds.
 ViscousOptions viscous_options(const Config& c, double mach, double gamma);
 
+// The [transition] keys into o.transition (after o.model is set): the mode,
+// forced x_tr or trips, and the free-transition model and coupling. Throws
+// InputError naming the key for a key that does not fit the mode.
+void transition_options(const Config& c, ViscousOptions& o);
+
 }  // namespace osprey::driver

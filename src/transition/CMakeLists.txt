@@ -4,6 +4,6 @@
 # Sturdza), Cebeci intermittency, and the CSV I/O of `osprey ibl`.
 add_library(osprey_transition
   edge_state.cpp closure.cpp amplification.cpp surface.cpp boundary_layer.cpp
-  intermittency.cpp transition.cpp surface_csv.cpp)
+  intermittency.cpp transition.cpp surface_csv.cpp coupling.cpp)
 target_include_directories(osprey_transition PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_transition PUBLIC osprey_core Eigen3::Eigen PRIVATE osprey_build_flags)

@@ -509,7 +509,10 @@ SideSolution Marcher::run() {
       sol_.ue_tr = t.e.u;
       sol_.nu_tr = kinematic_viscosity(t.e, p_.fs);
     }
-    if (kind == TransitionKind::LaminarSeparation) sol_.xi_laminar_separation = sol_.xi_tr;
+    if (kind == TransitionKind::LaminarSeparation) {
+      sol_.xi_laminar_separation = sol_.xi_tr;
+      sol_.laminar_singular = !lam_ok;
+    }
     if (!ok) {
       // Keep going from a turbulent state built on the laminar guess.
       const Node t = interpolate(a, guess, wt, 1.0);

@@ -89,6 +89,10 @@ struct SideSolution {
   double xi_tr = 0.0;
   double n_tr = 0.0, re_theta_tr = 0.0, ue_tr = 0.0, nu_tr = 0.0;
   std::optional<double> xi_laminar_separation;
+  // The laminar separation was the Goldstein singularity: no laminar solution
+  // of the interval exists (the layer cannot follow the prescribed
+  // deceleration), so transition is at the interval start.
+  bool laminar_singular = false;
   std::optional<double> xi_turbulent_separation;
   int newton_failures = 0;
   int inverse_stations = 0;

@@ -8,3 +8,5 @@ osprey_add_test(NAME regression_flat_plate SOURCES test_flat_plate.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
 osprey_add_test(NAME regression_steady_restart SOURCES test_steady_restart.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 300)
+osprey_add_test(NAME regression_free_transition SOURCES test_free_transition.cpp
+                LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 300)

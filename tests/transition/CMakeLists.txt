@@ -5,7 +5,7 @@
 # ../shared/testdata/xfoil).
 osprey_add_test(NAME transition_unit
   SOURCES test_closure.cpp test_similarity.cpp test_surface.cpp test_surface_csv.cpp
-          test_robustness.cpp
+          test_robustness.cpp test_coupling.cpp
   LIBS osprey_transition LABELS unit TIMEOUT 60)
 osprey_add_test(NAME transition_xfoil
   SOURCES test_xfoil.cpp
