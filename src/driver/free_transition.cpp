@@ -71,6 +71,10 @@ void check_free_transition_wall(const WallFaceData& wd) {
 FreeTransition::FreeTransition(const TransitionForcing& o, const tr::FreeStream& fs)
     : opt_(o.coupling), fs_(fs), csv_(kCsvHeader) {
   st_.upper.x_tr = st_.lower.x_tr = o.xtr_initial;
+  // The x_tr of a steady run creeps with the slow modes of the flow: the
+  // window spans a number of cycles, not only of updates (docs/transition.md §11.3).
+  window_ = std::max<std::size_t>(
+      10, static_cast<std::size_t>((o.settle_cycles + o.interval - 1) / std::max(o.interval, 1)));
 }
 
 tr::WallSurface FreeTransition::surface(const WallFaceData& wd, const tr::BodyFrame& frame) const {
@@ -94,7 +98,7 @@ const tr::CouplingUpdate& FreeTransition::update(const WallFaceData& wd, const t
       << num(st_.lower.x_tr) << ",";
   if (last_.ok) {
     recent_.emplace_back(st_.upper.x_tr, st_.lower.x_tr);
-    while (recent_.size() > 10) recent_.pop_front();
+    while (recent_.size() > window_) recent_.pop_front();
     const tr::SurfaceUpdate &u = last_.upper, &l = last_.lower;
     row << num(u.predicted) << "," << num(l.predicted) << "," << num(u.n_tr) << "," << num(l.n_tr)
         << "," << tr::source_name(u.source) << "," << tr::source_name(l.source) << ","
@@ -124,11 +128,11 @@ tr::CouplingUpdate FreeTransition::probe(const WallFaceData& wd, const tr::BodyF
   return tr::couple_transition(surface(wd, frame), o, st);
 }
 
-double FreeTransition::spread_last10(bool upper) const {
-  if (recent_.size() < 10) return -1.0;
+double FreeTransition::spread(bool upper, std::size_t n) const {
+  if (n == 0 || recent_.size() < n) return -1.0;
   double lo = 1e300, hi = -1e300;
-  for (const auto& [u, l] : recent_) {
-    const double v = upper ? u : l;
+  for (std::size_t k = recent_.size() - n; k < recent_.size(); ++k) {
+    const double v = upper ? recent_[k].first : recent_[k].second;
     lo = std::min(lo, v), hi = std::max(hi, v);
   }
   return hi - lo;
@@ -188,7 +192,7 @@ void FreeTransition::restore(const std::string& text, const std::string& csv,
   const double ss = r.real("stagnation_s"), sx = r.real("stagnation_x_c");
   if (has_stag) st.stagnation_s = ss, st.stagnation_x_c = sx;
   const long long n = r.integer("recent");
-  if (n < 0 || n > 10)
+  if (n < 0 || n > static_cast<long long>(window_))
     throw InputError(what + ": damaged free-transition state (recent " + std::to_string(n) + ")");
   std::deque<std::pair<double, double>> recent;
   for (long long k = 0; k < n; ++k) {
@@ -211,8 +215,8 @@ void FreeTransition::add_summary(nlohmann::json& j) const {
   auto opt = [](const std::optional<double>& v) {
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   };
-  auto spread = [&](bool up) {
-    const double s = spread_last10(up);
+  auto spread_json = [&](bool up, std::size_t n) {
+    const double s = spread(up, n);
     return s >= 0 ? nlohmann::json(s) : nlohmann::json(nullptr);
   };
   auto surf = [&](const tr::SurfaceCoupling& c, bool up) {
@@ -220,7 +224,8 @@ void FreeTransition::add_summary(nlohmann::json& j) const {
                           {"predicted", opt(c.predicted)},
                           {"source", tr::source_name(c.source)},
                           {"n_tr", c.n_tr},
-                          {"xtr_spread_last10", spread(up)}};
+                          {"xtr_spread_last10", spread_json(up, 10)},
+                          {"xtr_spread_window", spread_json(up, window_)}};
   };
   const tr::BoundaryLayerModel& m = opt_.prediction.model;
   j["transition"] = {{"ncrit", m.n_crit},
@@ -232,6 +237,7 @@ void FreeTransition::add_summary(nlohmann::json& j) const {
                      {"upper", surf(st_.upper, true)},
                      {"lower", surf(st_.lower, false)},
                      {"updates", st_.updates},
+                     {"settle_window_updates", window_},
                      {"failed_updates", st_.failures},
                      {"last_failure", last_failure_.empty() ? nlohmann::json(nullptr)
                                                             : nlohmann::json(last_failure_)},

@@ -40,12 +40,15 @@ class FreeTransition {
   double xtr_upper() const { return st_.upper.x_tr; }
   double xtr_lower() const { return st_.lower.x_tr; }
   double ncrit() const { return opt_.prediction.model.n_crit; }
-  // Largest minus smallest applied x_tr over the last 10 successful updates
-  // (negative: fewer than 10 so far).
-  double spread_last10(bool upper) const;
-  // x_tr moved less than `tol` on both surfaces over the last 10 updates.
+  // Largest minus smallest applied x_tr over the last `n` successful
+  // updates (negative: fewer than n so far).
+  double spread(bool upper, std::size_t n) const;
+  // Updates of the settling window: the last 10, and at least
+  // transition.settle_cycles cycles of a steady run.
+  std::size_t window() const { return window_; }
+  // x_tr moved less than `tol` on both surfaces over the settling window.
   bool settled(double tol) const {
-    const double u = spread_last10(true), l = spread_last10(false);
+    const double u = spread(true, window_), l = spread(false, window_);
     return u >= 0 && l >= 0 && u < tol && l < tol;
   }
   // Seconds spent in update() by this process (wall data, IBL, gamma_tr).
@@ -70,7 +73,8 @@ class FreeTransition {
   transition::FreeStream fs_;
   transition::CouplingState st_;
   transition::CouplingUpdate last_;
-  std::deque<std::pair<double, double>> recent_;  // applied x_tr of the last 10 updates
+  std::size_t window_ = 10;
+  std::deque<std::pair<double, double>> recent_;  // applied x_tr of the last `window_` updates
   std::string csv_;
   std::string last_failure_;
   double seconds_ = 0;

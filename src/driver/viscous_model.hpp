@@ -49,8 +49,10 @@ struct TransitionForcing {
   double xtr_initial = 0.0;
   double unsteady_relaxation = 1.0;
   // A steady free-transition run has converged when, beside the residual
-  // drop, x_tr moved less than this over the last 10 updates (x/c).
-  double xtr_tolerance = 1e-3;
+  // drop, x_tr moved less than this (x/c) over the last 10 updates ...
+  double xtr_tolerance = 5e-4;
+  // ... over at least this many cycles (and 10 updates).
+  int settle_cycles = 250;
   bool active() const { return mode != TransitionMode::Turbulent; }
   bool free() const { return mode == TransitionMode::Free; }
 };

@@ -129,9 +129,15 @@ void declare_viscous_options(Schema& s) {
       .range(0.0, 1.0);
   s.add("transition.xtr_tolerance", OptType::Real,
         "Free transition, steady runs: the run has converged when, beside run.residual_drop, "
-        "x_tr moved less than this (x/c) on both surfaces over the last 10 updates")
-      .def(1e-3)
+        "x_tr moved less than this (x/c) on both surfaces over the last 10 updates and at "
+        "least settle_cycles cycles")
+      .def(5e-4)
       .positive();
+  s.add("transition.settle_cycles", OptType::Int,
+        "Free transition, steady runs: the shortest window (cycles) of the xtr_tolerance test "
+        "(x_tr creeps with the slow modes of the flow; docs/transition.md §11.3)")
+      .def(250)
+      .range(1, 1000000);
   s.add("transition.unsteady_relaxation", OptType::Real,
         "Free transition, unsteady runs: under-relaxation of the update made after every real "
         "step (1: quasi-steady transition, no lag)")
@@ -241,6 +247,7 @@ void transition_options(const Config& c, ViscousOptions& o) {
   t.xtr_initial = c.real("transition.xtr_initial");
   t.unsteady_relaxation = c.real("transition.unsteady_relaxation");
   t.xtr_tolerance = c.real("transition.xtr_tolerance");
+  t.settle_cycles = static_cast<int>(c.integer("transition.settle_cycles"));
 }
 
 }  // namespace osprey::driver
