@@ -525,7 +525,7 @@ std::string FlowSolver::update_transition(bool geometric) {
     up = lo = tf.xtr_initial;
   }
   const std::string d = update_intermittency(levels_[0]->g, wd, levels_[0]->visc, opt_.viscous,
-                                             opt_.bc, pieces_, up, lo, geometric);
+                                             opt_.bc, pieces_, up, lo, frame_, geometric);
   restrict_intermittency_levels();
   return d;
 }

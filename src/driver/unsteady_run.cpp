@@ -246,6 +246,7 @@ StepReport UnsteadyRun::step() {
   const bool bdf2 = step_ > 0 || u_.first_step_bdf2;
   flow_.begin_step(dt_flow_, bdf2);
   flow_.move(rigid(m));
+  set_frame(rigid(m));  // x/c of the transition locations in the moved body frame
   const bool coupled = model_->responds_to_loads();
   // With RANS-SA the inner stop also needs the SA residual: a step stopped on
   // the mean flow alone would leave nu~ (and so mu_T) lagging the motion.
@@ -273,6 +274,7 @@ StepReport UnsteadyRun::step() {
     if (coupled && k % u_.structure_interval == 0) {
       m = model_->update(current_loads());
       flow_.move(rigid(m));
+      set_frame(rigid(m));
     }
     if (k >= u_.inner_min && r.drop >= u_.inner_drop && (!sa || r.drop_sa >= u_.inner_drop)) {
       r.converged = true;
@@ -525,6 +527,7 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   g.vx = meta.real("grid");
   g.vy = meta.real("grid");
   flow_.move(g);
+  set_frame(g);
   model_->restore(rec["structure"]);
   response_ = std::move(response);
   steps_csv_ = rec["steps_csv"];
@@ -539,7 +542,6 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
     xtr_upper_.assign(series.begin(), series.begin() + static_cast<long>(n));
     xtr_lower_.assign(series.begin() + static_cast<long>(n), series.end());
     s_.set_transition_on_cycles(false);
-    set_frame(g);
   }
   set(s_.fields(0).w, "w");
   set(flow_.wn(), "w_n");

@@ -159,7 +159,7 @@ std::string update_intermittency(const Geometry& g, const WallFaceData& wd, cons
                                  const ViscousOptions& o, const BoundaryParams& bp,
                                  const std::vector<std::pair<int, int>>& pieces,
                                  std::optional<double> xtr_upper, std::optional<double> xtr_lower,
-                                 bool geometric) {
+                                 const tr::BodyFrame& frame, bool geometric) {
   tr::FreeStream fs;
   fs.mach = bp.far.fs.mach;
   fs.reynolds = o.reynolds;
@@ -186,8 +186,10 @@ std::string update_intermittency(const Geometry& g, const WallFaceData& wd, cons
       ws.p_w.push_back(wd.pw[k]);
     }
     ws.free_stream = fs;
+    ws.frame = frame;
     const int m = static_cast<int>(k1 - k0);
-    std::vector<double> x_c(ws.x);
+    std::vector<double> x_c(ws.x.size());
+    for (std::size_t k = 0; k < x_c.size(); ++k) x_c[k] = tr::body_x_c(frame, ws.x[k], ws.y[k]);
     std::vector<int> up, lo;
     std::vector<double> xi_up, xi_lo, ue_up, ue_lo;
     bool split_ok = false;
@@ -203,8 +205,8 @@ std::string update_intermittency(const Geometry& g, const WallFaceData& wd, cons
       }
     }
     if (!split_ok) {
-      // Leading edge = the face of smallest x; U_e = U_inf; arc length from it.
-      const int le = static_cast<int>(std::min_element(ws.x.begin(), ws.x.end()) - ws.x.begin());
+      // Leading edge = the face of smallest body-frame x/c; U_e = U_inf; arc length from it.
+      const int le = static_cast<int>(std::min_element(x_c.begin(), x_c.end()) - x_c.begin());
       double s = 0;
       for (int k = le; k < m; ++k) {
         if (k > le) s += std::hypot(ws.x[k] - ws.x[k - 1], ws.y[k] - ws.y[k - 1]);

@@ -121,12 +121,13 @@ void set_wall_distance(const Geometry& g, const ViscousLevel& L, const Geometry*
 // gamma, wake and other cells 1. Returns a one-line description.
 // `wd`: the wall faces in the order and indexing of the undivided grid
 // (gather_wall_faces on several ranks); `pieces`: this rank's blocks as
-// (global block, first i) pairs, in local block order (identity on one rank).
+// (global block, first i) pairs, in local block order (identity on one rank);
+// x/c in the body frame `frame` (a pitching airfoil's, FlowSolver::body_frame).
 std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
                                  const ViscousOptions& o, const BoundaryParams& bp,
                                  const std::vector<std::pair<int, int>>& pieces,
                                  std::optional<double> xtr_upper, std::optional<double> xtr_lower,
-                                 bool geometric);
+                                 const transition::BodyFrame& frame, bool geometric);
 
 // gamma_tr of the finest level from one value per wall face (`face_gamma`,
 // in the order of `wd`): cells above a JMin wall face take it, every other
