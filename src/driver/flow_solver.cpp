@@ -34,8 +34,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
     // coarsens like the grid it comes from.
-    if (opt_.viscous.viscous())
-      throw InputError("viscous flow runs on one rank only (the decomposition covers Euler flow)");
     const int multiple = 1 << (std::max(opt_.mg.levels, 1) - 1);
     decomp_ = std::make_shared<const Decomposition>(grid, par::size(), par::rank(), multiple);
     fine->g = build_geometry(decomp_->local);
@@ -68,13 +66,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   }
   fine_cells_ = static_cast<double>(local_cells());
   global_cells_ = decomp_ ? static_cast<long>(grid.cells()) : local_cells();
-  for (int b = 0; b < levels_[0]->g.ext.nb; ++b) {
-    std::pair<int, int> p{b, 0};
-    if (decomp_)
-      for (const auto& pc : decomp_->part.pieces)
-        if (pc.rank == decomp_->rank && pc.local == b) p = {pc.block, pc.i0};
-    pieces_.push_back(p);
-  }
   frame_.chord = opt_.chord;
   setup_viscous();
   set_freestream();
@@ -366,8 +357,8 @@ std::string StateFault::describe() const {
   if (i1 - i0 == 1 && j1 - j0 == 1)
     m << " cell (i=" << i0 << ", j=" << j0 << ")";
   else
-    m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1 << " (one cell of level "
-      << level << ")";
+    m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1
+      << " (one cell of level " << level << ")";
   m << ": density " << rho << ", pressure " << p;
   return m.str();
 }
@@ -418,9 +409,9 @@ void FlowSolver::keep_cycle_start() {
   if (turbulent()) {
     const Field4& nt = levels_[0]->visc.t.nt;
     if (!start_nt_.data())
-      start_nt_ = Field4("nt_cycle_start", {nt.begin(0), nt.end(0) - 1},
-                         {nt.begin(1), nt.end(1) - 1}, {nt.begin(2), nt.end(2) - 1},
-                         {nt.begin(3), nt.end(3) - 1});
+      start_nt_ =
+          Field4("nt_cycle_start", {nt.begin(0), nt.end(0) - 1}, {nt.begin(1), nt.end(1) - 1},
+                 {nt.begin(2), nt.end(2) - 1}, {nt.begin(3), nt.end(3) - 1});
     Kokkos::deep_copy(start_nt_.view(), nt.view());
   }
   if (free_) {
@@ -449,8 +440,8 @@ void FlowSolver::restore_cycle_start() {
 
 void FlowSolver::probe(int l, const std::string& phase, bool residual) {
   const Level& L = *levels_[l];
-  const BadCell b = residual ? find_nonfinite_residual(L.g, L.f, opt_.gas)
-                             : find_bad_cell(L.g, L.f, opt_.gas);
+  const BadCell b =
+      residual ? find_nonfinite_residual(L.g, L.f, opt_.gas) : find_bad_cell(L.g, L.f, opt_.gas);
   if (!b.found) return;
   *probe_ = locate(l, b);
   probe_->phase = phase;
@@ -513,10 +504,11 @@ WallFaceData FlowSolver::wall_faces() {
 std::string FlowSolver::update_transition(bool geometric) {
   const TransitionForcing& tf = opt_.viscous.transition;
   if (!turbulent() || !tf.active()) return "";
-  // gather_wall_faces indexes the finest grid's faces: the coarse finest
-  // level of a decomposed full-multigrid start keeps the gamma_tr restricted
-  // from the geometric start.
-  if (decomp_ && in_fmg_) return "";
+  // The gathered wall list indexes the finest grid's faces, so the coarse
+  // "finest" level of a full-multigrid start keeps the gamma_tr restricted
+  // from the geometric start, on one rank as on several (a serial-only
+  // update there would make the start depend on the rank count).
+  if (in_fmg_) return "";
   if (!geometric) update_auxiliary();
   const WallFaceData wd = wall_faces();
   std::optional<double> up = tf.xtr_upper, lo = tf.xtr_lower;
@@ -525,7 +517,7 @@ std::string FlowSolver::update_transition(bool geometric) {
     up = lo = tf.xtr_initial;
   }
   const std::string d = update_intermittency(levels_[0]->g, wd, levels_[0]->visc, opt_.viscous,
-                                             opt_.bc, pieces_, up, lo, frame_, geometric);
+                                             opt_.bc, decomp_.get(), up, lo, frame_, geometric);
   restrict_intermittency_levels();
   return d;
 }
@@ -544,7 +536,8 @@ bool FlowSolver::update_free_transition(double omega, long step, double tau) {
   if (u.ok) {
     std::vector<double> fg(wd.x.size());
     for (std::size_t k = 0; k < fg.size(); ++k) fg[k] = u.result.faces[k].gamma;
-    set_face_intermittency(levels_[0]->g, wd, levels_[0]->visc, pieces_, fg, "free transition");
+    set_face_intermittency(levels_[0]->g, wd, levels_[0]->visc, decomp_.get(), fg,
+                           "free transition");
     restrict_intermittency_levels();
   }
   free_->add_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -172,8 +172,6 @@ class FlowSolver {
   // undivided grid (gather_wall_faces on several ranks; collective there),
   // after update_auxiliary.
   WallFaceData wall_faces();
-  // (block of the undivided grid, its first cell i) of each local block.
-  const std::vector<std::pair<int, int>>& pieces() const { return pieces_; }
   // RMS of the SA residual of the last fine-level step (0 without SA).
   Real turbulence_residual() const { return sa_residual_; }
 
@@ -236,7 +234,6 @@ class FlowSolver {
   std::shared_ptr<FreeTransition> free_;
   bool transition_cycles_ = true;
   transition::BodyFrame frame_;
-  std::vector<std::pair<int, int>> pieces_;
   // More than one rank: this rank's pieces of the grid (kernels/halo.hpp).
   std::shared_ptr<const Decomposition> decomp_;
   long global_cells_ = 0;

@@ -75,7 +75,11 @@ void load_state(FlowSolver& s, const std::string& file) {
 }
 
 void load_state(FlowSolver& s, const io::FileData& d, const std::string& file) {
-  if (s.decomposition()) return load_state_decomposed(s, d, file);  // pieces of the whole grid
+  if (s.decomposition()) {  // pieces of the whole grid
+    load_state_decomposed(s, d, file);
+    load_viscous_state(s, d);
+    return;
+  }
   const Geometry& g = s.geometry();
   if (static_cast<int>(d.blocks.size()) != g.ext.nb)
     throw InputError(file + ": " + std::to_string(d.blocks.size()) + " blocks, the grid has " +
@@ -164,13 +168,14 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
     const transition::CouplingUpdate u = ft->probe(wd, s.body_frame());
     if (u.ok && u.result.faces.size() == wd.x.size()) ibl_faces = u.result.faces;
   }
+  // Viscous runs add skin friction, y+ and the boundary-layer integrals
+  // (collective; on rank 0 when decomposed).
+  const ViscousSurface vs = viscous_surface(s);
   // Rank 0 writes; a failure reaches every rank (no rank waits for it later).
   par::root_only([&] {
     const FreeStream fs = s.options().bc.far.fs;
     std::ostringstream os;
     os.precision(10);
-    // Viscous runs add skin friction, y+ and the boundary-layer integrals.
-    const ViscousSurface vs = viscous_surface(s);
     const bool visc = !vs.cf.empty();
     const bool ibl = !ibl_faces.empty();
     os << "block,segment,index,x,y,s,cp" << (visc ? ",cf,cf_edge,yplus,dstar,theta,ue" : "")
@@ -193,7 +198,7 @@ void write_surface_csv(FlowSolver& s, const std::string& path) {
       os << "\n";
       arc += 0.5 * len;
     }
-  write_file_atomic(path, os.str());
+    write_file_atomic(path, os.str());
   });
 }
 
@@ -205,7 +210,8 @@ void write_diverged_state(FlowSolver& s, const std::string& h5path, const StateF
     int gb = static_cast<int>(b), i0 = 0, j0 = 0;  // where the local block lies
     if (dc)
       for (const auto& pc : dc->part.pieces)
-        if (pc.rank == dc->rank && pc.local == static_cast<int>(b)) gb = pc.block, i0 = pc.i0, j0 = pc.j0;
+        if (pc.rank == dc->rank && pc.local == static_cast<int>(b))
+          gb = pc.block, i0 = pc.i0, j0 = pc.j0;
     std::vector<double> mark(static_cast<size_t>(k.ni) * k.nj, 0.0);
     if (f.found && gb == f.block)
       for (int j = 0; j < k.nj; ++j)
@@ -241,8 +247,9 @@ void refuse_overwriting_inputs(const std::string& out, const std::vector<std::st
     if (!fs::exists(target, ec)) continue;
     for (const std::string& in : inputs) {
       if (in.empty() || !fs::equivalent(target, in, ec)) continue;
-      throw InputError("-o " + out + ": the run writes " + target.string() + ", which is its input " +
-                       in + "; choose another output folder (osprey never overwrites its inputs)");
+      throw InputError("-o " + out + ": the run writes " + target.string() +
+                       ", which is its input " + in +
+                       "; choose another output folder (osprey never overwrites its inputs)");
     }
   }
 }

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "driver/parallel_outputs.hpp"
+#include "kernels/halo.hpp"
 #include "kernels/transfer.hpp"
 #include "kernels/wall_distance.hpp"
 #include "mesh/grid.hpp"
@@ -125,8 +127,8 @@ void surface_intermittency(const std::vector<int>& faces, const std::vector<doub
 }  // namespace
 
 void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
-                            const std::vector<std::pair<int, int>>& pieces,
-                            const std::vector<double>& face_gamma, const char* what) {
+                            const Decomposition* d, const std::vector<double>& face_gamma,
+                            const char* what) {
   // gamma of each wall column (global block, i); segments on the same block
   // multiply, as column_intermittency's products did.
   std::map<std::pair<int, int>, double> column;
@@ -141,6 +143,14 @@ void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const Vis
   }
   auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
   Kokkos::deep_copy(gh, 1.0);
+  // (block of the undivided grid, its first i) of each local block: the
+  // identity on one rank. gamma_tr is constant along a column, so a piece cut
+  // off the wall in j takes the value of its column's wall face all the same.
+  std::vector<std::pair<int, int>> pieces;
+  for (int b = 0; b < g.ext.nb; ++b) pieces.emplace_back(b, 0);
+  if (d)
+    for (const auto& pc : d->part.pieces)
+      if (pc.rank == d->rank) pieces[static_cast<std::size_t>(pc.local)] = {pc.block, pc.i0};
   for (int b = 0; b < g.ext.nb; ++b) {
     const auto [gb, i0] = pieces[static_cast<std::size_t>(b)];
     const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
@@ -157,9 +167,9 @@ void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const Vis
 
 std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
                                  const ViscousOptions& o, const BoundaryParams& bp,
-                                 const std::vector<std::pair<int, int>>& pieces,
-                                 std::optional<double> xtr_upper, std::optional<double> xtr_lower,
-                                 const tr::BodyFrame& frame, bool geometric) {
+                                 const Decomposition* d, std::optional<double> xtr_upper,
+                                 std::optional<double> xtr_lower, const tr::BodyFrame& frame,
+                                 bool geometric) {
   tr::FreeStream fs;
   fs.mach = bp.far.fs.mach;
   fs.reynolds = o.reynolds;
@@ -227,7 +237,7 @@ std::string update_intermittency(const Geometry& g, const WallFaceData& wd, cons
     os << ";";
     k0 = k1;
   }
-  set_face_intermittency(g, wd, L, pieces, face_gamma, "forced transition");
+  set_face_intermittency(g, wd, L, d, face_gamma, "forced transition");
   return os.str();
 }
 
@@ -237,6 +247,22 @@ WallForces wall_friction_forces(const Geometry& g, const FlowFields& f, const Vi
   viscous_node_values(g, L.v);
   const WallShear ws = wall_shear(g, L.v, f, o.transport);
   WallForces out;
+  if (g.halo) {
+    // The serial sum, face after face in the undivided grid's order.
+    const std::size_t n = ws.fx.size();
+    Kokkos::View<Real* [3], Layout, MemSpace> terms("friction_terms", n);
+    auto h = Kokkos::create_mirror_view(terms);
+    for (std::size_t k = 0; k < n; ++k) {
+      h(k, 0) = ws.fx[k];
+      h(k, 1) = ws.fy[k];
+      h(k, 2) = (ws.x[k] - xref) * ws.fy[k] - (ws.y[k] - yref) * ws.fx[k];
+    }
+    Kokkos::deep_copy(terms, h);
+    Real tot[3];
+    halo_ordered_wall_sum(g, terms, tot);
+    out.fx = tot[0], out.fy = tot[1], out.mz = tot[2];
+    return out;
+  }
   for (std::size_t k = 0; k < ws.fx.size(); ++k) {
     out.fx += ws.fx[k];
     out.fy += ws.fy[k];

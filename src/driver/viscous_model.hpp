@@ -25,6 +25,10 @@
 #include "kernels/turbulence.hpp"
 #include "transition/coupling.hpp"
 
+namespace osprey {
+struct Decomposition;  // kernels/halo.hpp
+}
+
 namespace osprey::driver {
 
 enum class FlowModel { Euler, Laminar, RansSa };
@@ -120,28 +124,33 @@ void set_wall_distance(const Geometry& g, const ViscousLevel& L, const Geometry*
 // leading edge (smallest x) and U_e = U_inf. Cells above a wall face take its
 // gamma, wake and other cells 1. Returns a one-line description.
 // `wd`: the wall faces in the order and indexing of the undivided grid
-// (gather_wall_faces on several ranks); `pieces`: this rank's blocks as
-// (global block, first i) pairs, in local block order (identity on one rank);
-// x/c in the body frame `frame` (a pitching airfoil's, FlowSolver::body_frame).
+// (FlowSolver::wall_faces: gathered from every rank when decomposed); `d`:
+// the decomposition of this rank's level (null on one rank); x/c in the body
+// frame `frame` (a pitching airfoil's, FlowSolver::body_frame). Every rank
+// computes the gamma of the whole wall and keeps its pieces' cells.
 std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
                                  const ViscousOptions& o, const BoundaryParams& bp,
-                                 const std::vector<std::pair<int, int>>& pieces,
-                                 std::optional<double> xtr_upper, std::optional<double> xtr_lower,
+                                 const Decomposition* d, std::optional<double> xtr_upper,
+                                 std::optional<double> xtr_lower,
                                  const transition::BodyFrame& frame, bool geometric);
 
 // gamma_tr of the finest level from one value per wall face (`face_gamma`,
-// in the order of `wd`): cells above a JMin wall face take it, every other
-// cell (wake, other sides) 1. Throws InputError for a wall that is not on a
-// JMin side.
+// in the order of `wd`, the undivided grid's): cells above a JMin wall face
+// take it, every other cell (wake, other sides) 1; on a decomposed level `d`
+// maps each local piece to its columns of the undivided grid. Throws
+// InputError for a wall that is not on a JMin side.
 void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
-                            const std::vector<std::pair<int, int>>& pieces,
-                            const std::vector<double>& face_gamma, const char* what);
+                            const Decomposition* d, const std::vector<double>& face_gamma,
+                            const char* what);
+
 // Volume-weighted restriction of gamma_tr to a coarser level.
 void restrict_intermittency(const Geometry& fine, const ViscousLevel& lf, const Geometry& coarse,
                             const ViscousLevel& lc);
 
 // Viscous force on the walls and its moment about (xref, yref) (positive
-// counter-clockwise), from the current state (boundary conditions applied).
+// counter-clockwise), from the current state (boundary conditions applied);
+// on a decomposed level summed over the ranks in the undivided grid's face
+// order, so that it does not depend on the rank count.
 WallForces wall_friction_forces(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
                                 const ViscousOptions& o, Real xref, Real yref);
 

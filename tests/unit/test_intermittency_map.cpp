@@ -6,6 +6,9 @@
 // and the wake columns 1, so a run on several ranks gets the one-rank field.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.hpp"
@@ -44,8 +47,15 @@ TEST(IntermittencyMap, PiecesOfADecompositionGetTheirColumnsFaceValues) {
   ASSERT_EQ(wd.x.size(), 64u);
   const int wall_begin = wd.t.front(), wall_end = wd.t.back() + 1;
   auto expected = [&](int i) { return i >= wall_begin && i < wall_end ? 0.001 * (i + 1) : 1.0; };
-  bool offset = false;  // some piece starts inside the wall: the mapping is exercised
-  for (const int ranks : {1, 3}) {
+  bool offset = false;    // some piece starts inside the wall: the mapping is exercised
+  bool off_wall = false;  // some piece does not touch the wall (a cut along j)
+  // 1 rank (no decomposition), 3 ranks cut along i, 4 ranks cut along i and j
+  // (OSPREY_PIECES_J, mesh/partition.cpp).
+  for (const auto& [ranks, pieces_j] : {std::pair<int, int>{1, 0}, {3, 0}, {4, 2}}) {
+    if (pieces_j)
+      ::setenv("OSPREY_PIECES_J", std::to_string(pieces_j).c_str(), 1);
+    else
+      ::unsetenv("OSPREY_PIECES_J");
     for (int rank = 0; rank < ranks; ++rank) {
       const Decomposition dc(grid, ranks, rank, 1);
       const Geometry g = build_geometry(dc.local);
@@ -57,7 +67,8 @@ TEST(IntermittencyMap, PiecesOfADecompositionGetTheirColumnsFaceValues) {
           if (pc.rank == rank && pc.local == b) pieces.emplace_back(pc.block, pc.i0);
       ASSERT_EQ(static_cast<int>(pieces.size()), g.ext.nb);
       for (const auto& p : pieces) offset |= p.second > wall_begin;
-      driver::set_face_intermittency(g, wd, L, pieces, face_gamma, "test");
+      for (const auto& pc : dc.part.pieces) off_wall |= pc.rank == rank && pc.j0 > 0;
+      driver::set_face_intermittency(g, wd, L, ranks == 1 ? nullptr : &dc, face_gamma, "test");
       osprey::testing::HostField4 h(L.t.gamma);
       long cells = 0;
       for (int b = 0; b < g.ext.nb; ++b)
@@ -68,5 +79,7 @@ TEST(IntermittencyMap, PiecesOfADecompositionGetTheirColumnsFaceValues) {
       EXPECT_GT(cells, 0);
     }
   }
+  ::unsetenv("OSPREY_PIECES_J");
   EXPECT_TRUE(offset);
+  EXPECT_TRUE(off_wall);
 }
