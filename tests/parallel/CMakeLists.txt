@@ -11,7 +11,7 @@ if(OSPREY_ENABLE_MPI AND TARGET osprey AND MPIEXEC_EXECUTABLE)
                              OSPREY_FAIL_WRITE_LIB="$<TARGET_FILE:osprey_fail_write>")
   add_dependencies(parallel_mpi osprey osprey_fail_write)  # the preload library: tests/reliability
   foreach(_t sweep:Sweep.* ranks:Decomposition.* io:ParallelIo.* flutter:FlutterBoundary.*
-          unsteady:Unsteady.* faults:Faults.* viscous:Viscous.*)
+          unsteady:Unsteady.* faults:Faults.* viscous:Viscous.* transition:Transition.*)
     string(REPLACE ":" ";" _p ${_t})
     list(GET _p 0 _name)
     list(GET _p 1 _filter)

@@ -598,3 +598,119 @@ TEST(Viscous, RansRankIndependentAndRestartsAcrossRankCounts) {
   for (const char* f : {"response.csv", "steps.csv", "checkpoint.bin"})
     EXPECT_EQ(slurp(u1 / f), slurp(u2 / f)) << f;
 }
+
+// --- free transition on several ranks (issue 22) -----------------------------
+
+namespace {
+
+// The free-transition NACA 0012 case on the coarse grid of
+// tests/regression/test_free_transition.cpp, updates from cycle 4 every 3
+// cycles from x_tr 0.2: four updates in 16 cycles, so x_tr, the
+// intermittency and the flow behind it move between the files compared.
+const std::string kFreeCase =
+    kInputs +
+    "naca0012_free_m016.toml --set grid.cells_airfoil=64 --set grid.cells_wake=16 --set "
+    "grid.cells_normal=16 --set grid.far_field=15 --set grid.levels=2 --set multigrid.levels=2 "
+    "--set numerics.cfl=2 --set transition.first_update=4 --set transition.update_interval=3 "
+    "--set transition.xtr_initial=0.2 --set run.residual_drop=20 --set output.plots=false "
+    "--set output.flow_file=true";
+
+// The files of a free-transition run that must not depend on the rank count:
+// the cell fields of flow.h5 (W, nu~, gamma_tr, ...), the x_tr state of the
+// checkpoint (hex floats), transition.csv, surface.csv (with the IBL columns)
+// and history.csv through run_on.
+struct FreeFiles {
+  RunFiles run;
+  std::string transition_csv, state;
+  std::vector<std::pair<std::string, std::vector<double>>> fields;
+};
+FreeFiles free_run_on(int n, const std::string& args, const fs::path& out,
+                      const std::string& env = "") {
+  FreeFiles f;
+  f.run = run_on(n, args, out, env);
+  f.transition_csv = slurp(out / "transition.csv");
+  const osprey::io::FileData c = osprey::io::read_file((out / "checkpoint.h5").string());
+  if (c.texts.count("transition_state")) f.state = c.texts.at("transition_state");
+  const osprey::io::FileData d = osprey::io::read_file((out / "flow.h5").string());
+  for (const auto& b : d.blocks)
+    for (const auto& cf : b.cell_fields) f.fields.push_back(cf);
+  return f;
+}
+
+void expect_same_free_run(const FreeFiles& a, const FreeFiles& b, const std::string& what) {
+  EXPECT_EQ(a.run.surface, b.run.surface) << what;
+  EXPECT_EQ(a.run.history, b.run.history) << what;
+  EXPECT_EQ(a.transition_csv, b.transition_csv) << what;
+  EXPECT_EQ(a.state, b.state) << what;
+  ASSERT_EQ(a.fields.size(), b.fields.size()) << what;
+  for (size_t k = 0; k < a.fields.size(); ++k) {
+    EXPECT_EQ(a.fields[k].first, b.fields[k].first) << what;
+    EXPECT_EQ(a.fields[k].second, b.fields[k].second) << what << ": " << a.fields[k].first;
+  }
+  for (const char* k : {"xtr_upper", "xtr_lower", "transition_updates", "cl", "cd", "cd_friction"})
+    EXPECT_EQ(a.run.summary[k], b.run.summary[k]) << what << ": " << k;
+  for (const char* s : {"upper", "lower"})
+    for (const char* k : {"xtr", "predicted", "source", "n_tr"})
+      EXPECT_EQ(a.run.summary["transition"][s][k], b.run.summary["transition"][s][k])
+          << what << ": transition." << s << "." << k;
+}
+
+}  // namespace
+
+// Free transition (transition.mode = "free") on 2 ranks, cut along i and
+// along j: every rank gathers the whole wall, makes the same e^N update and
+// keeps its pieces' gamma_tr, so the fields, the x_tr state, transition.csv
+// and the surface (with the IBL's N, H, theta) equal the 1-rank run bit for
+// bit; a checkpoint of either rank count restarts on the other to the 1-rank
+// continuation. A forced-pitch run with free transition (one update per real
+// step, x_tr in steps.csv and response.csv) likewise on 1 and 2 ranks.
+TEST(Transition, FreeTransitionRankIndependentAndRestartsAcrossRankCounts) {
+  const std::string first = kFreeCase + " --set run.max_iterations=16";
+  const fs::path one = scratch("free1");
+  const FreeFiles ref = free_run_on(1, first, one);
+  // The comparison means something only if the coupling acted: four updates
+  // (before cycles 4, 7, 10 and 13 of the 16) moved x_tr off its start.
+  EXPECT_EQ(ref.run.summary["transition_updates"].get<long>(), 4);
+  EXPECT_NE(ref.run.summary["xtr_upper"].get<double>(), 0.2);
+  EXPECT_NE(ref.run.summary["xtr_lower"].get<double>(), 0.2);
+  EXPECT_NE(ref.run.surface.find("ibl_n"), std::string::npos);
+  EXPECT_FALSE(ref.state.empty());
+  const fs::path two = scratch("free2");
+  const FreeFiles r2 = free_run_on(2, first, two);
+  expect_same_free_run(ref, r2, "2 ranks");
+  expect_same_free_run(ref, free_run_on(2, first, scratch("free2j"), "OSPREY_PIECES_J=2"),
+                       "2 ranks cut along j");
+
+  // Restarts: 9 more cycles (updates before cycles 16, 19 and 22) from the
+  // 1-rank checkpoint on 1 rank (the reference) and on 2 ranks, and from the
+  // 2-rank one on 1 rank.
+  const std::string more = kFreeCase + " --set run.max_iterations=9 --set run.restart=";
+  const FreeFiles a = free_run_on(1, more + (one / "checkpoint.h5").string(), scratch("free_r11"));
+  EXPECT_EQ(a.run.summary["iterations"].get<long>(), 25);
+  EXPECT_EQ(a.run.summary["transition_updates"].get<long>(), 7);
+  expect_same_free_run(a,
+                       free_run_on(2, more + (one / "checkpoint.h5").string(), scratch("free_r12")),
+                       "restart 1 -> 2 ranks");
+  expect_same_free_run(a,
+                       free_run_on(1, more + (two / "checkpoint.h5").string(), scratch("free_r21")),
+                       "restart 2 -> 1 rank");
+
+  const std::string pitch = "run " + kInputs +
+                            "naca0012_free_pitch.toml --set grid.cells_airfoil=64 --set "
+                            "grid.cells_wake=16 --set grid.cells_normal=16 --set "
+                            "grid.far_field=15 --set grid.levels=2 --set multigrid.levels=2 "
+                            "--set numerics.cfl=2 --set transition.first_update=4 --set "
+                            "transition.update_interval=3 --set transition.xtr_initial=0.2 "
+                            "--set run.max_iterations=16 --set run.residual_drop=20 --set "
+                            "unsteady.steps_per_period=16 --set unsteady.periods=0.25 --set "
+                            "unsteady.inner_max=6 --set unsteady.checkpoint_interval=2 --set "
+                            "output.plots=false -q -o ";
+  const fs::path u1 = scratch("free_pitch1"), u2 = scratch("free_pitch2");
+  ASSERT_EQ(mpirun_limited(1, pitch + u1.string(), u1.string() + ".log"), 0)
+      << slurp(u1.string() + ".log");
+  ASSERT_EQ(mpirun_limited(2, pitch + u2.string(), u2.string() + ".log"), 0)
+      << slurp(u2.string() + ".log");
+  EXPECT_NE(slurp(u1 / "response.csv").find("xtr_upper"), std::string::npos);
+  for (const char* f : {"response.csv", "steps.csv", "transition.csv", "checkpoint.bin"})
+    EXPECT_EQ(slurp(u1 / f), slurp(u2 / f)) << f;
+}
