@@ -139,7 +139,9 @@ int run_case(const RunArgs& a) {
   Coefficients co;
   auto last_print = clock::now();
   const double t_loop0 = std::chrono::duration<double>(clock::now() - t0).count();
-  auto write_history = [&] { par::root_only([&] { write_file_atomic(out + "/history.csv", hist.str()); }); };
+  auto write_history = [&] {
+    par::root_only([&] { write_file_atomic(out + "/history.csv", hist.str()); });
+  };
   // Free transition: one row per update (transition.csv), written with the
   // history (the checkpoint holds the same text).
   auto write_transition = [&] {
@@ -229,9 +231,11 @@ int run_case(const RunArgs& a) {
       co = solver.coefficients();
       write_checkpoint();
       write_summary("interrupted", signal_name(sig));
-      throw Interrupted(sig, signal_name(sig) + " at iteration " + std::to_string(it) +
-                                 ": wrote " + ckpt + ", history.csv and summary.json; continue with "
-                                 "--set run.restart=" + ckpt);
+      throw Interrupted(sig, signal_name(sig) + " at iteration " + std::to_string(it) + ": wrote " +
+                                 ckpt +
+                                 ", history.csv and summary.json; continue with "
+                                 "--set run.restart=" +
+                                 ckpt);
     }
     if (rc.checkpoint_interval > 0 && (it - it0) % rc.checkpoint_interval == 0) write_checkpoint();
     return SteadyAction::Continue;
@@ -275,8 +279,8 @@ int run_case(const RunArgs& a) {
       (it0 > 0 ? " (" + std::to_string(it - it0) + " in this run, restarted at " +
                      std::to_string(it0) + ")"
                : "") +
-      ", residual drop " + fmt(drop, 3) + " orders, cl " + fmt(co.cl, 6) + ", cd " +
-      fmt(co.cd, 6) + ", cm " + fmt(co.cm, 6) + ", " + fmt(wall, 3) + " s");
+      ", residual drop " + fmt(drop, 3) + " orders, cl " + fmt(co.cl, 6) + ", cd " + fmt(co.cd, 6) +
+      ", cm " + fmt(co.cm, 6) + ", " + fmt(wall, 3) + " s");
   say("outputs in " + out + ": summary.json history.csv surface.csv" +
       std::string(cfg.boolean("output.flow_file") ? " flow.h5 flow.xdmf" : "") +
       (plots ? " cp.png convergence.png" : ""));

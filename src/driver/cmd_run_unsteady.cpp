@@ -169,15 +169,18 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
   write_surface_csv(solver, out + "/surface.csv");  // collective (decomposed: gathered)
   if (stopped_by != 0) {
     par::root_only([&] {
-      json j{{"status", "interrupted"},     {"stopped_by", signal_name(stopped_by)},
-             {"real_steps", run.steps_done()}, {"planned_steps", run.total_steps()},
+      json j{{"status", "interrupted"},
+             {"stopped_by", signal_name(stopped_by)},
+             {"real_steps", run.steps_done()},
+             {"planned_steps", run.total_steps()},
              {"checkpoint", ckpt}};
       write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
     });
     throw Interrupted(stopped_by, signal_name(stopped_by) + " after real step " +
                                       std::to_string(run.steps_done()) + ": wrote " + ckpt +
                                       ", response.csv, steps.csv and summary.json; continue with "
-                                      "--set unsteady.restart=" + ckpt);
+                                      "--set unsteady.restart=" +
+                                      ckpt);
   }
   // summary.json, peaks.csv and the plots on rank 0; its errors reach every rank.
   par::root_only([&] {

@@ -440,8 +440,8 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   if (format < 3 && decomposed)
     throw InputError(path + ": format " + std::to_string(format) +
                      " checkpoint (one process's fields; a run on several ranks wrote only rank "
-                     "0's part in it) cannot restart a run on " + std::to_string(par::size()) +
-                     " ranks; restart it on one rank");
+                     "0's part in it) cannot restart a run on " +
+                     std::to_string(par::size()) + " ranks; restart it on one rank");
   for (const char* k : {"meta", "structure", "response", "steps_csv", "w", "w_n", "w_nm1"})
     if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   // The flow model must be the case's: a RANS-SA restart needs rho nu~ and its history.

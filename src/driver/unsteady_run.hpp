@@ -154,10 +154,10 @@ class UnsteadyRun {
   structure::AeroLoads loads_;
   structure::ResponseSeries response_;
   std::string steps_csv_;
-  bool sa_column_ = false;  // steps.csv has the drop_sa column (RANS-SA)
+  bool sa_column_ = false;    // steps.csv has the drop_sa column (RANS-SA)
   bool xtr_columns_ = false;  // steps.csv has xtr_upper, xtr_lower (free transition)
   std::vector<double> xtr_upper_, xtr_lower_;  // free transition: per response sample
-  long lco_interval_ = 1;   // real steps between limit-cycle checks (half a period)
+  long lco_interval_ = 1;  // real steps between limit-cycle checks (half a period)
   bool lco_reached_ = false;
   StateFault fault_;
 };
