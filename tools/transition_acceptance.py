@@ -34,7 +34,8 @@ CASES = [
     ("a1_n7_g128", "NACA 0012 α 1 N 7, 128 × 32 (seed coarse)", (0.359, 0.537), (0.3619, 0.5437), 0.02),
     ("a1_n7_g256", "NACA 0012 α 1 N 7, 256 × 64 (seed medium)", (0.364, 0.542), (0.3619, 0.5437), 0.02),
     ("a1_n7_g512", "NACA 0012 α 1 N 7, 512 × 128 (seed fine)", (0.365, 0.541), (0.3619, 0.5437), 0.02),
-    ("nlf0416", "NLF(1)-0416 α 2.03 M 0.3 N 7", (0.368, 0.60), None, 0.02),
+    # XFOIL here: the seed's table 5.1 column (no XFOIL 6.99 data for it).
+    ("nlf0416", "NLF(1)-0416 α 2.03 M 0.3 N 7", (0.368, 0.60), (0.37, 0.63), 0.02),
     # The seed gives the top surface only; a symmetric section at -alpha has
     # the top x_tr as its bottom one, so the bottom column is the seed's top
     # value at the opposite alpha (and at alpha 0 both are the same).
