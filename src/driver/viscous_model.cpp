@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -11,6 +12,7 @@
 #include "kernels/halo.hpp"
 #include "kernels/transfer.hpp"
 #include "kernels/wall_distance.hpp"
+#include "mesh/grid.hpp"
 #include "transition/edge_state.hpp"
 #include "transition/intermittency.hpp"
 #include "transition/surface.hpp"
@@ -124,11 +126,50 @@ void surface_intermittency(const std::vector<int>& faces, const std::vector<doub
 
 }  // namespace
 
-std::string update_intermittency(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                                 const ViscousOptions& o, const BoundaryParams& bp, bool geometric,
-                                 const Decomposition* d) {
-  const WallFaceData wd =
-      d ? gather_wall_faces(g, *d, wall_face_data(g, f, bp)) : wall_face_data(g, f, bp);
+void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
+                            const Decomposition* d, const std::vector<double>& face_gamma,
+                            const char* what) {
+  // gamma of each wall column (global block, i); segments on the same block
+  // multiply, as column_intermittency's products did.
+  std::map<std::pair<int, int>, double> column;
+  for (std::size_t k = 0; k < wd.x.size(); ++k) {
+    if (wd.side[k] != static_cast<int>(mesh::Side::JMin))
+      throw InputError(std::string(what) + ": wall segment " + std::to_string(wd.seg[k]) +
+                       " of block " + std::to_string(wd.block[k]) +
+                       " is not on a JMin side (the intermittency maps wall faces to the grid "
+                       "columns above a JMin wall)");
+    auto it = column.emplace(std::make_pair(wd.block[k], wd.t[k]), 1.0).first;
+    it->second *= face_gamma[k];
+  }
+  auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
+  Kokkos::deep_copy(gh, 1.0);
+  // (block of the undivided grid, its first i) of each local block: the
+  // identity on one rank. gamma_tr is constant along a column, so a piece cut
+  // off the wall in j takes the value of its column's wall face all the same.
+  std::vector<std::pair<int, int>> pieces;
+  for (int b = 0; b < g.ext.nb; ++b) pieces.emplace_back(b, 0);
+  if (d)
+    for (const auto& pc : d->part.pieces)
+      if (pc.rank == d->rank) pieces[static_cast<std::size_t>(pc.local)] = {pc.block, pc.i0};
+  for (int b = 0; b < g.ext.nb; ++b) {
+    const auto [gb, i0] = pieces[static_cast<std::size_t>(b)];
+    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
+    for (int i = 0; i < ni; ++i) {
+      const auto it = column.find({gb, i0 + i});
+      if (it == column.end()) continue;
+      for (int j = 0; j < nj; ++j) gh(b, 0, j + NG, i + NG) = it->second;
+    }
+  }
+  Kokkos::deep_copy(L.t.gamma.view(), gh);
+  fill_scalar_ghosts(g, L.t.gamma);
+  Kokkos::fence();
+}
+
+std::string update_intermittency(const Geometry& g, const WallFaceData& wd, const ViscousLevel& L,
+                                 const ViscousOptions& o, const BoundaryParams& bp,
+                                 const Decomposition* d, std::optional<double> xtr_upper,
+                                 std::optional<double> xtr_lower, const tr::BodyFrame& frame,
+                                 bool geometric) {
   tr::FreeStream fs;
   fs.mach = bp.far.fs.mach;
   fs.reynolds = o.reynolds;
@@ -136,39 +177,16 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
   fs.t_inf = o.t_inf;
   fs.p_inf = bp.far.fs.p;
   fs.rho_inf = bp.far.fs.rho;
-  auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
-  Kokkos::deep_copy(gh, 1.0);
-  // The blocks the wall data indexes: this rank's, or the undivided grid's
-  // (then each rank keeps the cells of its pieces).
-  auto block_ni = [&](int b) { return d ? d->global.blocks[b].ni : g.ext.ni_h(b); };
-  auto block_nj = [&](int b) { return d ? d->global.blocks[b].nj : g.ext.nj_h(b); };
-  auto set_cells = [&](int b, const std::vector<double>& cells) {
-    const int ni = block_ni(b);
-    auto at = [&](int j, int i) {
-      return cells[static_cast<std::size_t>(i) + static_cast<std::size_t>(ni) * j];
-    };
-    if (!d) {
-      for (int j = 0; j < block_nj(b); ++j)
-        for (int i = 0; i < ni; ++i) gh(b, 0, j + NG, i + NG) *= at(j, i);
-      return;
-    }
-    for (const auto& pc : d->part.pieces) {
-      if (pc.rank != d->rank || pc.block != b) continue;
-      for (int j = pc.j0; j < pc.j1; ++j)
-        for (int i = pc.i0; i < pc.i1; ++i)
-          gh(pc.local, 0, j - pc.j0 + NG, i - pc.i0 + NG) *= at(j, i);
-    }
-  };
   std::ostringstream os;
   const std::size_t n = wd.x.size();
+  std::vector<double> face_gamma(n, 1.0);
   for (std::size_t k0 = 0; k0 < n;) {
     // One wall segment: consecutive faces of the same block and segment.
     std::size_t k1 = k0;
     while (k1 < n && wd.block[k1] == wd.block[k0] && wd.seg[k1] == wd.seg[k0]) ++k1;
-    const int b = wd.block[k0];
     if (wd.side[k0] != static_cast<int>(mesh::Side::JMin))
       throw InputError("forced transition: wall segment " + std::to_string(wd.seg[k0]) +
-                       " of block " + std::to_string(b) +
+                       " of block " + std::to_string(wd.block[k0]) +
                        " is not on a JMin side (the intermittency maps wall faces to the grid "
                        "columns above a JMin wall)");
     tr::WallSurface ws;
@@ -178,8 +196,10 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
       ws.p_w.push_back(wd.pw[k]);
     }
     ws.free_stream = fs;
+    ws.frame = frame;
     const int m = static_cast<int>(k1 - k0);
-    std::vector<double> xi_all(m, 0.0), x_c(ws.x);
+    std::vector<double> x_c(ws.x.size());
+    for (std::size_t k = 0; k < x_c.size(); ++k) x_c[k] = tr::body_x_c(frame, ws.x[k], ws.y[k]);
     std::vector<int> up, lo;
     std::vector<double> xi_up, xi_lo, ue_up, ue_lo;
     bool split_ok = false;
@@ -195,8 +215,8 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
       }
     }
     if (!split_ok) {
-      // Leading edge = the face of smallest x; U_e = U_inf; arc length from it.
-      const int le = static_cast<int>(std::min_element(ws.x.begin(), ws.x.end()) - ws.x.begin());
+      // Leading edge = the face of smallest body-frame x/c; U_e = U_inf; arc length from it.
+      const int le = static_cast<int>(std::min_element(x_c.begin(), x_c.end()) - x_c.begin());
       double s = 0;
       for (int k = le; k < m; ++k) {
         if (k > le) s += std::hypot(ws.x[k] - ws.x[k - 1], ws.y[k] - ws.y[k - 1]);
@@ -210,16 +230,14 @@ std::string update_intermittency(const Geometry& g, const FlowFields& f, const V
     }
     std::vector<double> gamma(m, 0.0);
     os << "segment " << wd.seg[k0] << (split_ok ? "" : " (split at the leading edge)") << ":";
-    surface_intermittency(up, xi_up, ue_up, x_c, o.transition.xtr_upper, fs, gamma, os, "upper");
-    surface_intermittency(lo, xi_lo, ue_lo, x_c, o.transition.xtr_lower, fs, gamma, os, "lower");
+    surface_intermittency(up, xi_up, ue_up, x_c, xtr_upper, fs, gamma, os, "upper");
+    surface_intermittency(lo, xi_lo, ue_lo, x_c, xtr_lower, fs, gamma, os, "lower");
     // Faces at the stagnation point itself stay laminar (gamma 0 from the init above).
-    set_cells(b, tr::column_intermittency(gamma, wd.t[k0], block_ni(b), block_nj(b)));
+    for (int k = 0; k < m; ++k) face_gamma[k0 + static_cast<std::size_t>(k)] = gamma[k];
     os << ";";
     k0 = k1;
   }
-  Kokkos::deep_copy(L.t.gamma.view(), gh);
-  fill_scalar_ghosts(g, L.t.gamma);
-  Kokkos::fence();
+  set_face_intermittency(g, wd, L, d, face_gamma, "forced transition");
   return os.str();
 }
 
