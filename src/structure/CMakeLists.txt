@@ -2,7 +2,8 @@
 # the Isogai typical section and its modal BDF2 integrator, the coupling structs
 # and rigid grid motion, prescribed/release motions, analytic thin-airfoil
 # aerodynamics, response analysis (peak fit, spectrum, matrix pencil) and the
-# flutter-boundary search.
+# flutter-boundary search; designed excitations, reduced-order aerodynamics
+# identified from them (OKID/ERA) and the section's eigenproblem with them.
 add_library(osprey_structure
   typical_section.cpp
   modal_bdf2.cpp
@@ -14,6 +15,9 @@ add_library(osprey_structure
   response_analysis.cpp
   matrix_pencil.cpp
   flutter.cpp
+  excitation.cpp
+  rom.cpp
+  rom_flutter.cpp
   structure_options.cpp
   state_io.cpp)
 target_include_directories(osprey_structure PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "structure/excitation.hpp"
 #include "structure/state_io.hpp"
 
 namespace osprey::structure {
@@ -51,6 +52,8 @@ const char* motion_kind_name(MotionKind k) {
       return "release";
     case MotionKind::Sinusoidal:
       return "sinusoidal";
+    case MotionKind::Excitation:
+      return "excitation";
   }
   return "?";
 }
@@ -330,6 +333,8 @@ std::unique_ptr<StructuralModel> make_structural_model(const TypicalSection& sec
       return std::make_unique<ReleaseMotion>(section, vf, motion.release, dtau, start);
     case MotionKind::Sinusoidal:
       return std::make_unique<PrescribedSinusoid>(section, vf, motion.sinusoid, dtau);
+    case MotionKind::Excitation:
+      return std::make_unique<PrescribedExcitation>(section, vf, motion.excitation, dtau);
   }
   throw std::logic_error("unknown motion kind");
 }
@@ -344,6 +349,7 @@ double free_response_start(const TypicalSection& section, const MotionSpec& moti
       return r.periods * 2.0 * M_PI / w;
     }
     case MotionKind::Sinusoidal:
+    case MotionKind::Excitation:
       return std::numeric_limits<double>::infinity();
   }
   return 0.0;

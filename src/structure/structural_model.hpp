@@ -102,7 +102,22 @@ struct InitialState {
   double h_over_b = 0.0, alpha_deg = 0.0, hdot = 0.0, alphadot_deg = 0.0;
 };
 
-enum class MotionKind { Free, Release, Sinusoidal };
+// A designed small excitation of h/b and alpha for identifying the aerodynamics
+// (excitation.hpp): its signal over the reduced time s = U t / b.
+enum class ExcitationSignal { Multisine, Pulses };
+const char* excitation_signal_name(ExcitationSignal s);
+
+struct ExcitationSpec {
+  ExcitationSignal signal = ExcitationSignal::Multisine;
+  double alpha_deg = 0.2;  // peak pitch amplitude
+  double h_over_b = 0.02;  // peak heave amplitude
+  double k_max = 0.5;      // highest reduced frequency omega b / U excited
+  double length = 240.0;   // record length, semichords travelled
+  double ramp = 0.0;       // multisine: smooth start over this many semichords (0: length / 10)
+  int variant = 0;         // multisine: line parity and phases (excitation.hpp)
+};
+
+enum class MotionKind { Free, Release, Sinusoidal, Excitation };
 const char* motion_kind_name(MotionKind k);
 
 struct MotionSpec {
@@ -110,6 +125,7 @@ struct MotionSpec {
   InitialState initial;
   ReleaseSpec release;
   SinusoidSpec sinusoid;
+  ExcitationSpec excitation;
 };
 
 class PrescribedSinusoid : public StructuralModel {

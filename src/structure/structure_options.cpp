@@ -1,6 +1,7 @@
 #include "structure/structure_options.hpp"
 
 #include "core/error.hpp"
+#include "structure/excitation.hpp"
 
 namespace osprey::structure {
 
@@ -40,7 +41,10 @@ void declare_motion_options(Schema& s) {
             "How the section is excited. `release`: the seed's procedure (forced pitch of the "
             "given amplitude for some periods at a natural frequency, then free); `free`: free "
             "from an initial state; `sinusoidal`: prescribed pitch and heave.");
-  s.choice("motion.kind", {"release", "free", "sinusoidal"}, "excitation").def("release");
+  s.choice("motion.kind", {"release", "free", "sinusoidal", "excitation"},
+           "excitation (`excitation`: a designed small motion of h/b and alpha for identifying "
+           "the aerodynamics, case.type = \"forced\"; `osprey identify` runs it, docs/rom.md)")
+      .def("release");
   s.add("motion.release_amplitude_deg", OptType::Real, "forced pitch amplitude")
       .def(1.0)
       .positive()
@@ -80,15 +84,139 @@ void declare_motion_options(Schema& s) {
         "sinusoidal: kappa = omega b / U_inf (omega / omega_alpha = kappa V_F sqrt(mu))")
       .def(0.1)
       .positive();
+  const ExcitationSpec x{};
+  s.choice("motion.excitation_signal", {"multisine", "pulses"},
+           "excitation: a multisine on the record's harmonics up to excitation_kmax (heave and "
+           "pitch on interleaved lines) or four smooth 1 - cos pulses (heave, pitch, both, pitch)")
+      .def(excitation_signal_name(x.signal));
+  s.add("motion.excitation_alpha_deg", OptType::Real, "excitation: peak pitch amplitude")
+      .def(x.alpha_deg)
+      .min(0.0)
+      .unit("deg");
+  s.add("motion.excitation_h_over_b", OptType::Real, "excitation: peak heave amplitude h/b")
+      .def(x.h_over_b)
+      .min(0.0);
+  s.add("motion.excitation_kmax", OptType::Real,
+        "excitation: highest reduced frequency omega b / U excited (the run's reference "
+        "frequency: unsteady.steps_per_period counts steps per period of it)")
+      .def(x.k_max)
+      .positive();
+  s.add("motion.excitation_length", OptType::Real,
+        "excitation: record length in semichords travelled, s = U t / b (sets the run's "
+        "length; unsteady.periods is not used)")
+      .def(x.length)
+      .positive();
+  s.add("motion.excitation_ramp", OptType::Real,
+        "excitation, multisine: smooth (sin^2) start over this many semichords; 0: a tenth of "
+        "the record")
+      .def(x.ramp)
+      .min(0.0);
+  s.add("motion.excitation_variant", OptType::Int,
+        "excitation, multisine: 0 Schroeder phases with heave on the odd harmonics, 1 the same "
+        "with the lines swapped, >= 2 pseudo-random phases (odd: swapped)")
+      .def(x.variant)
+      .range(0, 1000000);
+}
+
+void declare_rom_options(Schema& s) {
+  const RomOptions d{};
+  s.section("rom",
+            "Reduced-order aerodynamics identified from small designed motions (docs/rom.md): "
+            "`osprey identify`, and `flutter.aero = \"rom\"` in a boundary file. The model is "
+            "discrete in reduced time s = U t / b at the identification step; OKID/ERA "
+            "(Juang et al. 1993, Juang & Pappa 1985).");
+  s.choice("rom.source", {"auto", "analytic", "cfd"},
+           "flutter.aero = rom: identify from coupled-free CFD runs of flutter.case (cfd) or from "
+           "the thin-airfoil model of [analytic] (analytic); auto: cfd when flutter.case is given")
+      .def("auto");
+  s.choice("rom.signal", {"multisine", "pulses"}, "signal of the identification run")
+      .def(excitation_signal_name(d.signal));
+  s.choice("rom.validation_signal", {"pulses", "multisine"},
+           "signal of the validation run (a multisine there takes the next variant: other "
+           "phases, heave and pitch lines swapped)")
+      .def(excitation_signal_name(d.validation_signal));
+  s.add("rom.alpha_deg", OptType::Real, "peak pitch amplitude of the excitation")
+      .def(d.alpha_deg)
+      .positive()
+      .unit("deg");
+  s.add("rom.h_over_b", OptType::Real, "peak heave amplitude h/b of the excitation")
+      .def(d.h_over_b)
+      .positive();
+  s.add("rom.kmax", OptType::Real, "highest reduced frequency omega b / U excited")
+      .def(d.k_max)
+      .positive();
+  s.add("rom.length", OptType::Real, "identification record, semichords travelled")
+      .def(d.length)
+      .positive();
+  s.add("rom.validation_length", OptType::Real, "validation record; 0: rom.length")
+      .def(d.validation_length)
+      .min(0.0);
+  s.add("rom.steps_per_period", OptType::Int,
+        "real steps per period of rom.kmax: the identification step ds = 2 pi / (kmax N) in "
+        "semichords")
+      .def(d.steps_per_period)
+      .range(4, 10000);
+  s.add("rom.observer_order", OptType::Int,
+        "OKID: past samples p of the observer model; 0: automatic (the most the record supports "
+        "with 4 samples per unknown, at most 40)")
+      .def(d.observer_order)
+      .range(0, 10000);
+  s.add("rom.max_order", OptType::Int, "ERA: highest model order tried; 0: automatic")
+      .def(d.max_order)
+      .range(0, 10000);
+  s.add("rom.order", OptType::Int, "ERA: model order; 0: by the criterion (rom.order_tolerance)")
+      .def(d.order)
+      .range(0, 10000);
+  s.add("rom.order_tolerance", OptType::Real,
+        "order criterion: the smallest admissible (stable) order whose fit error of the "
+        "identification record is within (1 + this) of the smallest over all orders tried")
+      .def(d.order_tolerance)
+      .positive();
+  s.add("rom.linearity_check", OptType::Bool,
+        "run the identification signal once more at rom.linearity_factor times the amplitude and "
+        "report the difference of the scaled loads")
+      .def(d.linearity_check);
+  s.add("rom.linearity_factor", OptType::Real, "amplitude factor of the linearity run")
+      .def(d.linearity_factor)
+      .positive();
+  s.add("rom.band_factor", OptType::Real,
+        "eigenvalues are taken from the model up to |s ds| = band_factor x kmax x ds (the "
+        "excited band, widened); faster roots are reported as unresolved")
+      .def(d.band_factor)
+      .min(1.0);
+  s.add("rom.n_sweep", OptType::Int,
+        "flutter.aero = rom: V_F points of the eigenvalue sweep over the file's V_F range (cheap)")
+      .def(d.n_sweep)
+      .range(3, 1000000);
+  s.add("rom.vf_min", OptType::Real, "osprey identify: lowest V_F of the V-g analysis")
+      .def(d.vf_min)
+      .positive();
+  s.add("rom.vf_max", OptType::Real, "osprey identify: highest V_F of the V-g analysis")
+      .def(d.vf_max)
+      .positive();
+  s.add("rom.models", OptType::StringList,
+        "flutter.aero = rom: rom.json files of `osprey identify` to use instead of identifying "
+        "(each holds its Mach number; Mach numbers without one are identified)")
+      .def(std::vector<std::string>{});
+  s.add("rom.confirm", OptType::Bool,
+        "flutter.aero = rom: after the ROM boundary, run the time-domain model (CFD or analytic) "
+        "at V_F (1 -+ rom.confirm_margin) around every ROM flutter point")
+      .def(d.confirm);
+  s.add("rom.confirm_margin", OptType::Real,
+        "relative distance of the confirming runs from the ROM flutter point")
+      .def(d.confirm_margin)
+      .range(1e-6, 0.5);
 }
 
 void declare_flutter_options(Schema& s) {
   s.section("flutter",
             "Flutter-boundary search over V_F (SPEC §9): a sweep brackets every sign change of "
             "the growth rate, each bracket is refined.");
-  s.choice("flutter.aero", {"analytic", "cfd"},
-           "aerodynamic model: analytic thin-airfoil theory, or cfd (a coupled `osprey run` of "
-           "flutter.case per evaluation, docs/unsteady.md)")
+  s.choice("flutter.aero", {"analytic", "cfd", "rom"},
+           "aerodynamic model: analytic thin-airfoil theory, cfd (a coupled `osprey run` of "
+           "flutter.case per evaluation, docs/unsteady.md), or rom (eigenvalues of the section "
+           "with reduced-order aerodynamics identified per Mach number from the CFD of "
+           "flutter.case or from [analytic]; [rom], docs/rom.md)")
       .def("analytic");
   s.add("flutter.case", OptType::File,
         "aero = cfd: the aeroelastic case file (grid, numerics, [unsteady], [motion]) run at each "
@@ -191,6 +319,7 @@ Schema flutter_boundary_schema() {
   declare_structure_options(s);
   declare_motion_options(s);
   declare_flutter_options(s);
+  declare_rom_options(s);
   return s;
 }
 
@@ -222,8 +351,10 @@ StartMethod start_from_config(const Config& c) {
 MotionSpec motion_from_config(const Config& c) {
   MotionSpec m;
   std::string k = c.string("motion.kind");
-  m.kind = k == "free" ? MotionKind::Free
-                       : (k == "sinusoidal" ? MotionKind::Sinusoidal : MotionKind::Release);
+  m.kind = k == "free"         ? MotionKind::Free
+           : k == "sinusoidal" ? MotionKind::Sinusoidal
+           : k == "excitation" ? MotionKind::Excitation
+                               : MotionKind::Release;
   m.release.amplitude_deg = c.real("motion.release_amplitude_deg");
   m.release.periods = c.real("motion.release_periods");
   m.release.mode = static_cast<int>(c.integer("motion.release_mode"));
@@ -241,6 +372,22 @@ MotionSpec motion_from_config(const Config& c) {
   m.sinusoid.heave_amplitude = c.real("motion.heave_amplitude");
   m.sinusoid.heave_phase_deg = c.real("motion.heave_phase_deg");
   m.sinusoid.reduced_frequency = c.real("motion.reduced_frequency");
+  m.excitation.signal = c.string("motion.excitation_signal") == "pulses"
+                            ? ExcitationSignal::Pulses
+                            : ExcitationSignal::Multisine;
+  m.excitation.alpha_deg = c.real("motion.excitation_alpha_deg");
+  m.excitation.h_over_b = c.real("motion.excitation_h_over_b");
+  m.excitation.k_max = c.real("motion.excitation_kmax");
+  m.excitation.length = c.real("motion.excitation_length");
+  m.excitation.ramp = c.real("motion.excitation_ramp");
+  m.excitation.variant = static_cast<int>(c.integer("motion.excitation_variant"));
+  if (m.kind == MotionKind::Excitation) {
+    try {
+      Excitation check(m.excitation);  // the signal's own limits, with the file named
+    } catch (const InputError& e) {
+      throw InputError(c.source() + ": " + e.what());
+    }
+  }
   return m;
 }
 
@@ -286,6 +433,47 @@ TimeDomainSettings time_domain_from_config(const Config& c) {
 ThinAirfoilKind thin_airfoil_from_config(const Config& c) {
   return c.string("analytic.model") == "quasi_steady" ? ThinAirfoilKind::QuasiSteady
                                                       : ThinAirfoilKind::Wagner;
+}
+
+RomOptions rom_options_from_config(const Config& c) {
+  RomOptions o;
+  auto signal = [&](const char* key) {
+    return c.string(key) == "pulses" ? ExcitationSignal::Pulses : ExcitationSignal::Multisine;
+  };
+  o.signal = signal("rom.signal");
+  o.validation_signal = signal("rom.validation_signal");
+  o.alpha_deg = c.real("rom.alpha_deg");
+  o.h_over_b = c.real("rom.h_over_b");
+  o.k_max = c.real("rom.kmax");
+  o.length = c.real("rom.length");
+  o.validation_length = c.real("rom.validation_length");
+  o.steps_per_period = static_cast<int>(c.integer("rom.steps_per_period"));
+  o.observer_order = static_cast<int>(c.integer("rom.observer_order"));
+  o.max_order = static_cast<int>(c.integer("rom.max_order"));
+  o.order = static_cast<int>(c.integer("rom.order"));
+  o.order_tolerance = c.real("rom.order_tolerance");
+  o.linearity_check = c.boolean("rom.linearity_check");
+  o.linearity_factor = c.real("rom.linearity_factor");
+  o.band_factor = c.real("rom.band_factor");
+  o.n_sweep = static_cast<int>(c.integer("rom.n_sweep"));
+  o.vf_min = c.real("rom.vf_min");
+  o.vf_max = c.real("rom.vf_max");
+  if (!(o.vf_max > o.vf_min))
+    throw InputError(c.source() + ": key 'rom.vf_max': must exceed rom.vf_min");
+  o.models = c.strings("rom.models");
+  o.confirm = c.boolean("rom.confirm");
+  o.confirm_margin = c.real("rom.confirm_margin");
+  // The signals' own limits (enough harmonics, pulses inside the record), named by [rom] key.
+  for (const auto& [x, key] : {std::pair{o.identification_signal(), "rom.length"},
+                               std::pair{o.validation_signal_spec(), "rom.validation_length"}}) {
+    try {
+      Excitation check(x);
+    } catch (const InputError& e) {
+      throw InputError(c.source() + ": key '" + key +
+                       "' with rom.kmax = " + std::to_string(o.k_max) + ": " + e.what());
+    }
+  }
+  return o;
 }
 
 AnalyticAeroModel::Method analytic_method_from_config(const Config& c) {

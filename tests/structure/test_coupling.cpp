@@ -234,7 +234,7 @@ TEST(AnalyticCoupledRun, CheckpointRestoreContinuesBitIdentically) {
       ASSERT_EQ(ra.cl[cut + k], rb.cl[k]);
     }
     // A checkpoint of another model is refused.
-    AnalyticCoupledRun c(s, vf, MotionSpec{MotionKind::Free, {0.01}, {}, {}},
+    AnalyticCoupledRun c(s, vf, MotionSpec{MotionKind::Free, {0.01}, {}, {}, {}},
                          ThinAirfoilKind::Wagner, dtau, StartMethod::SteadyState);
     EXPECT_THROW(c.restore(state), osprey::InputError);
   }

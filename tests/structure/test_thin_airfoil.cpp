@@ -93,7 +93,7 @@ TEST(ThinAirfoil, CoupledStepIsBdf2OnTheMonolithicSystem) {
   for (Case c : {Case{{0.01, 0.0, 0.0, 0.0}, StartMethod::SteadyState},
                  Case{{0.01, 1.0, 0.0, 0.0}, StartMethod::BackwardEuler}}) {
     for (ThinAirfoilKind kind : {ThinAirfoilKind::Wagner, ThinAirfoilKind::QuasiSteady}) {
-      MotionSpec m{MotionKind::Free, c.init, {}, {}};
+      MotionSpec m{MotionKind::Free, c.init, {}, {}, {}};
       CouplingOptions co;
       co.tolerance = 1e-15;
       co.max_subiterations = 60;
