@@ -25,7 +25,9 @@
 #include "driver/interrupt.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
+#include "driver/rom_driver.hpp"
 #include "kernels/parallel.hpp"
+#include "structure/rom_flutter.hpp"
 #include "structure/structure_options.hpp"
 
 namespace osprey::driver {
@@ -112,11 +114,14 @@ std::vector<CaseOverride> case_overrides(const Config& cfg,
   return r;
 }
 
+// `aero`: "cfd" or "analytic" (flutter.aero, or the time-domain model confirming a ROM boundary).
 std::unique_ptr<st::AeroModel> make_model(const Config& cfg, st::AnalyticAeroModel::Method method,
                                           const std::string& out = "",
-                                          const std::vector<std::string>& case_sets = {}) {
+                                          const std::vector<std::string>& case_sets = {},
+                                          std::string aero = "") {
   // flutter.aero selects the plug-in: coupled CFD runs of a case file, or analytic.
-  if (cfg.string("flutter.aero") == "cfd") {
+  if (aero.empty()) aero = cfg.string("flutter.aero");
+  if (aero == "cfd") {
     if (!cfg.has("flutter.case"))
       throw InputError(cfg.source() +
                        ": key 'flutter.case': aero = \"cfd\" needs the "
@@ -175,6 +180,9 @@ struct FlutterCliOptions {
 void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
                    const json& j, bool plots, bool cfd);
 
+void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::string& out,
+                     std::chrono::steady_clock::time_point t_start);
+
 void run_flutter(const FlutterCliOptions& o) {
   auto t_start = std::chrono::steady_clock::now();
   Schema schema = st::flutter_boundary_schema();
@@ -193,6 +201,7 @@ void run_flutter(const FlutterCliOptions& o) {
   // On every rank, so that all see the same error before the collective set-up.
   fs::create_directories(out, ec);
   if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
+  if (cfg.string("flutter.aero") == "rom") return run_flutter_rom(o, cfg, out, t_start);
   auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
   if (cfd) static_cast<CfdAeroModel&>(*model).set_resume(o.resume);
@@ -324,6 +333,237 @@ void write_outputs(const std::string& out, const std::string& sweep, const std::
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
   if (plots && cfd)
     run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
+}
+
+// flutter.aero = "rom": a model per Mach number (identified from the CFD of
+// flutter.case, from the thin-airfoil model, or read from rom.models), the
+// boundary from the section's eigenvalues with it, optionally confirmed by
+// time-domain runs at V_F (1 -+ rom.confirm_margin) around every point.
+void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::string& out,
+                     std::chrono::steady_clock::time_point t_start) {
+  const bool root = Environment::root();
+  const st::RomOptions ro = st::rom_options_from_config(cfg);
+  const st::SectionParams sp = st::section_from_config(cfg);
+  std::string source = cfg.string("rom.source");
+  if (source == "auto") source = cfg.has("flutter.case") ? "cfd" : "analytic";
+  if (source == "cfd" && !cfg.has("flutter.case"))
+    throw InputError(cfg.source() +
+                     ": key 'flutter.case': rom.source = \"cfd\" needs the case file to identify "
+                     "the aerodynamics from");
+  if (source == "analytic" && !o.case_sets.empty())
+    throw InputError(cfg.source() + ": --case-set '" + o.case_sets.front() +
+                     "': rom.source = \"analytic\" runs no case file");
+  const std::vector<double> machs = cfg.reals("flutter.mach");
+  par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
+
+  // The models: given files first, then identified for the Mach numbers without one.
+  std::vector<st::StateSpaceRom> models;
+  json jmodels = json::array();
+  const fs::path base = fs::path(cfg.source()).parent_path();
+  for (const std::string& f : ro.models) {
+    const fs::path p = fs::path(f).is_absolute() || fs::exists(f) ? fs::path(f) : base / f;
+    try {
+      models.push_back(read_rom_json(p.string()));
+    } catch (const InputError& e) {
+      throw InputError(cfg.source() + ": key 'rom.models': " + e.what());
+    }
+    jmodels.push_back({{"mach", models.back().mach},
+                       {"order", models.back().order()},
+                       {"file", p.string()},
+                       {"source", "rom.models"}});
+  }
+  auto record_model = [&](const st::RomIdentification& r, const std::string& dir,
+                          const std::string& from) {
+    par::root_only([&] {
+      fs::create_directories(dir);
+      write_rom_json(dir + "/rom.json", r, ro, from);
+      write_record_csv(dir + "/identification.csv", r.identification, r.identification_model);
+      write_record_csv(dir + "/validation.csv", r.validation, r.validation_model);
+    });
+    jmodels.push_back(
+        {{"mach", r.id.rom.mach},
+         {"order", r.id.rom.order()},
+         {"file", dir + "/rom.json"},
+         {"source", from},
+         {"fit_error", {json_number(r.id.fit_error(0)), json_number(r.id.fit_error(1))}},
+         {"validation_error",
+          {json_number(r.validation_error(0)), json_number(r.validation_error(1))}},
+         {"linearity_difference",
+          {json_number(r.linearity_difference(0)), json_number(r.linearity_difference(1))}}});
+    if (root)
+      std::cout << "ROM (" << from << ", M " << r.id.rom.mach << "): order " << r.id.rom.order()
+                << ", fit error C_l " << r.id.fit_error(0) << " C_m " << r.id.fit_error(1)
+                << ", validation C_l " << r.validation_error(0) << " C_m " << r.validation_error(1)
+                << std::endl;
+  };
+  if (source == "analytic") {
+    if (models.empty()) {
+      // Incompressible: one model (Mach 0) serves every Mach number.
+      const st::RomIdentification r =
+          st::identify_thin_airfoil(sp.a, st::thin_airfoil_from_config(cfg), ro);
+      record_model(r, out + "/rom/analytic", "analytic");
+      models.push_back(r.id.rom);
+    }
+  } else {
+    const std::vector<CaseOverride> over = case_overrides(cfg, o.case_sets);
+    for (double mach : machs) {
+      if (std::any_of(models.begin(), models.end(),
+                      [&](const st::StateSpaceRom& m) { return std::abs(m.mach - mach) <= 1e-9; }))
+        continue;
+      std::vector<std::string> sets;
+      for (const CaseOverride& c : over)
+        if (c.applies_at(mach)) sets.push_back(c.set);
+      // The elastic axis is the pitch pivot and the moment reference of the runs.
+      char a[64];
+      std::snprintf(a, sizeof a, "structure.a=%.17g", sp.a);
+      sets.push_back(a);
+      char dir[64];
+      std::snprintf(dir, sizeof dir, "/rom/m%.4f", mach);
+      const st::RomIdentification r =
+          identify_cfd(cfg.file("flutter.case"), sets, mach, ro, out + dir, !root);
+      record_model(r, out + dir, "cfd:" + cfg.file("flutter.case"));
+      models.push_back(r.id.rom);
+    }
+  }
+  st::RomAeroModel model(sp, models, ro.band_factor);
+  st::FlutterSearchOptions search = st::flutter_search_from_config(cfg);
+  search.vf_sweep.clear();
+  search.n_sweep = ro.n_sweep;
+  const std::vector<st::FlutterSearchResult> results =
+      st::find_flutter_boundary(model, machs, search);
+
+  // Time-domain confirmation (CFD or analytic, as the models' source).
+  std::vector<st::MachVf> confirm_at;
+  for (const auto& res : results)
+    for (const auto& p : res.points)
+      for (double f : {1.0 - ro.confirm_margin, 1.0 + ro.confirm_margin})
+        confirm_at.push_back({p.mach, p.vf * f, 0.0});
+  std::vector<st::StabilitySample> confirmed;
+  if (ro.confirm && !confirm_at.empty()) {
+    auto td = make_model(cfg, st::AnalyticAeroModel::Method::TimeDomain, out + "/confirm",
+                         o.case_sets, source == "cfd" ? "cfd" : "analytic");
+    for (const auto& e : td->evaluate_all(confirm_at))
+      confirmed.push_back(
+          st::assess_stability(e, search.mu, search.analysis, search.bdf2_correction));
+  }
+
+  std::ostringstream sweep, pts, bnd, mcsv;
+  for (auto* s : {&sweep, &pts, &bnd}) s->precision(12);
+  sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid\n";
+  pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
+  bnd << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations,source,growth_below,"
+         "growth_above,confirmed\n";
+  json jpoints = json::array(), jconfirm = json::array(), jref = json::array();
+  std::unique_ptr<st::AeroModel> reference;
+  if (source == "analytic")
+    reference = std::make_unique<st::AnalyticAeroModel>(sp, st::thin_airfoil_from_config(cfg),
+                                                        st::AnalyticAeroModel::Method::Eigenvalues);
+  size_t ci = 0;
+  for (size_t mi = 0; mi < machs.size(); ++mi) {
+    const st::FlutterSearchResult& res = results[mi];
+    std::vector<double> vfs;
+    for (auto& s : res.samples) {
+      sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
+            << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
+            << (s.valid ? 1 : 0) << "\n";
+      if (!s.refinement) vfs.push_back(s.vf);
+    }
+    // Every root against V_F (the V-g and root-locus data) on the sweep's points.
+    st::SectionParams p = sp;
+    const st::TypicalSection section(p);
+    const std::string m = modes_csv(
+        st::trace_rom_modes(section, model.model(machs[mi]), vfs, ro.band_factor), machs[mi]);
+    mcsv << (mi == 0 ? m : m.substr(m.find('\n') + 1));
+    std::vector<st::FlutterPoint> ref_points;
+    if (reference) {
+      st::FlutterSearchOptions r = search;
+      r.vf_tolerance = std::min(search.vf_tolerance, 1e-9);
+      ref_points = st::find_flutter_points(*reference, machs[mi], r).points;
+      for (auto& q : ref_points) jref.push_back(point_json(q));
+    }
+    if (root)
+      std::cout << "Mach " << machs[mi] << ": " << res.points.size() << " flutter point(s)\n";
+    for (size_t k = 0; k < res.points.size(); ++k) {
+      const st::FlutterPoint& q = res.points[k];
+      pts << q.mach << "," << q.vf << "," << q.frequency_ratio << "," << q.kappa << ","
+          << (q.onset ? "onset" : "recovery") << "," << q.vf_lo << "," << q.vf_hi << ","
+          << q.iterations << "\n";
+      json jp = point_json(q);
+      jp["source"] = "rom";
+      std::string verdict;
+      if (!confirmed.empty()) {
+        const st::StabilitySample &lo = confirmed[ci], &hi = confirmed[ci + 1];
+        ci += 2;
+        const bool ok = lo.valid && hi.valid &&
+                        (q.onset ? lo.growth_rate < 0 && hi.growth_rate > 0
+                                 : lo.growth_rate > 0 && hi.growth_rate < 0);
+        verdict = ok ? "yes" : "no";
+        // The time-domain estimate: linear interpolation of the two growth rates.
+        const double vtd =
+            lo.vf - lo.growth_rate * (hi.vf - lo.vf) / (hi.growth_rate - lo.growth_rate);
+        bnd << q.mach << "," << vtd << "," << 0.5 * (lo.frequency_ratio + hi.frequency_ratio)
+            << ",nan," << (q.onset ? "onset" : "recovery") << "," << lo.vf << "," << hi.vf
+            << ",0,time_domain," << lo.growth_rate << "," << hi.growth_rate << "," << verdict
+            << "\n";
+        jconfirm.push_back({{"mach", q.mach},
+                            {"rom_vf", q.vf},
+                            {"vf", json_number(vtd)},
+                            {"vf_lo", lo.vf},
+                            {"vf_hi", hi.vf},
+                            {"growth_below", json_number(lo.growth_rate)},
+                            {"growth_above", json_number(hi.growth_rate)},
+                            {"confirmed", ok}});
+        jp["confirmed"] = ok;
+      }
+      bnd << q.mach << "," << q.vf << "," << q.frequency_ratio << "," << q.kappa << ","
+          << (q.onset ? "onset" : "recovery") << "," << q.vf_lo << "," << q.vf_hi << ","
+          << q.iterations << ",rom,nan,nan," << verdict << "\n";
+      jpoints.push_back(jp);
+      if (root) {
+        std::cout << "  " << (q.onset ? "onset   " : "recovery") << " V_F = " << q.vf
+                  << "  omega/omega_alpha = " << q.frequency_ratio << "  kappa = " << q.kappa;
+        if (k < ref_points.size())
+          std::cout << "  (eigenvalues: " << ref_points[k].vf << ", difference "
+                    << 100.0 * (q.vf - ref_points[k].vf) / ref_points[k].vf << " %)";
+        if (!verdict.empty()) std::cout << "  time-domain confirmation: " << verdict;
+        std::cout << "\n";
+      }
+    }
+  }
+  json j;
+  j["case"] = o.file;
+  j["model"] = "rom";
+  j["rom_source"] = source;
+  j["models"] = jmodels;
+  j["mach"] = machs;
+  j["points"] = jpoints;
+  const json* first = nullptr;
+  for (auto& q : jpoints)
+    if (q["kind"] == "onset") {
+      first = &q;
+      break;
+    }
+  j["flutter_speed_index"] = first ? (*first)["vf"] : json(nullptr);
+  j["frequency_ratio"] = first ? (*first)["frequency_ratio"] : json(nullptr);
+  j["kappa"] = first ? (*first)["kappa"] : json(nullptr);
+  if (reference) j["eigenvalue_reference"] = jref;
+  if (ro.confirm) j["confirmation"] = jconfirm;
+  j["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  j["status"] = "completed";
+  par::root_only([&] {
+    write_file_atomic(out + "/sweep.csv", sweep.str());
+    write_file_atomic(out + "/flutter_points.csv", pts.str());
+    write_file_atomic(out + "/boundary.csv", bnd.str());
+    write_file_atomic(out + "/modes.csv", mcsv.str());
+    write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
+    std::cout << "wrote " << out << "/summary.json\n";
+    if (cfg.boolean("flutter.plots")) {
+      run_plot_script("plot_vg.py", {out + "/modes.csv", out + "/vg.png", out + "/root_locus.png"});
+      if (machs.size() > 1)
+        run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
+    }
+  });
 }
 
 }  // namespace

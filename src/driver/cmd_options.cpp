@@ -13,7 +13,13 @@ std::string options_reference() {
   declare_case_options(run);
   return run.markdown("Case-file options of `osprey run`") + "\n" +
          structure::flutter_boundary_schema().markdown(
-             "Case-file options of `osprey flutter-boundary`");
+             "Case-file options of `osprey flutter-boundary`") +
+         "\n" + [] {
+           Schema rom;
+           structure::declare_rom_options(rom);
+           return rom.markdown(
+               "Further case-file options of `osprey identify` (with those of `osprey run`)");
+         }();
 }
 
 void add_options_command(CLI::App& app, CommandResult& result) {

@@ -21,6 +21,7 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result);  // cmd
 void add_ibl_command(CLI::App& app, CommandResult& result);               // cmd_ibl.cpp
 void add_grid_command(CLI::App& app, CommandResult& result);              // cmd_grid.cpp
 void add_sweep_command(CLI::App& app, CommandResult& result);             // cmd_sweep.cpp
+void add_identify_command(CLI::App& app, CommandResult& result);          // cmd_identify.cpp
 
 // `osprey run` on the current case communicator (kernels/parallel.hpp), for
 // the sweep: throws what the run throws; returns its exit code.

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   driver::add_ibl_command(app, result);
   driver::add_grid_command(app, result);
   driver::add_sweep_command(app, result);
+  driver::add_identify_command(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -96,15 +96,15 @@ UnsteadySettings unsteady_settings(const Config& c) {
   u.stop_at_lco = c.boolean("unsteady.stop_at_lco");
   const std::string type = c.string("case.type");
   const std::string kind = c.string("motion.kind");
-  if (type == "forced" && kind != "sinusoidal")
+  if (type == "forced" && kind != "sinusoidal" && kind != "excitation")
     throw InputError(c.source() +
                      ": key 'motion.kind': case.type = \"forced\" needs "
-                     "motion.kind = \"sinusoidal\", not \"" +
+                     "motion.kind = \"sinusoidal\" or \"excitation\", not \"" +
                      kind + "\"");
-  if (type == "aeroelastic" && kind == "sinusoidal")
+  if (type == "aeroelastic" && (kind == "sinusoidal" || kind == "excitation"))
     throw InputError(c.source() +
                      ": key 'motion.kind': case.type = \"aeroelastic\" needs "
-                     "\"release\" or \"free\" (a prescribed sinusoid is case.type = \"forced\")");
+                     "\"release\" or \"free\" (a prescribed motion is case.type = \"forced\")");
   return u;
 }
 

@@ -133,10 +133,17 @@ UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
     case st::MotionKind::Free:
       omega_ref_ = section.omega()(0);
       break;
+    case st::MotionKind::Excitation:
+      // The highest excited reduced frequency: steps_per_period resolves it.
+      omega_ref_ = motion.excitation.k_max * section.ustar(vf);
+      break;
   }
   const double period = 2.0 * M_PI / omega_ref_;
   dtau_ = u.dtau > 0 ? u.dtau : period / u.steps_per_period;
   total_steps_ = static_cast<long>(std::ceil(u.periods * period / dtau_ - 1e-9));
+  if (motion.kind == st::MotionKind::Excitation)  // the record's length, not unsteady.periods
+    total_steps_ =
+        static_cast<long>(std::ceil(motion.excitation.length / (section.ustar(vf) * dtau_) - 1e-9));
   lco_interval_ = std::max(1L, std::lround(0.5 * period / dtau_));
   dt_flow_ = units_.tflow_from_tau(dtau_);
   model_ = st::make_structural_model(section, vf, motion, dtau_, start);
@@ -362,8 +369,8 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   if (format < 3 && decomposed)
     throw InputError(path + ": format " + std::to_string(format) +
                      " checkpoint (one process's fields; a run on several ranks wrote only rank "
-                     "0's part in it) cannot restart a run on " + std::to_string(par::size()) +
-                     " ranks; restart it on one rank");
+                     "0's part in it) cannot restart a run on " +
+                     std::to_string(par::size()) + " ranks; restart it on one rank");
   for (const char* k : {"meta", "structure", "response", "steps_csv", "w", "w_n", "w_nm1"})
     if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   // The flow model must be the case's: a RANS-SA restart needs rho nu~ and its history.

@@ -139,6 +139,59 @@ TEST(OspreyFlutterBoundary, IsogaiExampleMatchesTheEigenvalueReference) {
       << slurp(clog);
 }
 
+// Issue 26: flutter.aero = "rom" with the analytic Wagner aerodynamics standing
+// in for the CFD (exactly linear): the boundary from the identified model's
+// eigenvalues equals the analytic time-domain boundary of the same file to
+// 0.5 % (the issue's acceptance) and the eigenvalue reference to 1e-6
+// (identification of a linear system of order 12 from noise-free data is exact
+// to round-off; test_rom.cpp). boundary.csv marks the point as the ROM's, and
+// the time-domain confirmation brackets it.
+TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/inputs/isogai_analytic_flutter.toml";
+  const fs::path td = scratch("rom_td_out"), rom = scratch("rom_out");
+  ASSERT_EQ(run("flutter-boundary " + input + " -o " + td.string() + " --set flutter.plots=false",
+                scratch("rom_td.log")),
+            0);
+  const fs::path log = scratch("rom.log");
+  ASSERT_EQ(run("flutter-boundary " + input + " -o " + rom.string() +
+                    " --set flutter.aero=rom --set rom.confirm=true --set flutter.plots=false",
+                log),
+            0)
+      << slurp(log);
+  const nlohmann::json a = read_json(td / "summary.json"), b = read_json(rom / "summary.json");
+  ASSERT_FALSE(b["flutter_speed_index"].is_null()) << slurp(log);
+  const double vtd = a["flutter_speed_index"].get<double>();
+  const double vrom = b["flutter_speed_index"].get<double>();
+  const double vref = b["eigenvalue_reference"][0]["vf"].get<double>();
+  std::printf("ROM V_F* %.7f, analytic time domain %.7f (%.4f %%), eigenvalues %.7f\n", vrom, vtd,
+              100 * (vrom - vtd) / vtd, vref);
+  EXPECT_LT(std::abs(vrom - vtd) / vtd, 0.005);
+  EXPECT_LT(std::abs(vrom - vref) / vref, 1e-6);
+  EXPECT_EQ(b["rom_source"], "analytic");
+  ASSERT_EQ(b["confirmation"].size(), 1u);
+  EXPECT_TRUE(b["confirmation"][0]["confirmed"].get<bool>());
+  const std::string csv = slurp(rom / "boundary.csv");
+  EXPECT_NE(csv.find(",rom,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",time_domain,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(rom / "modes.csv"));
+  EXPECT_TRUE(fs::exists(rom / "rom/analytic/rom.json"));
+  // A model file that is not one is refused with the file and the key named.
+  const fs::path bad = scratch("not_a_rom.json");
+  std::ofstream(bad) << "{\"format\": \"osprey-rom\", \"order\": 2}\n";
+  const fs::path blog = scratch("rom_bad.log");
+  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("rom_bad_out").string() +
+                    " --set flutter.aero=rom --set rom.source=cfd",
+                blog),
+            2);
+  EXPECT_NE(slurp(blog).find("flutter.case"), std::string::npos) << slurp(blog);
+  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("rom_bad_out2").string() +
+                    " --set flutter.aero=rom --set 'rom.models=[\"" + bad.string() + "\"]'",
+                blog),
+            2);
+  EXPECT_NE(slurp(blog).find("rom.models"), std::string::npos) << slurp(blog);
+  EXPECT_NE(slurp(blog).find("'A'"), std::string::npos) << slurp(blog);
+}
+
 // Issue 21: a response without 3 peaks (all zero, constant, two peaks) is
 // "undetermined": summary.json is written with "stable", the growth rate and
 // the frequency null and a note, and the command exits 2 naming the file and
