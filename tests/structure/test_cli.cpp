@@ -175,6 +175,16 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
   EXPECT_NE(csv.find(",time_domain,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(rom / "modes.csv"));
   EXPECT_TRUE(fs::exists(rom / "rom/analytic/rom.json"));
+  // The written model, read back through rom.models, gives the same boundary
+  // (nlohmann::json writes doubles that read back exactly).
+  const fs::path again = scratch("rom_again_out");
+  ASSERT_EQ(run("flutter-boundary " + input + " -o " + again.string() +
+                    " --set flutter.aero=rom --set flutter.plots=false --set 'rom.models=[\"" +
+                    (rom / "rom/analytic/rom.json").string() + "\"]'",
+                scratch("rom_again.log")),
+            0)
+      << slurp(scratch("rom_again.log"));
+  EXPECT_EQ(read_json(again / "summary.json")["flutter_speed_index"].get<double>(), vrom);
   // A model file that is not one is refused with the file and the key named.
   const fs::path bad = scratch("not_a_rom.json");
   std::ofstream(bad) << "{\"format\": \"osprey-rom\", \"order\": 2}\n";
@@ -190,6 +200,24 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
             2);
   EXPECT_NE(slurp(blog).find("rom.models"), std::string::npos) << slurp(blog);
   EXPECT_NE(slurp(blog).find("'A'"), std::string::npos) << slurp(blog);
+}
+
+// `osprey identify` refuses a design that cannot work before any CFD: a record
+// too short for a multisine up to rom.kmax, and a fixed unsteady.dtau (the step
+// is the design's), each naming the key; exit 2.
+TEST(OspreyIdentify, BadDesignNamesTheKey) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/inputs/isogai_euler_demo.toml";
+  const fs::path log = scratch("identify_bad.log");
+  EXPECT_EQ(
+      run("identify " + input + " -o " + scratch("identify_bad").string() + " --set rom.length=10",
+          log),
+      2);
+  EXPECT_NE(slurp(log).find("rom.length"), std::string::npos) << slurp(log);
+  EXPECT_EQ(run("identify " + input + " -o " + scratch("identify_bad").string() +
+                    " --set unsteady.dtau=0.1",
+                log),
+            2);
+  EXPECT_NE(slurp(log).find("unsteady.dtau"), std::string::npos) << slurp(log);
 }
 
 // Issue 21: a response without 3 peaks (all zero, constant, two peaks) is
