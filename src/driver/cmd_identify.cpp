@@ -35,6 +35,7 @@ using nlohmann::json;
 struct IdentifyCliOptions {
   std::string file, out;
   std::vector<std::string> sets;
+  std::string from;  // identify from the records of an earlier output, no CFD
   bool plots = true;
 };
 
@@ -62,7 +63,23 @@ void run_identify(const IdentifyCliOptions& o) {
   if (root)
     std::cout << "osprey identify " << o.file << ": M " << mach << ", step ds " << ro.ds()
               << " semichords, k_max " << ro.k_max << std::endl;
-  const st::RomIdentification r = identify_cfd(o.file, o.sets, mach, ro, out, false);
+  st::RomIdentification r;
+  if (o.from.empty()) {
+    r = identify_cfd(o.file, o.sets, mach, ro, out, false);
+  } else {
+    // The records of an earlier identification (another order or criterion
+    // without the CFD): its rom.json gives the steady loads.
+    const st::StateSpaceRom old = read_rom_json(o.from + "/rom.json");
+    st::IdentificationRecord id = read_record_csv(o.from + "/identification.csv");
+    if (std::abs(id.ds - ro.ds()) > 1e-6 * ro.ds())
+      throw InputError(o.from + "/identification.csv: step " + std::to_string(id.ds) +
+                       " differs from the design's ds = " + std::to_string(ro.ds()) +
+                       " (rom.kmax, rom.steps_per_period)");
+    id.ds = ro.ds();
+    st::IdentificationRecord val = read_record_csv(o.from + "/validation.csv");
+    val.ds = ro.ds();
+    r = st::identify_and_validate(std::move(id), std::move(val), {}, ro, mach, old.cl0, old.cm0);
+  }
 
   // The section of the case with the model over the V-g range.
   st::SectionParams sp = st::section_from_config(cfg);
@@ -128,6 +145,9 @@ void add_identify_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("-o,--output", o->out, "output folder (default out/<case stem>)");
   cmd->add_option("--set", o->sets, "override an option: section.key=value (repeatable)");
   cmd->add_flag("!--no-plots", o->plots, "skip the PNG plots");
+  cmd->add_option("--from", o->from,
+                  "identify from DIR/identification.csv and DIR/validation.csv of an earlier "
+                  "output (its rom.json for the steady loads) instead of running the CFD");
   cmd->callback([o, &result]() {
     run_identify(*o);
     result.exit_code = 0;

@@ -1,8 +1,10 @@
 #include "driver/rom_driver.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -264,6 +266,40 @@ void write_record_csv(const std::string& path, const st::IdentificationRecord& r
     o << k * r.ds << "," << r.u(0, k) << "," << r.u(1, k) * 180.0 / M_PI << "," << r.y(0, k) << ","
       << r.y(1, k) << "," << model(0, k) << "," << model(1, k) << "\n";
   write_file_atomic(path, o.str());
+}
+
+st::IdentificationRecord read_record_csv(const std::string& path) {
+  std::istringstream in(read_file_bytes(path));
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("s,h_over_b,alpha_deg,dcl,dcm", 0) != 0)
+    throw InputError(path + ": line 1: expected the header s,h_over_b,alpha_deg,dcl,dcm,...");
+  std::vector<std::array<double, 5>> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::array<double, 5> v{};
+    const char* p = line.c_str();
+    for (double& x : v) {
+      char* end = nullptr;
+      x = std::strtod(p, &end);
+      if (end == p || !std::isfinite(x))
+        throw InputError(path + ": line " + std::to_string(n) + ": not a number");
+      p = *end == ',' ? end + 1 : end;
+    }
+    rows.push_back(v);
+  }
+  if (rows.size() < 3) throw InputError(path + ": fewer than 3 samples");
+  st::IdentificationRecord r;
+  r.ds = rows[1][0] - rows[0][0];
+  const long n = static_cast<long>(rows.size());
+  r.u.resize(2, n);
+  r.y.resize(2, n);
+  for (long k = 0; k < n; ++k) {
+    if (std::abs(rows[k][0] - k * r.ds) > 1e-6 * (1.0 + k * r.ds))
+      throw InputError(path + ": line " + std::to_string(k + 2) + ": s is not k ds");
+    r.u.col(k) << rows[k][1], rows[k][2] * M_PI / 180.0;
+    r.y.col(k) << rows[k][3], rows[k][4];
+  }
+  return r;
 }
 
 std::string modes_csv(const std::vector<st::RomModeSample>& samples, double mach) {

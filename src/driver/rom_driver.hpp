@@ -53,6 +53,10 @@ structure::StateSpaceRom read_rom_json(const std::string& path);
 void write_record_csv(const std::string& path, const structure::IdentificationRecord& r,
                       const Eigen::MatrixXd& model);
 
+// A record written by write_record_csv (the model columns are not read); the
+// step from the s column. InputError naming the file and line.
+structure::IdentificationRecord read_record_csv(const std::string& path);
+
 // modes.csv of the V-g analysis: every traced root against V_F.
 std::string modes_csv(const std::vector<structure::RomModeSample>& samples, double mach);
 
