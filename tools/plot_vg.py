@@ -49,7 +49,8 @@ def main(argv):
         axes[0][col].set_title(f"M {mach:g}")
         g = dm["growth_rate"][dm["resolved"] == 1]
         if g.size:
-            lo, hi = np.percentile(g, 2), max(np.max(g), 0.05)
+            # The structural branches near zero matter; fast aerodynamic roots would flatten them.
+            lo, hi = max(np.percentile(g, 2), -0.3), max(np.max(g), 0.05)
             axes[0][col].set_ylim(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo))
         f = dm["frequency_ratio"][dm["resolved"] == 1]
         if f.size:
