@@ -454,6 +454,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   bnd << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations,source,growth_below,"
          "growth_above,confirmed\n";
   json jpoints = json::array(), jconfirm = json::array(), jref = json::array();
+  json jcross = json::array();  // every traced branch's sign changes (modes.csv)
   std::unique_ptr<st::AeroModel> reference;
   if (source == "analytic")
     reference = std::make_unique<st::AnalyticAeroModel>(sp, st::thin_airfoil_from_config(cfg),
@@ -548,6 +549,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   j["kappa"] = first ? (*first)["kappa"] : json(nullptr);
   if (reference) j["eigenvalue_reference"] = jref;
   if (ro.confirm) j["confirmation"] = jconfirm;
+  j["mode_crossings"] = jcross;
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   j["status"] = "completed";

@@ -105,6 +105,16 @@ void run_identify(const IdentifyCliOptions& o) {
   j["linearity_difference"] = {json_number(r.linearity_difference(0)),
                                json_number(r.linearity_difference(1))};
   j["flutter_points"] = points_json(fr.points);
+  json jc = json::array();  // every traced branch's sign changes (modes.csv)
+  for (const auto& c : st::rom_mode_crossings(modes))
+    jc.push_back({{"branch", c.branch},
+                  {"label", c.label},
+                  {"vf", c.vf},
+                  {"vf_lo", c.vf_lo},
+                  {"vf_hi", c.vf_hi},
+                  {"frequency_ratio", c.frequency_ratio},
+                  {"kind", c.onset ? "onset" : "recovery"}});
+  j["mode_crossings"] = jc;
   j["vf_range"] = {ro.vf_min, ro.vf_max};
   j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["status"] = "completed";

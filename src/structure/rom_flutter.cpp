@@ -131,6 +131,24 @@ std::vector<RomModeSample> trace_rom_modes(const TypicalSection& section, const 
   return out;
 }
 
+std::vector<RomModeCrossing> rom_mode_crossings(const std::vector<RomModeSample>& samples) {
+  std::map<int, std::vector<const RomModeSample*>> by_branch;
+  for (const RomModeSample& s : samples)
+    if (s.resolved) by_branch[s.branch].push_back(&s);
+  std::vector<RomModeCrossing> out;
+  for (const auto& [b, v] : by_branch)
+    for (size_t i = 1; i < v.size(); ++i) {
+      const RomModeSample &a = *v[i - 1], &c = *v[i];
+      if (!((a.growth_rate < 0) != (c.growth_rate < 0))) continue;
+      const double t = a.growth_rate / (a.growth_rate - c.growth_rate);
+      out.push_back({b, a.label, a.vf + t * (c.vf - a.vf), a.vf, c.vf,
+                     a.frequency_ratio + t * (c.frequency_ratio - a.frequency_ratio),
+                     c.growth_rate >= 0});
+    }
+  std::sort(out.begin(), out.end(), [](auto& x, auto& y) { return x.vf < y.vf; });
+  return out;
+}
+
 // ---------------------------------------------------------------- RomAeroModel
 
 RomAeroModel::RomAeroModel(const SectionParams& section, std::vector<StateSpaceRom> models,

@@ -62,6 +62,18 @@ struct RomModeSample {
 std::vector<RomModeSample> trace_rom_modes(const TypicalSection& section, const StateSpaceRom& rom,
                                            const std::vector<double>& vfs, double band_factor);
 
+// Where a traced branch's growth rate changes sign between two consecutive
+// resolved samples: linear interpolation between them (the crossing lies in
+// [vf_lo, vf_hi]). Every branch, so a mode that is not the least stable one
+// has its crossings too.
+struct RomModeCrossing {
+  int branch = 0;
+  std::string label;
+  double vf = 0.0, vf_lo = 0.0, vf_hi = 0.0, frequency_ratio = 0.0;
+  bool onset = true;  // stable below, unstable above
+};
+std::vector<RomModeCrossing> rom_mode_crossings(const std::vector<RomModeSample>& samples);
+
 // The flutter search's aerodynamic model: eigenvalues of the section with the
 // model of each Mach number (a model of Mach 0, the incompressible stand-in,
 // serves every Mach number). The search decides by the resolved roots, and by

@@ -223,3 +223,27 @@ TEST(RomFlutter, WagnerRomBoundaryEqualsTheEigenvalueAnalysis) {
   EXPECT_NEAR(a.points[0].vf / b.points[0].vf, 1.0, 1e-6);
   EXPECT_NEAR(a.points[0].frequency_ratio, b.points[0].frequency_ratio, 1e-5);
 }
+
+TEST(RomFlutter, TracedModeOneCrossesWhereTheExactSystemFlutters) {
+  // The traced branches' sign changes: mode 1 of the Wagner section crosses
+  // once in 0.5-3.0, inside the sweep interval that holds the exact V_F*.
+  const RomOptions o = wagner_design();
+  const RomIdentification id = identify_thin_airfoil(-2.0, ThinAirfoilKind::Wagner, o);
+  std::vector<double> vfs;
+  for (int i = 0; i <= 50; ++i) vfs.push_back(0.5 + 0.05 * i);
+  SectionParams p;
+  const TypicalSection s(p);
+  const auto x = rom_mode_crossings(trace_rom_modes(s, id.id.rom, vfs, o.band_factor));
+  ASSERT_EQ(x.size(), 1u);
+  EXPECT_EQ(x[0].label, "mode 1");
+  EXPECT_TRUE(x[0].onset);
+  AnalyticAeroModel exact(p, ThinAirfoilKind::Wagner, AnalyticAeroModel::Method::Eigenvalues);
+  FlutterSearchOptions so;
+  so.vf_min = 0.5, so.vf_max = 3.0, so.n_sweep = 51, so.vf_tolerance = 1e-10;
+  const FlutterSearchResult e = find_flutter_points(exact, 0.0, so);
+  ASSERT_EQ(e.points.size(), 1u);
+  const double kExact = e.points[0].vf;
+  EXPECT_LE(x[0].vf_lo, kExact);
+  EXPECT_GE(x[0].vf_hi, kExact);
+  EXPECT_NEAR(x[0].vf_hi - x[0].vf_lo, 0.05, 1e-12);
+}
