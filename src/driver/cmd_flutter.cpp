@@ -472,8 +472,17 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
     // Every root against V_F (the V-g and root-locus data) on the sweep's points.
     st::SectionParams p = sp;
     const st::TypicalSection section(p);
-    const std::string m = modes_csv(
-        st::trace_rom_modes(section, model.model(machs[mi]), vfs, ro.band_factor), machs[mi]);
+    const auto traced = st::trace_rom_modes(section, model.model(machs[mi]), vfs, ro.band_factor);
+    for (const auto& c : st::rom_mode_crossings(traced))
+      jcross.push_back({{"mach", machs[mi]},
+                        {"branch", c.branch},
+                        {"label", c.label},
+                        {"vf", c.vf},
+                        {"vf_lo", c.vf_lo},
+                        {"vf_hi", c.vf_hi},
+                        {"frequency_ratio", c.frequency_ratio},
+                        {"kind", c.onset ? "onset" : "recovery"}});
+    const std::string m = modes_csv(traced, machs[mi]);
     mcsv << (mi == 0 ? m : m.substr(m.find('\n') + 1));
     std::vector<st::FlutterPoint> ref_points;
     if (reference) {

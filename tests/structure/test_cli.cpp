@@ -174,6 +174,11 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
   EXPECT_NE(csv.find(",rom,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",time_domain,"), std::string::npos) << csv;
   EXPECT_TRUE(fs::exists(rom / "modes.csv"));
+  // Every traced branch's sign changes: mode 1 only, in the sweep interval of V_F*.
+  ASSERT_EQ(b["mode_crossings"].size(), 1u) << b["mode_crossings"].dump();
+  EXPECT_EQ(b["mode_crossings"][0]["label"], "mode 1");
+  EXPECT_LE(b["mode_crossings"][0]["vf_lo"].get<double>(), vref);
+  EXPECT_GE(b["mode_crossings"][0]["vf_hi"].get<double>(), vref);
   EXPECT_TRUE(fs::exists(rom / "rom/analytic/rom.json"));
   // The written model, read back through rom.models, gives the same boundary
   // (nlohmann::json writes doubles that read back exactly).
