@@ -452,7 +452,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   bnd << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations,source,growth_below,"
-         "growth_above,confirmed\n";
+         "growth_above,confirmed,in_band\n";
   json jpoints = json::array(), jconfirm = json::array(), jref = json::array();
   json jcross = json::array();  // every traced branch's sign changes (modes.csv)
   std::unique_ptr<st::AeroModel> reference;
@@ -500,6 +500,11 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
           << q.iterations << "\n";
       json jp = point_json(q);
       jp["source"] = "rom";
+      // A point at a reduced frequency above the identified band comes from an
+      // unresolved root (the model's extrapolation): reported, flagged.
+      const st::StateSpaceRom& mm = model.model(machs[mi]);
+      const bool in_band = q.kappa <= ro.band_factor * mm.k_max;
+      jp["in_band"] = in_band;
       std::string verdict;
       if (!confirmed.empty()) {
         const st::StabilitySample &lo = confirmed[ci], &hi = confirmed[ci + 1];
@@ -514,7 +519,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
         bnd << q.mach << "," << vtd << "," << 0.5 * (lo.frequency_ratio + hi.frequency_ratio)
             << ",nan," << (q.onset ? "onset" : "recovery") << "," << lo.vf << "," << hi.vf
             << ",0,time_domain," << lo.growth_rate << "," << hi.growth_rate << "," << verdict
-            << "\n";
+            << ",\n";
         jconfirm.push_back({{"mach", q.mach},
                             {"rom_vf", q.vf},
                             {"vf", json_number(vtd)},
@@ -527,7 +532,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
       }
       bnd << q.mach << "," << q.vf << "," << q.frequency_ratio << "," << q.kappa << ","
           << (q.onset ? "onset" : "recovery") << "," << q.vf_lo << "," << q.vf_hi << ","
-          << q.iterations << ",rom,nan,nan," << verdict << "\n";
+          << q.iterations << ",rom,nan,nan," << verdict << "," << (in_band ? 1 : 0) << "\n";
       jpoints.push_back(jp);
       if (root) {
         std::cout << "  " << (q.onset ? "onset   " : "recovery") << " V_F = " << q.vf
