@@ -1,6 +1,7 @@
 # osprey_add_test(NAME name SOURCES a.cpp ... LIBS lib ... LABELS unit|regression [KOKKOS] [TIMEOUT s])
 #   KOKKOS: link the custom main that starts MPI and Kokkos (tests/support/test_main.cpp);
-#   otherwise GoogleTest's own main (host-only libraries).
+#   otherwise GoogleTest's own main, and the sources must not include Kokkos
+#   (host-only libraries; cmake/OspreyKokkos.cmake).
 function(osprey_add_test)
   cmake_parse_arguments(T "KOKKOS" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
@@ -10,6 +11,8 @@ function(osprey_add_test)
     osprey_kokkos_language(${T_NAME})
   else()
     target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main)
+    # C++ on every back-end: Kokkos headers would be a compile error in a CUDA/HIP build.
+    target_compile_definitions(${T_NAME} PRIVATE OSPREY_HOST_ONLY_TU)
   endif()
   target_compile_definitions(${T_NAME} PRIVATE OSPREY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})

@@ -11,6 +11,12 @@ target_link_libraries(osprey_driver PUBLIC osprey_kernels osprey_io osprey_mesh 
                       osprey_transition osprey_core CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE osprey_build_flags)
 target_compile_definitions(osprey_driver PRIVATE OSPREY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+# The command-line front ends and file readers that need no solver (toml++, CLI11):
+# C++ on every back-end, Kokkos-free (cmake/OspreyKokkos.cmake).
+osprey_host_only(osprey_driver cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_info.cpp
+                 cmd_options.cpp cmd_sweep.cpp ensemble.cpp interrupt.cpp plotting.cpp
+                 unsteady_options.cpp)
 
 add_executable(osprey main.cpp)
 target_link_libraries(osprey PRIVATE osprey_driver osprey_build_flags)
+osprey_host_only(osprey main.cpp)

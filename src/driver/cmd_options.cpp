@@ -2,7 +2,7 @@
 // from the schemas (docs/options.md is this output; a test keeps them equal).
 #include <iostream>
 
-#include "driver/case_options.hpp"
+#include "driver/case_schema.hpp"
 #include "driver/commands.hpp"
 #include "structure/structure_options.hpp"
 

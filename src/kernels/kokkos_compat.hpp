@@ -5,6 +5,12 @@
 //  * execution-space concurrency: static in 3.x, a member in 4.x;
 //  * initialisation arguments are passed through argc/argv (works in both).
 #pragma once
+// Sources marked osprey_host_only (CMake) include toml++, CLI11 and other
+// host-only libraries and are compiled as C++ on every back-end: Kokkos must
+// not reach them (docs/gpu.md).
+#if defined(OSPREY_HOST_ONLY_TU)
+#error "a host-only source (osprey_host_only in CMake) includes Kokkos"
+#endif
 #include <Kokkos_Core.hpp>
 
 #if KOKKOS_VERSION >= 30700

@@ -16,7 +16,7 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
-#include "driver/case_options.hpp"
+#include "driver/case_schema.hpp"
 
 namespace fs = std::filesystem;
 

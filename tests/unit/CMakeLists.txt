@@ -11,4 +11,4 @@ osprey_add_test(NAME unit_options_doc SOURCES test_options_doc.cpp LIBS osprey_d
 osprey_add_test(NAME unit_viscous SOURCES test_viscous.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_turbulence SOURCES test_turbulence.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_grid_motion SOURCES test_grid_motion.cpp LIBS osprey_driver LABELS unit KOKKOS)
-osprey_add_test(NAME unit_case_defaults SOURCES test_case_defaults.cpp LIBS osprey_driver LABELS unit)
+osprey_add_test(NAME unit_case_defaults SOURCES test_case_defaults.cpp LIBS osprey_driver LABELS unit KOKKOS)

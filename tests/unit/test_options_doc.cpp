@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "core/config.hpp"
-#include "driver/case_options.hpp"
+#include "driver/case_schema.hpp"
 #include "structure/structure_options.hpp"
 
 TEST(OptionsDoc, DocsMatchTheSchemas) {
