@@ -32,7 +32,6 @@ if(NOT DEFINED Kokkos_ROOT AND NOT DEFINED ENV{Kokkos_ROOT})
   endif()
 endif()
 find_package(Kokkos 3.4 REQUIRED)
-find_package(KokkosKernels REQUIRED HINTS "${Kokkos_DIR}/../../..")  # next to the Kokkos found
 include(cmake/OspreyKokkos.cmake)  # CUDA/HIP as a CMake language when Kokkos asks for it
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

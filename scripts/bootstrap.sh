@@ -4,10 +4,10 @@
 #  * Debian packages: compilers, CMake, Open MPI, parallel HDF5, Eigen, toml++,
 #    CLI11, nlohmann-json, GoogleTest, and Debian's python3 with numpy/matplotlib
 #    for the plotting scripts.
-#  * Kokkos + Kokkos Kernels (OpenMP + Serial): Debian ships Kokkos only inside
-#    Trilinos 13.2 (Serial only, broken CMake config), so we build the Kokkos
-#    3.4.1 and Kokkos Kernels 3.4.1 copies contained in Debian's own trilinos
-#    *source* package into a cached prefix. Skipped when Kokkos_ROOT names an
+#  * Kokkos (OpenMP + Serial): Debian ships Kokkos only inside Trilinos 13.2
+#    (Serial only, broken CMake config), so we build the Kokkos 3.4.1 copy
+#    contained in Debian's own trilinos *source* package into a cached prefix
+#    (Osprey uses no Kokkos Kernels routine: docs/gpu.md says why). Skipped when Kokkos_ROOT names an
 #    existing installation (clusters bring Kokkos 4.x with CUDA/HIP, e.g. Spack).
 #
 # Idempotent: every step checks whether its result is already there.
@@ -88,10 +88,9 @@ if ! ls "$SRC"/trilinos_13.2.0*.orig.tar.* >/dev/null 2>&1; then
 fi
 tarball=$(ls "$SRC"/trilinos_13.2.0*.orig.tar.* | head -1)
 if [[ ! -d $SRC/kokkos/packages/kokkos ]]; then
-  log "extracting Kokkos and Kokkos Kernels from $(basename "$tarball")"
+  log "extracting Kokkos from $(basename "$tarball")"
   rm -rf "$SRC/kokkos" && mkdir -p "$SRC/kokkos"
-  tar -xf "$tarball" -C "$SRC/kokkos" --strip-components=1 --wildcards \
-    '*/packages/kokkos/*' '*/packages/kokkos-kernels/*'
+  tar -xf "$tarball" -C "$SRC/kokkos" --strip-components=1 --wildcards '*/packages/kokkos/*'
 fi
 
 # --- build and install ---
@@ -102,16 +101,6 @@ cmake -S "$SRC/kokkos/packages/kokkos" -B "$SRC/build-kokkos$VARIANT" -DCMAKE_BU
   -DBUILD_SHARED_LIBS=OFF -DCMAKE_POSITION_INDEPENDENT_CODE=ON "${EXTRA_KOKKOS[@]}" >&2
 cmake --build "$SRC/build-kokkos$VARIANT" -j "$JOBS" >&2
 cmake --install "$SRC/build-kokkos$VARIANT" >&2
-
-log "building Kokkos Kernels 3.4.1"
-cmake -S "$SRC/kokkos/packages/kokkos-kernels" -B "$SRC/build-kk$VARIANT" -DCMAKE_BUILD_TYPE=$BUILD_TYPE \
-  -DCMAKE_INSTALL_PREFIX="$KOKKOS_PREFIX" -DKokkos_ROOT="$KOKKOS_PREFIX" \
-  -DKokkosKernels_INST_DOUBLE=OFF -DKokkosKernels_INST_OFFSET_INT=OFF -DKokkosKernels_INST_OFFSET_SIZE_T=OFF \
-  -DKokkosKernels_INST_ORDINAL_INT=OFF -DKokkosKernels_ADD_DEFAULT_ETI=OFF \
-  -DKokkosKernels_ENABLE_TESTS=OFF -DKokkosKernels_ENABLE_EXAMPLES=OFF \
-  -DBUILD_SHARED_LIBS=OFF >&2
-cmake --build "$SRC/build-kk$VARIANT" -j "$JOBS" >&2
-cmake --install "$SRC/build-kk$VARIANT" >&2
 
 touch "$KOKKOS_PREFIX/.complete"
 log "installed into $KOKKOS_PREFIX"

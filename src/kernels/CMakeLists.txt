@@ -7,7 +7,7 @@ add_library(osprey_kernels geometry.cpp boundary.cpp residual.cpp time_step.cpp 
                            matrix_dissipation.cpp lusgs.cpp viscous.cpp turbulence.cpp wall_distance.cpp
                            parallel.cpp halo.cpp grid_motion.cpp phase_timer.cpp)
 target_include_directories(osprey_kernels PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos Kokkos::kokkoskernels osprey_mesh osprey_core
+target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos osprey_mesh osprey_core
                       PRIVATE osprey_build_flags)
 string(TOUPPER "${OSPREY_EXEC_SPACE}" _es)
 if(NOT _es STREQUAL "DEFAULT")

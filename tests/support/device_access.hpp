@@ -8,13 +8,19 @@ struct HostField4 {
   Kokkos::View<Real****, Layout, HostSpace> h;
   explicit HostField4(const Field4& f)
       : h(Kokkos::create_mirror_view_and_copy(HostSpace(), f.view())) {}
-  Real operator()(int b, int v, int j, int i) const { return h(b, v, j + NG, i + NG); }
+  // Host-device like the point functions (load, store) that tests call with it;
+  // it is only ever called on the host.
+  KOKKOS_INLINE_FUNCTION Real operator()(int b, int v, int j, int i) const {
+    return h(b, v, j + NG, i + NG);
+  }
 };
 struct HostField3 {
   Kokkos::View<Real***, Layout, HostSpace> h;
   explicit HostField3(const Field3& f)
       : h(Kokkos::create_mirror_view_and_copy(HostSpace(), f.view())) {}
-  Real operator()(int b, int j, int i) const { return h(b, j + NG, i + NG); }
+  KOKKOS_INLINE_FUNCTION Real operator()(int b, int j, int i) const {
+    return h(b, j + NG, i + NG);
+  }
 };
 
 // Writes a host lambda's values into a device field (logical indices, ghosts included).
