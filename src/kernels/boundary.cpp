@@ -6,13 +6,13 @@
 // relative to the (moving) face; outflow faces extrapolate (with the
 // free-stream back pressure where the outflow is subsonic); connections copy
 // the donor's interior cells; corners are extrapolated.
+#include <algorithm>
+
 #include "kernels/flow_fields.hpp"
 #include "kernels/halo.hpp"
 
 namespace osprey {
 namespace {
-
-using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
 
 // Mirror images across slip walls and symmetry planes: density, pressure and
 // tangential relative velocity kept, normal relative velocity reversed.
@@ -20,8 +20,8 @@ void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const F
   if (f.n == 0) return;
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_wall_mirror", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_wall_mirror", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -49,8 +49,8 @@ void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const F
 void no_slip_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
   if (f.n == 0) return;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_wall_no_slip", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_wall_no_slip", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci, c0j, c0i;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -78,8 +78,8 @@ void outflow_state(const Geometry& g, const FaceList& f, const Field4& w,
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
   const Real pb = bp.far.fs.p;
-  Kokkos::parallel_for(
-      "bc_outflow", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_outflow", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -132,8 +132,8 @@ void farfield_state(const Geometry& g, const FaceList& f, const FlowFields& ff,
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
   const FarFieldParams fp = bp.far;
-  Kokkos::parallel_for(
-      "bc_farfield", Kokkos::RangePolicy<ExecSpace>(0, f.n), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "bc_farfield", f.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         Real nx, ny, fx, fy;
         face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
@@ -190,8 +190,8 @@ void apply_connections(const Geometry& g, const Field4& w, int nvar) {
   if (f.n == 0) return;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "bc_connection", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "bc_connection", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), d = db(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -205,8 +205,8 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
   // Linear extrapolation along i within each side-ghost row (seed 2.2.5.1), over
   // the NG x NG ghosts of the four corners of every block only.
   constexpr int per_block = 4 * NG * NG;
-  Kokkos::parallel_for(
-      "bc_corners", Kokkos::RangePolicy<ExecSpace>(0, g.ext.nb * per_block), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "bc_corners", g.ext.nb * per_block, KOKKOS_LAMBDA(int k) {
         const int b = k / per_block, c = k % per_block;
         const int corner = c / (NG * NG), li = (c / NG) % NG, lj = c % NG;
         const int i = (corner & 1) ? ni(b) + li : -1 - li;
@@ -246,8 +246,8 @@ void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_sl
   auto mirror = [&](const FaceList& f, bool reflect, bool reverse = false) {
     if (f.n == 0) return;
     const IntView1 fb = f.block, fs = f.side, ft = f.t;
-    Kokkos::parallel_for(
-        "mg_correction_bc", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+    for_each_face_layer(
+        "mg_correction_bc", f.n, KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), sd = fs(k), t = ft(k);
           int gj, gi, cj, ci;
           ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -301,6 +301,20 @@ FlowFields make_flow_fields(const Geometry& g) {
   f.ug = make_field4("ug", e, 2);
   f.vgi = make_field3("vgi", e);
   f.vgj = make_field3("vgj", e);
+  f.slip_face = Kokkos::View<unsigned char***, Layout, MemSpace>(
+      "slip_face", e.nb, 4, std::max(std::max(e.ni_max, e.nj_max), 1));
+  // Lines run along i, along j, or along two j-columns joined through a cut.
+  f.smooth_coef = Kokkos::View<Real**, Layout, MemSpace>("smooth_coef", 2,
+                                                         std::max(e.ni_max, 2 * e.nj_max) + 1);
+  const auto slip = f.slip_face;
+  for (const FaceList* fl : {&g.bc.wall, &g.bc.symmetry}) {
+    if (fl->n == 0) continue;
+    const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
+    Kokkos::parallel_for(
+        "slip_face_flags", Kokkos::RangePolicy<ExecSpace>(0, fl->n),
+        KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
+  }
+  Kokkos::fence();
   return f;
 }
 
