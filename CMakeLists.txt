@@ -18,7 +18,14 @@ option(OSPREY_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(OSPREY_EXEC_SPACE "Default" CACHE STRING
     "Kokkos execution space for the flow kernels: Default, Serial, OpenMP, Cuda, HIP")
 set_property(CACHE OSPREY_EXEC_SPACE PROPERTY STRINGS Default Serial OpenMP Cuda HIP)
-set(OSPREY_LOOP_PATTERN "MDRange" CACHE STRING
+# Cell kernels on GPUs: a flat range (consecutive threads on consecutive i,
+# coalesced, no tile shape to tune); on CPUs MDRange tiles (docs/gpu.md).
+if(OSPREY_EXEC_SPACE MATCHES "^(Cuda|HIP)$")
+  set(_loop_default "Flat")
+else()
+  set(_loop_default "MDRange")
+endif()
+set(OSPREY_LOOP_PATTERN "${_loop_default}" CACHE STRING
     "How cell kernels are launched: MDRange (Kokkos::MDRangePolicy) or Flat (1-D range, decoded)")
 set_property(CACHE OSPREY_LOOP_PATTERN PROPERTY STRINGS MDRange Flat)
 

@@ -73,8 +73,7 @@ double seconds(int reps, F&& f) {
 double triad_gbytes_per_second(long n, int reps) {
   Kokkos::View<double*, Layout, MemSpace> a("triad_a", n), b("triad_b", n), c("triad_c", n);
   Kokkos::parallel_for(
-      "triad_init", Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<long>>(0, n),
-      KOKKOS_LAMBDA(long k) {
+      "triad_init", LongIndexPolicy<>(0, n), KOKKOS_LAMBDA(long k) {
         a(k) = 0.0;
         b(k) = 1.0;
         c(k) = 2.0;
@@ -83,7 +82,7 @@ double triad_gbytes_per_second(long n, int reps) {
   for (int r = 0; r < reps; ++r) {
     const double t = seconds(1, [&] {
       Kokkos::parallel_for(
-          "stream_triad", Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<long>>(0, n),
+          "stream_triad", LongIndexPolicy<>(0, n),
           KOKKOS_LAMBDA(long k) { a(k) = b(k) + 3.0 * c(k); });
     });
     best = std::min(best, t);
@@ -100,7 +99,7 @@ double fma_gflops_per_second(long iters, int reps) {
   for (int r = 0; r < reps; ++r) {
     const double t = seconds(1, [&] {
       Kokkos::parallel_for(
-          "fma_peak", Kokkos::RangePolicy<ExecSpace>(0, items), KOKKOS_LAMBDA(int k) {
+          "fma_peak", index_policy(items), KOKKOS_LAMBDA(int k) {
             double x[32];
             for (int l = 0; l < 32; ++l) x[l] = 1.0 + 1e-3 * (l + k);
             const double m = 0.999999, a = 1e-7;

@@ -311,7 +311,7 @@ FlowFields make_flow_fields(const Geometry& g) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
     Kokkos::parallel_for(
-        "slip_face_flags", Kokkos::RangePolicy<ExecSpace>(0, fl->n),
+        "slip_face_flags", index_policy(fl->n),
         KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
   }
   Kokkos::fence();

@@ -123,9 +123,7 @@ void check_volumes(const Geometry& g) {
   using MinLoc = Kokkos::MinLoc<Real, long>;
   typename MinLoc::value_type r;
   Kokkos::parallel_reduce(
-      "check_volumes",
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>({0, 0, 0},
-                                                                                {e.nb, nj, ni}),
+      "check_volumes", box_policy(0, 0, 0, e.nb, nj, ni),
       KOKKOS_LAMBDA(int b, int j, int i, typename MinLoc::value_type& v) {
         if (i >= nib(b) || j >= njb(b)) return;
         const Real x = vol(b, j, i);
@@ -153,9 +151,7 @@ void mirror_ghosts(const Geometry& g, const FaceList& f) {
   const Field4 sic = g.sic, sjc = g.sjc, xc = g.xc, si = g.si, sj = g.sj, fci = g.fci, fcj = g.fcj;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   Kokkos::parallel_for(
-      "ghost_geometry_mirror",
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>({0, 0}, {f.n, NG}),
-      KOKKOS_LAMBDA(int k, int l) {
+      "ghost_geometry_mirror", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci, fj, fi;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -190,9 +186,7 @@ void donor_ghosts(const Geometry& g, const FaceList& f) {
   const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   Kokkos::parallel_for(
-      "ghost_geometry_donor",
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>({0, 0}, {f.n, NG}),
-      KOKKOS_LAMBDA(int k, int l) {
+      "ghost_geometry_donor", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), d = db(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);

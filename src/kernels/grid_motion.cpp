@@ -4,14 +4,12 @@
 namespace osprey {
 namespace {
 
-using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>;
-
 // Every (b, j, i) entry of an allocated field, unused padding included: the
 // transform maps zero vectors to zero, so the whole span can be transformed.
-Policy3 whole(const Field4& v) {
-  return Policy3(
-      {static_cast<int>(v.begin(0)), static_cast<int>(v.begin(2)), static_cast<int>(v.begin(3))},
-      {static_cast<int>(v.end(0)), static_cast<int>(v.end(2)), static_cast<int>(v.end(3))});
+Policy3D<> whole(const Field4& v) {
+  return box_policy(static_cast<int>(v.begin(0)), static_cast<int>(v.begin(2)),
+                    static_cast<int>(v.begin(3)), static_cast<int>(v.end(0)),
+                    static_cast<int>(v.end(2)), static_cast<int>(v.end(3)));
 }
 
 Field4 copy4(const Field4& v) {

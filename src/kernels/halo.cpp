@@ -379,7 +379,7 @@ void pack_field(const Phase& ph, const Field4& w, int nvar) {
   const RealBuf sbuf = ph.sbuf;
   const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si;
   Kokkos::parallel_for(
-      "halo_pack", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
+      "halo_pack", index_policy(ph.nsend), KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) sbuf(k * nvar + v) = w(sb(k), v, sj(k), si(k));
       });
   Kokkos::fence();
@@ -388,7 +388,7 @@ void unpack_field(const Phase& ph, const Field4& w, int nvar) {
   const RealBuf rbuf = ph.rbuf;
   const IntView1 rb = ph.rb, rj = ph.rj, ri = ph.ri;
   Kokkos::parallel_for(
-      "halo_unpack", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
+      "halo_unpack", index_policy(ph.nrecv), KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) w(rb(k), v, rj(k), ri(k)) = rbuf(k * nvar + v);
       });
   Kokkos::fence();
@@ -413,7 +413,7 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me, int level) {
   const Field3 vol = g.vol;
   const Field4 xc = g.xc, sic = g.sic, sjc = g.sjc;
   Kokkos::parallel_for(
-      "halo_pack_geometry", Kokkos::RangePolicy<ExecSpace>(0, ph.nsend), KOKKOS_LAMBDA(int k) {
+      "halo_pack_geometry", index_policy(ph.nsend), KOKKOS_LAMBDA(int k) {
         const int b = sb(k), j = sj(k), i = si(k);
         Real* o = &sbuf(k * NV);
         o[0] = vol(b, j, i);
@@ -426,7 +426,7 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me, int level) {
   Kokkos::fence();
   exchange_buffers(ph, NV, sbuf, rbuf, me, level);
   Kokkos::parallel_for(
-      "halo_unpack_geometry", Kokkos::RangePolicy<ExecSpace>(0, ph.nrecv), KOKKOS_LAMBDA(int k) {
+      "halo_unpack_geometry", index_policy(ph.nrecv), KOKKOS_LAMBDA(int k) {
         const int b = rb(k), j = rj(k), i = ri(k);
         const Real* o = &rbuf(k * NV);
         const bool s = sw(k) != 0;
@@ -602,7 +602,7 @@ void run_line_tasks(const Lines& L, const Fwd& fwd, const Bwd& bwd, const char* 
         for (int v = 0; v < NC; ++v) L.cin_h(g.recv_seg[q] * NC + v) = buf[m][q * NC + v];
     }
     if (!t.in.empty()) Kokkos::deep_copy(L.cin, L.cin_h);
-    const Kokkos::RangePolicy<ExecSpace> range(t.seg0, t.seg1);
+    const auto range = index_policy(t.seg0, t.seg1);
     prof::Scope tk(t.backward ? "line_kernel_b" : "line_kernel_f", level);
     if (t.backward)
       Kokkos::parallel_for(bname, range, bwd);
@@ -926,15 +926,15 @@ void solve_lines(const Lines& L, const SmoothingParams& sp, const Field4& res, c
                  int level) {
   const LineSegments seg{L.b, L.fixed, L.start, L.dir, L.count, L.first, L.last};
   if (L.jdir)
-    run_line_tasks(L, LineForward<true>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
-                   LineBackward<true>{seg, res, dprime, cprime, L.cin, L.cout},
-                   "residual_smoothing_lines_forward_j", "residual_smoothing_lines_backward_j", me,
-                   level);
+    run_line_tasks(
+        L, LineForward<true>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
+        LineBackward<true>{seg, res, dprime, cprime, L.cin, L.cout},
+        "residual_smoothing_lines_forward_j", "residual_smoothing_lines_backward_j", me, level);
   else
-    run_line_tasks(L, LineForward<false>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
-                   LineBackward<false>{seg, res, dprime, cprime, L.cin, L.cout},
-                   "residual_smoothing_lines_forward_i", "residual_smoothing_lines_backward_i", me,
-                   level);
+    run_line_tasks(
+        L, LineForward<false>{sp, seg, res, dprime, cprime, lam_this, lam_other, L.cin, L.cout},
+        LineBackward<false>{seg, res, dprime, cprime, L.cin, L.cout},
+        "residual_smoothing_lines_forward_i", "residual_smoothing_lines_backward_i", me, level);
 }
 
 }  // namespace
@@ -1038,8 +1038,7 @@ struct SaLineBackward {
 }  // namespace
 
 void halo_sa_line_update(const Geometry& g, const Field4& nt, const Field4& res, const Field4& lhs,
-                         const Field4& tmp, const Field3& dt, Real ratio, bool negative,
-                         bool adi) {
+                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi) {
   const HaloPlan& h = *g.halo;
   Kokkos::fence();
   const SaSystem s{nt, res, lhs, tmp, dt, g.vol, ratio, negative, adi};

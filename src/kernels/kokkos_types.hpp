@@ -89,6 +89,48 @@ KOKKOS_INLINE_FUNCTION constexpr RegionBounds bounds(Region r) {
   return {0, 0, 0, 0};
 }
 
+// Launch policies: every kernel's iteration space is spelled here and nowhere
+// else. Multi-dimensional ranges iterate Right in and across tiles (the last
+// index, i, fastest): on CUDA/HIP, whose MDRange default is Left, consecutive
+// threads then walk i (coalesced loads of one row of a variable) instead of
+// the block index b (extent 1 on most grids: idle threads, strided loads); on
+// host back-ends the innermost loop of a tile is unit stride. The loop
+// pattern of cell kernels (MDRange tiles or a flattened range) is
+// OSPREY_LOOP_PATTERN (CMake; Flat is the default on GPUs).
+template <class Space = ExecSpace>
+using IndexPolicy = Kokkos::RangePolicy<Space, Kokkos::IndexType<int>>;
+template <class Space = ExecSpace>
+using LongIndexPolicy = Kokkos::RangePolicy<Space, Kokkos::IndexType<long>>;
+template <class Space = ExecSpace>
+using Policy2D =
+    Kokkos::MDRangePolicy<Space, Kokkos::Rank<2, Kokkos::Iterate::Right, Kokkos::Iterate::Right>,
+                          Kokkos::IndexType<int>>;
+template <class Space = ExecSpace>
+using Policy3D =
+    Kokkos::MDRangePolicy<Space, Kokkos::Rank<3, Kokkos::Iterate::Right, Kokkos::Iterate::Right>,
+                          Kokkos::IndexType<int>>;
+
+// (b, j, i) over [0, nb) x [0, nj_max) x [0, ni_max): the interior cells of
+// every block of a pack, padding included (kernels mask i >= ni(b), j >= nj(b)).
+inline Policy3D<> pack_cells_policy(const PackExtents& e) {
+  return Policy3D<>({0, 0, 0}, {e.nb, e.nj_max, e.ni_max});
+}
+// (b, j, i) over an explicit box.
+inline Policy3D<> box_policy(int b0, int j0, int i0, int b1, int j1, int i1) {
+  return Policy3D<>({b0, j0, i0}, {b1, j1, i1});
+}
+// (k, l): the faces k in [0, n) of a face list and the ghost layers l in [0, NG).
+inline Policy2D<> face_layer_policy(int n) {
+  return Policy2D<>({0, 0}, {n, NG});
+}
+// k in [k0, k1) (face lists, message buffers).
+inline IndexPolicy<> index_policy(int k0, int k1) {
+  return IndexPolicy<>(k0, k1);
+}
+inline IndexPolicy<> index_policy(int n) {
+  return IndexPolicy<>(0, n);
+}
+
 // Where a launch runs. A multigrid cycle launches some 2500 kernels (each
 // level's boundary conditions, stages, smoothing; the coarse levels of a few
 // hundred cells visited most often), and every OpenMP parallel region costs
@@ -121,11 +163,7 @@ void launch(const std::string& name, long work, const Make& make, const F& f) {
 template <class F>
 void for_each_index(const std::string& name, int n, const F& f) {
   launch(
-      name, n,
-      [&](auto space) {
-        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, n);
-      },
-      f);
+      name, n, [&](auto space) { return IndexPolicy<decltype(space)>(0, n); }, f);
 }
 
 // Runs f(k, l) for the faces k in [0, n) of a face list and the ghost layers
@@ -135,8 +173,7 @@ void for_each_face_layer(const std::string& name, int n, const F& f) {
   launch(
       name, static_cast<long>(n) * NG,
       [&](auto space) {
-        using P = Kokkos::MDRangePolicy<decltype(space), Kokkos::Rank<2>, Kokkos::IndexType<int>>;
-        return P({0, 0}, {n, NG});
+        return Policy2D<decltype(space)>({0, 0}, {n, NG});
       },
       f);
 }
@@ -154,10 +191,7 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
   const int li = imax - rb.ilo, lj = jmax - rb.jlo;
   const long n = static_cast<long>(e.nb) * li * lj;
   launch(
-      name, work,
-      [&](auto space) {
-        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<long>>(0, n);
-      },
+      name, work, [&](auto space) { return LongIndexPolicy<decltype(space)>(0, n); },
       KOKKOS_LAMBDA(long k) {
         const int i = rb.ilo + static_cast<int>(k % li);
         const long r = k / li;
@@ -169,8 +203,7 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
   launch(
       name, work,
       [&](auto space) {
-        using P = Kokkos::MDRangePolicy<decltype(space), Kokkos::Rank<3>, Kokkos::IndexType<int>>;
-        return P({0, rb.jlo, rb.ilo}, {e.nb, jmax, imax});
+        return Policy3D<decltype(space)>({0, rb.jlo, rb.ilo}, {e.nb, jmax, imax});
       },
       KOKKOS_LAMBDA(int b, int j, int i) {
         if (i < ni(b) + rb.ihi_off && j < nj(b) + rb.jhi_off) f(b, j, i);
@@ -214,9 +247,7 @@ void for_each_cell_split(const std::string& name, const PackExtents& e, const F&
   const int lj = e.nj_max;
   launch(
       name, static_cast<long>(e.nb) * lj * e.ni_max,
-      [&](auto space) {
-        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, e.nb * lj);
-      },
+      [&](auto space) { return IndexPolicy<decltype(space)>(0, e.nb * lj); },
       KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
         const int b = r / lj, j = r % lj;
         const int n_i = ni(b), n_j = nj(b);
@@ -249,9 +280,7 @@ void for_each_cell_vec(const std::string& name, const PackExtents& e, Region reg
   const int lj = e.nj_max + rb.jhi_off - rb.jlo;
   launch(
       name, static_cast<long>(e.nb) * lj * (e.ni_max + rb.ihi_off - rb.ilo),
-      [&](auto space) {
-        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, e.nb * lj);
-      },
+      [&](auto space) { return IndexPolicy<decltype(space)>(0, e.nb * lj); },
       KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
         const int b = r / lj, j = rb.jlo + r % lj;
         if (j >= nj(b) + rb.jhi_off) return;
@@ -286,9 +315,7 @@ template <class F>
 void for_each_line(const std::string& name, int nb, int n_max, const F& f, long work = -1) {
   launch(
       name, work < 0 ? static_cast<long>(nb) * n_max * 64 : work,
-      [&](auto space) {
-        return Kokkos::RangePolicy<decltype(space), Kokkos::IndexType<int>>(0, nb * n_max);
-      },
+      [&](auto space) { return IndexPolicy<decltype(space)>(0, nb * n_max); },
       KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); });
 }
 

@@ -6,16 +6,14 @@
 #include "kernels/parallel.hpp"
 
 namespace osprey {
-namespace {
-using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>;
-}
+namespace {}
 
 ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
   const Field3 vol = g.vol;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   Sum4 s;
   Kokkos::parallel_reduce(
-      "residual_norms", Policy3({0, 0, 0}, {g.ext.nb, g.ext.nj_max, g.ext.ni_max}),
+      "residual_norms", pack_cells_policy(g.ext),
       KOKKOS_LAMBDA(int b, int j, int i, Sum4& acc) {
         if (i >= ni(b) || j >= nj(b)) return;
         const Real iv = 1.0 / vol(b, j, i);
@@ -47,7 +45,7 @@ BadCell first_flagged(const Geometry& g, const FlowFields& f, const Gas& gas, co
   const int nim = g.ext.ni_max, njm = g.ext.nj_max;
   long first = 0;
   Kokkos::parallel_reduce(
-      name, Policy3({0, 0, 0}, {g.ext.nb, njm, nim}),
+      name, box_policy(0, 0, 0, g.ext.nb, njm, nim),
       KOKKOS_LAMBDA(int b, int j, int i, long& m) {
         if (i >= ni(b) || j >= nj(b)) return;
         if (flag(b, j, i)) {
@@ -79,21 +77,23 @@ BadCell first_flagged(const Geometry& g, const FlowFields& f, const Gas& gas, co
 
 BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas) {
   const Field4 w = f.w;
-  return first_flagged(g, f, gas, "find_bad_cell", KOKKOS_LAMBDA(int b, int j, int i) {
-    const Cons c = load(w, b, j, i);
-    const Real p = gas.pressure(c);
-    return !(c.r > 0.0) || !(p > 0.0) || !kmath::isfinite(c.ru) || !kmath::isfinite(c.rv) ||
-           !kmath::isfinite(c.rE);
-  });
+  return first_flagged(
+      g, f, gas, "find_bad_cell", KOKKOS_LAMBDA(int b, int j, int i) {
+        const Cons c = load(w, b, j, i);
+        const Real p = gas.pressure(c);
+        return !(c.r > 0.0) || !(p > 0.0) || !kmath::isfinite(c.ru) || !kmath::isfinite(c.rv) ||
+               !kmath::isfinite(c.rE);
+      });
 }
 
 BadCell find_nonfinite_residual(const Geometry& g, const FlowFields& f, const Gas& gas) {
   const Field4 res = f.res;
-  return first_flagged(g, f, gas, "find_nonfinite_residual", KOKKOS_LAMBDA(int b, int j, int i) {
-    bool bad = false;
-    for (int v = 0; v < NVAR; ++v) bad = bad || !kmath::isfinite(res(b, v, j, i));
-    return bad;
-  });
+  return first_flagged(
+      g, f, gas, "find_nonfinite_residual", KOKKOS_LAMBDA(int b, int j, int i) {
+        bool bad = false;
+        for (int v = 0; v < NVAR; ++v) bad = bad || !kmath::isfinite(res(b, v, j, i));
+        return bad;
+      });
 }
 
 namespace {
@@ -140,7 +140,7 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
     // Decomposed: the same per-face terms, summed in the serial face order.
     Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
     Kokkos::parallel_for(
-        "wall_pressure_force_terms", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
+        "wall_pressure_force_terms", index_policy(fl.n),
         KOKKOS_LAMBDA(int k) { term(k, terms(k, 0), terms(k, 1), terms(k, 2)); });
     Real tot[3];
     halo_ordered_wall_sum(g, terms, tot);
@@ -151,7 +151,7 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
   }
   Sum4 s;
   Kokkos::parallel_reduce(
-      "wall_pressure_forces", Kokkos::RangePolicy<ExecSpace>(0, fl.n),
+      "wall_pressure_forces", index_policy(fl.n),
       KOKKOS_LAMBDA(int k, Sum4& acc) {
         Real Fx, Fy, Mz;
         term(k, Fx, Fy, Mz);
@@ -176,7 +176,7 @@ WallFaceData wall_face_data(const Geometry& g, const FlowFields& f, const Bounda
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   const bool linear = bp.linear_wall_pressure;
   Kokkos::parallel_for(
-      "wall_face_data", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
+      "wall_face_data", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int fj, fi;
         boundary_face(sd, t, ni(b), nj(b), fj, fi);

@@ -12,8 +12,6 @@
 namespace osprey {
 namespace {
 
-using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
-
 // Green-Gauss gradients of u, v, nu~ and rho of the interior cells, with face
 // values the mean of the two cells (ghosts carry the boundary values).
 struct CellGradients {
@@ -161,7 +159,7 @@ void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const Turbul
     if (fl.n == 0) return;
     const IntView1 fb = fl.block, fs = fl.side, ft = fl.t;
     Kokkos::parallel_for(
-        "sa_bc", Policy2({0, 0}, {fl.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+        "sa_bc", face_layer_policy(fl.n), KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), sd = fs(k), tt = ft(k);
           int gj, gi, cj, ci, c0j, c0i;
           ghost_cell(sd, tt, l, ni(b), nj(b), gj, gi);
@@ -324,9 +322,7 @@ Real sa_residual_norm(const Geometry& g, const TurbulenceFields& t) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   Real s = 0;
   Kokkos::parallel_reduce(
-      "sa_residual_norm",
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>, Kokkos::IndexType<int>>(
-          {0, 0, 0}, {g.ext.nb, g.ext.nj_max, g.ext.ni_max}),
+      "sa_residual_norm", pack_cells_policy(g.ext),
       KOKKOS_LAMBDA(int b, int j, int i, Real& acc) {
         if (i >= ni(b) || j >= nj(b)) return;
         const Real r = res(b, 0, j, i) / vol(b, j, i);

@@ -7,8 +7,6 @@
 namespace osprey {
 namespace {
 
-using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>, Kokkos::IndexType<int>>;
-
 // Velocity and temperature gradients on the auxiliary cell of a face.
 KOKKOS_INLINE_FUNCTION FaceGradient face_gradient(const AuxCell& a, const Field4& q,
                                                   const Field4& qn, int b) {
@@ -72,7 +70,7 @@ ViscousFields make_viscous_fields(const Geometry& g, bool turbulence) {
     const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
     const IntView1 ni = g.ext.ni, nj = g.ext.nj;
     Kokkos::parallel_for(
-        "visc_connection_centroids", Policy2({0, 0}, {f.n, NG}), KOKKOS_LAMBDA(int k, int l) {
+        "visc_connection_centroids", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), d = db(k);
           int gj, gi, cj, ci;
           ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -133,7 +131,7 @@ void viscous_wall_fluxes(const Geometry& g, const FlowFields& f, const ViscousFi
   const FaceFlux fi(g, f, v, tr, true), fj(g, f, v, tr, false);
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   Kokkos::parallel_for(
-      "viscous_wall_flux", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
+      "viscous_wall_flux", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k);
         int j, i;
         boundary_face(sd, ft(k), ni(b), nj(b), j, i);
@@ -167,7 +165,7 @@ void fill_scalar_ghosts(const Geometry& g, const Field4& s) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
     Kokkos::parallel_for(
-        "scalar_ghosts_mirror", Policy2({0, 0}, {fl->n, NG}), KOKKOS_LAMBDA(int k, int l) {
+        "scalar_ghosts_mirror", face_layer_policy(fl->n), KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k);
           int gj, gi, cj, ci;
           ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -202,7 +200,7 @@ WallShear wall_shear(const Geometry& g, const ViscousFields& v, const FlowFields
   const Field3 mu = v.mu_l;
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   Kokkos::parallel_for(
-      "wall_shear", Kokkos::RangePolicy<ExecSpace>(0, fl.n), KOKKOS_LAMBDA(int k) {
+      "wall_shear", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int j, i, cj, ci;
         boundary_face(sd, t, ni(b), nj(b), j, i);

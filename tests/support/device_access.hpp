@@ -18,9 +18,7 @@ struct HostField3 {
   Kokkos::View<Real***, Layout, HostSpace> h;
   explicit HostField3(const Field3& f)
       : h(Kokkos::create_mirror_view_and_copy(HostSpace(), f.view())) {}
-  KOKKOS_INLINE_FUNCTION Real operator()(int b, int j, int i) const {
-    return h(b, j + NG, i + NG);
-  }
+  KOKKOS_INLINE_FUNCTION Real operator()(int b, int j, int i) const { return h(b, j + NG, i + NG); }
 };
 
 // Writes a host lambda's values into a device field (logical indices, ghosts included).

@@ -159,7 +159,7 @@ void couette_errors(int n, double& eu, double& et) {
       apply_boundary_conditions(g, f, bp);
       // Upper wall: moving at U, isothermal at t_top, same pressure.
       Kokkos::parallel_for(
-          "t_couette_top", Kokkos::RangePolicy<ExecSpace>(0, 4), KOKKOS_LAMBDA(int i) {
+          "t_couette_top", index_policy(4), KOKKOS_LAMBDA(int i) {
             for (int l = 0; l < NG; ++l) {
               const int jg = njb(0) + l, jc = njb(0) - 1 - l;
               const Prim q = gas.prim(load(w, 0, jc, i));
