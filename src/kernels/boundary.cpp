@@ -310,9 +310,8 @@ FlowFields make_flow_fields(const Geometry& g) {
   for (const FaceList* fl : {&g.bc.wall, &g.bc.symmetry}) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
-    Kokkos::parallel_for(
-        "slip_face_flags", index_policy(fl->n),
-        KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
+    for_each_index(
+        "slip_face_flags", fl->n, KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
   }
   Kokkos::fence();
   return f;

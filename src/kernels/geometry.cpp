@@ -150,8 +150,8 @@ void mirror_ghosts(const Geometry& g, const FaceList& f) {
   const Field3 vol = g.vol;
   const Field4 sic = g.sic, sjc = g.sjc, xc = g.xc, si = g.si, sj = g.sj, fci = g.fci, fcj = g.fcj;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "ghost_geometry_mirror", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "ghost_geometry_mirror", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int gj, gi, cj, ci, fj, fi;
         ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
@@ -185,8 +185,8 @@ void donor_ghosts(const Geometry& g, const FaceList& f) {
   const Field4 sic = g.sic, sjc = g.sjc, xc = g.xc;
   const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "ghost_geometry_donor", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
+  for_each_face_layer(
+      "ghost_geometry_donor", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k), d = db(k);
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);

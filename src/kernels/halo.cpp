@@ -378,8 +378,8 @@ void exchange_buffers(const Phase& ph, int nval, const RealBuf& sbuf, const Real
 void pack_field(const Phase& ph, const Field4& w, int nvar) {
   const RealBuf sbuf = ph.sbuf;
   const IntView1 sb = ph.sb, sj = ph.sj, si = ph.si;
-  Kokkos::parallel_for(
-      "halo_pack", index_policy(ph.nsend), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "halo_pack", ph.nsend, KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) sbuf(k * nvar + v) = w(sb(k), v, sj(k), si(k));
       });
   Kokkos::fence();
@@ -387,8 +387,8 @@ void pack_field(const Phase& ph, const Field4& w, int nvar) {
 void unpack_field(const Phase& ph, const Field4& w, int nvar) {
   const RealBuf rbuf = ph.rbuf;
   const IntView1 rb = ph.rb, rj = ph.rj, ri = ph.ri;
-  Kokkos::parallel_for(
-      "halo_unpack", index_policy(ph.nrecv), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "halo_unpack", ph.nrecv, KOKKOS_LAMBDA(int k) {
         for (int v = 0; v < nvar; ++v) w(rb(k), v, rj(k), ri(k)) = rbuf(k * nvar + v);
       });
   Kokkos::fence();
@@ -412,8 +412,8 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me, int level) {
                  sw = ph.rswap;
   const Field3 vol = g.vol;
   const Field4 xc = g.xc, sic = g.sic, sjc = g.sjc;
-  Kokkos::parallel_for(
-      "halo_pack_geometry", index_policy(ph.nsend), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "halo_pack_geometry", ph.nsend, KOKKOS_LAMBDA(int k) {
         const int b = sb(k), j = sj(k), i = si(k);
         Real* o = &sbuf(k * NV);
         o[0] = vol(b, j, i);
@@ -425,8 +425,8 @@ void phase_geometry(const Phase& ph, const Geometry& g, int me, int level) {
       });
   Kokkos::fence();
   exchange_buffers(ph, NV, sbuf, rbuf, me, level);
-  Kokkos::parallel_for(
-      "halo_unpack_geometry", index_policy(ph.nrecv), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "halo_unpack_geometry", ph.nrecv, KOKKOS_LAMBDA(int k) {
         const int b = rb(k), j = rj(k), i = ri(k);
         const Real* o = &rbuf(k * NV);
         const bool s = sw(k) != 0;

@@ -139,8 +139,8 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
   if (g.halo) {
     // Decomposed: the same per-face terms, summed in the serial face order.
     Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
-    Kokkos::parallel_for(
-        "wall_pressure_force_terms", index_policy(fl.n),
+    for_each_index(
+        "wall_pressure_force_terms", fl.n,
         KOKKOS_LAMBDA(int k) { term(k, terms(k, 0), terms(k, 1), terms(k, 2)); });
     Real tot[3];
     halo_ordered_wall_sum(g, terms, tot);
@@ -175,8 +175,8 @@ WallFaceData wall_face_data(const Geometry& g, const FlowFields& f, const Bounda
   const FaceGeometry fg = g.faces();
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   const bool linear = bp.linear_wall_pressure;
-  Kokkos::parallel_for(
-      "wall_face_data", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "wall_face_data", fl.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int fj, fi;
         boundary_face(sd, t, ni(b), nj(b), fj, fi);

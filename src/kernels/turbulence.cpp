@@ -158,8 +158,8 @@ void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const Turbul
   auto fill = [&](const FaceList& fl, int kind) {
     if (fl.n == 0) return;
     const IntView1 fb = fl.block, fs = fl.side, ft = fl.t;
-    Kokkos::parallel_for(
-        "sa_bc", face_layer_policy(fl.n), KOKKOS_LAMBDA(int k, int l) {
+    for_each_face_layer(
+        "sa_bc", fl.n, KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), sd = fs(k), tt = ft(k);
           int gj, gi, cj, ci, c0j, c0i;
           ghost_cell(sd, tt, l, ni(b), nj(b), gj, gi);

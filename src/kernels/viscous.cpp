@@ -69,8 +69,8 @@ ViscousFields make_viscous_fields(const Geometry& g, bool turbulence) {
     const FaceGeometry geo = g.faces();
     const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
     const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-    Kokkos::parallel_for(
-        "visc_connection_centroids", face_layer_policy(f.n), KOKKOS_LAMBDA(int k, int l) {
+    for_each_face_layer(
+        "visc_connection_centroids", f.n, KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k), d = db(k);
           int gj, gi, cj, ci;
           ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -130,8 +130,8 @@ void viscous_wall_fluxes(const Geometry& g, const FlowFields& f, const ViscousFi
   if (fl.n == 0) return;
   const FaceFlux fi(g, f, v, tr, true), fj(g, f, v, tr, false);
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "viscous_wall_flux", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "viscous_wall_flux", fl.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k);
         int j, i;
         boundary_face(sd, ft(k), ni(b), nj(b), j, i);
@@ -164,8 +164,8 @@ void fill_scalar_ghosts(const Geometry& g, const Field4& s) {
   for (const FaceList* fl : {&g.bc.wall, &g.bc.farfield, &g.bc.symmetry, &g.bc.outflow}) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
-    Kokkos::parallel_for(
-        "scalar_ghosts_mirror", face_layer_policy(fl->n), KOKKOS_LAMBDA(int k, int l) {
+    for_each_face_layer(
+        "scalar_ghosts_mirror", fl->n, KOKKOS_LAMBDA(int k, int l) {
           const int b = fb(k);
           int gj, gi, cj, ci;
           ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
@@ -199,8 +199,8 @@ WallShear wall_shear(const Geometry& g, const ViscousFields& v, const FlowFields
   const Field4 w = f.w;
   const Field3 mu = v.mu_l;
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
-  Kokkos::parallel_for(
-      "wall_shear", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
+  for_each_index(
+      "wall_shear", fl.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
         int j, i, cj, ci;
         boundary_face(sd, t, ni(b), nj(b), j, i);

@@ -14,8 +14,8 @@ void wall_distance(const Geometry& g, const Field4& dist, Real far) {
   if (fl.n > 0) {
     const FaceGeometry geo = g.faces();
     const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
-    Kokkos::parallel_for(
-        "wall_segments", index_policy(fl.n), KOKKOS_LAMBDA(int k) {
+    for_each_index(
+        "wall_segments", fl.n, KOKKOS_LAMBDA(int k) {
           const int b = fb(k), sd = fs(k);
           int j, i;
           boundary_face(sd, ft(k), ni(b), nj(b), j, i);
