@@ -18,7 +18,14 @@ option(OSPREY_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(OSPREY_EXEC_SPACE "Default" CACHE STRING
     "Kokkos execution space for the flow kernels: Default, Serial, OpenMP, Cuda, HIP")
 set_property(CACHE OSPREY_EXEC_SPACE PROPERTY STRINGS Default Serial OpenMP Cuda HIP)
-set(OSPREY_LOOP_PATTERN "MDRange" CACHE STRING
+# Cell kernels on GPUs: a flat range (consecutive threads on consecutive i,
+# coalesced, no tile shape to tune); on CPUs MDRange tiles (docs/gpu.md).
+if(OSPREY_EXEC_SPACE MATCHES "^(Cuda|HIP)$")
+  set(_loop_default "Flat")
+else()
+  set(_loop_default "MDRange")
+endif()
+set(OSPREY_LOOP_PATTERN "${_loop_default}" CACHE STRING
     "How cell kernels are launched: MDRange (Kokkos::MDRangePolicy) or Flat (1-D range, decoded)")
 set_property(CACHE OSPREY_LOOP_PATTERN PROPERTY STRINGS MDRange Flat)
 
@@ -32,7 +39,6 @@ if(NOT DEFINED Kokkos_ROOT AND NOT DEFINED ENV{Kokkos_ROOT})
   endif()
 endif()
 find_package(Kokkos 3.4 REQUIRED)
-find_package(KokkosKernels REQUIRED HINTS "${Kokkos_DIR}/../../..")  # next to the Kokkos found
 include(cmake/OspreyKokkos.cmake)  # CUDA/HIP as a CMake language when Kokkos asks for it
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
