@@ -340,8 +340,7 @@ TEST(Unsteady, InconsistentMotionIsRejectedWithTheKey) {
   // "key '...'": the key the check blames, not the --set text the message also quotes.
   EXPECT_NE(message({"motion.kind=\"release\""}).find("key 'motion.kind'"), std::string::npos);
   EXPECT_NE(message({"case.type=\"aeroelastic\""}).find("key 'motion.kind'"), std::string::npos);
-  EXPECT_NE(message({"unsteady.inner_min=60"}).find("key 'unsteady.inner_min'"),
-            std::string::npos);
+  EXPECT_NE(message({"unsteady.inner_min=60"}).find("key 'unsteady.inner_min'"), std::string::npos);
   EXPECT_EQ(message({}), "");
 }
 
