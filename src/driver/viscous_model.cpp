@@ -141,8 +141,6 @@ void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const Vis
     auto it = column.emplace(std::make_pair(wd.block[k], wd.t[k]), 1.0).first;
     it->second *= face_gamma[k];
   }
-  auto gh = Kokkos::create_mirror_view(L.t.gamma.view());
-  Kokkos::deep_copy(gh, 1.0);
   // (block of the undivided grid, its first i) of each local block: the
   // identity on one rank. gamma_tr is constant along a column, so a piece cut
   // off the wall in j takes the value of its column's wall face all the same.
@@ -151,16 +149,24 @@ void set_face_intermittency(const Geometry& g, const WallFaceData& wd, const Vis
   if (d)
     for (const auto& pc : d->part.pieces)
       if (pc.rank == d->rank) pieces[static_cast<std::size_t>(pc.local)] = {pc.block, pc.i0};
+  // Only the column values cross to the device (nb x ni_max doubles); the
+  // field is written there (no copy of the whole field either way).
+  Kokkos::View<Real**, Layout, MemSpace> col("gamma_columns", g.ext.nb, g.ext.ni_max);
+  auto col_h = Kokkos::create_mirror_view(col);
+  Kokkos::deep_copy(col_h, 1.0);
   for (int b = 0; b < g.ext.nb; ++b) {
     const auto [gb, i0] = pieces[static_cast<std::size_t>(b)];
-    const int ni = g.ext.ni_h(b), nj = g.ext.nj_h(b);
-    for (int i = 0; i < ni; ++i) {
+    for (int i = 0; i < g.ext.ni_h(b); ++i) {
       const auto it = column.find({gb, i0 + i});
-      if (it == column.end()) continue;
-      for (int j = 0; j < nj; ++j) gh(b, 0, j + NG, i + NG) = it->second;
+      if (it != column.end()) col_h(b, i) = it->second;
     }
   }
-  Kokkos::deep_copy(L.t.gamma.view(), gh);
+  Kokkos::deep_copy(col, col_h);
+  Kokkos::deep_copy(L.t.gamma.view(), 1.0);
+  const Field4 gamma = L.t.gamma;
+  for_each_cell(
+      "gamma_columns", g.ext, Region::Cells,
+      KOKKOS_LAMBDA(int b, int j, int i) { gamma(b, 0, j, i) = col(b, i); });
   fill_scalar_ghosts(g, L.t.gamma);
   Kokkos::fence();
 }
