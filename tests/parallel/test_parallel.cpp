@@ -436,9 +436,12 @@ TEST(Unsteady, TwoRanksEqualOneRankAndRestartAcrossRankCounts) {
 // after the same cycle, the checkpoint and summary are written, and the
 // checkpoint continues on one rank to the uninterrupted answer.
 TEST(Faults, SigtermOnTwoRanksStopsAllAtOneCycle) {
+  // Long enough that the signal after 2 s comes mid-run on a fast machine (800
+  // cycles of this case took 2.0 s on one rank, 2.6 s on two, start included).
+  const long cycles = 4000;
   const std::string args = "run " + kDir +
-                           "small_case.toml --set run.max_iterations=800 --set "
-                           "run.residual_drop=20 -q -o ";
+                           "small_case.toml --set run.max_iterations=" + std::to_string(cycles) +
+                           " --set run.residual_drop=20 -q -o ";
   const fs::path ref = scratch("term_ref"), cut = scratch("term_cut");
   ASSERT_EQ(mpirun_limited(1, args + ref.string(), ref.string() + ".log"), 0);
   std::ostringstream cmd;
@@ -452,15 +455,15 @@ TEST(Faults, SigtermOnTwoRanksStopsAllAtOneCycle) {
   EXPECT_EQ(s["status"], "interrupted") << log;
   const long at = s["iterations"].get<long>();
   ASSERT_GT(at, 0);
-  ASSERT_LT(at, 800);
+  ASSERT_LT(at, cycles);
   const fs::path rest = scratch("term_rest");
-  ASSERT_EQ(
-      mpirun_limited(1,
-                     "run " + kDir + "small_case.toml --set run.residual_drop=20 -q -o " +
-                         rest.string() + " --set run.max_iterations=" + std::to_string(800 - at) +
-                         " --set run.restart=" + (cut / "checkpoint.h5").string(),
-                     rest.string() + ".log"),
-      0)
+  ASSERT_EQ(mpirun_limited(1,
+                           "run " + kDir + "small_case.toml --set run.residual_drop=20 -q -o " +
+                               rest.string() +
+                               " --set run.max_iterations=" + std::to_string(cycles - at) +
+                               " --set run.restart=" + (cut / "checkpoint.h5").string(),
+                           rest.string() + ".log"),
+            0)
       << slurp(rest.string() + ".log");
   const auto r = summary(rest), want = summary(ref);
   for (const char* k : {"cl", "cd", "cm", "iterations"}) EXPECT_EQ(r[k], want[k]) << k;
