@@ -222,7 +222,7 @@ int run_case(const RunArgs& a) {
       if (tty)
         std::cout << "\r" << l.str() << "   " << std::flush;
       else
-        std::cout << l.str() << "\n";
+        std::cout << l.str() << std::endl;  // a log file shows progress as it happens
       last_print = now;
     }
     if (done) return SteadyAction::Stop;

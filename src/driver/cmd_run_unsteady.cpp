@@ -158,7 +158,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
       if (tty)
         std::cout << "\r" << l.str() << "   " << std::flush;
       else
-        std::cout << l.str() << "\n";
+        std::cout << l.str() << std::endl;  // a log file shows progress as it happens
       last_print = now;
     }
     if (!run.done() && (stopped_by = stop_signal(decomposed)) != 0) break;
