@@ -1,5 +1,6 @@
 #include "driver/rom_driver.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -95,7 +96,18 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
   UnsteadyRun run(solver, section, motion, st::start_from_config(cfg), us);
   solver.full_multigrid_start();
   run.start(rc.max_iterations, rc.target_drop);
-  while (!run.done()) run.step();
+  // A RANS excitation run takes an hour or more: a line every tenth of the steps
+  // shows in a log that it is progressing and how its inner iterations converge.
+  const long tenth = std::max(1L, run.total_steps() / 10);
+  while (!run.done()) {
+    run.step();
+    if (!quiet && par::root() && run.steps_done() % tenth == 0)
+      std::cout << "    step " << run.steps_done() << " / " << run.total_steps() << ", "
+                << run.total_cycles() << " inner cycles, " << run.unconverged_steps()
+                << " steps unconverged, "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s" << std::endl;
+  }
   const st::ResponseSeries& r = run.response();
   CfdRecord out;
   const long n = static_cast<long>(r.size());
