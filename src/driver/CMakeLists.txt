@@ -5,7 +5,8 @@ add_library(osprey_driver
   viscous_outputs.cpp steady_run.cpp case_options.cpp run_outputs.cpp
   unsteady_options.cpp unsteady_run.cpp cmd_run_unsteady.cpp cfd_aero_model.cpp
   cmd_info.cpp cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_run.cpp cmd_options.cpp cmd_grid.cpp
-  cmd_sweep.cpp cmd_identify.cpp rom_driver.cpp ensemble.cpp parallel_outputs.cpp free_transition.cpp)
+  cmd_sweep.cpp cmd_identify.cpp rom_driver.cpp ensemble.cpp parallel_outputs.cpp free_transition.cpp
+  flutter_classes.cpp)
 target_include_directories(osprey_driver PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_driver PUBLIC osprey_kernels osprey_io osprey_mesh osprey_structure
                       osprey_transition osprey_core CLI11::CLI11 nlohmann_json::nlohmann_json
@@ -15,7 +16,7 @@ target_compile_definitions(osprey_driver PRIVATE OSPREY_TOOLS_DIR="${PROJECT_SOU
 # C++ on every back-end, Kokkos-free (cmake/OspreyKokkos.cmake).
 osprey_host_only(osprey_driver cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_info.cpp
                  cmd_options.cpp cmd_sweep.cpp ensemble.cpp interrupt.cpp plotting.cpp
-                 unsteady_options.cpp)
+                 unsteady_options.cpp flutter_classes.cpp)
 
 add_executable(osprey main.cpp)
 target_link_libraries(osprey PRIVATE osprey_driver osprey_build_flags)

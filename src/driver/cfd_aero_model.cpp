@@ -228,6 +228,25 @@ std::string CfdAeroModel::run_dir(double mach, double vf, double dtau) const {
   return out_dir_ + name;
 }
 
+CfdAeroModel::RunSetup CfdAeroModel::run_setup(double mach, double vf, double dtau) const {
+  const Config cfg = case_config(mach, vf, dtau);
+  RunSetup r;
+  const mesh::BuiltGrid g = mesh::build_grid_detailed(cfg);
+  for (const mesh::Block& b : g.grid.blocks)
+    r.grid += (r.grid.empty() ? "" : "+") + std::to_string(b.ni) + " x " + std::to_string(b.nj);
+  r.cells = g.grid.cells();
+  r.grid_description = g.description;
+  r.flow_model = cfg.string("flow.model");
+  const UnsteadySettings us = unsteady_settings(cfg);
+  r.dtau = us.dtau;
+  r.steps_per_period = us.steps_per_period;
+  r.inner_min = us.inner_min;
+  r.inner_max = us.inner_max;
+  r.inner_drop = us.inner_drop;
+  r.dir = out_dir_.empty() ? "" : run_dir(mach, vf, dtau);
+  return r;
+}
+
 // Resuming (resume_): a run folder holds the finished evaluation
 // (evaluation.json) or, for a run that was stopped, its checkpoint.bin; both
 // carry the CRC-32 of the run's resolved case (its case.toml text), so a

@@ -64,6 +64,27 @@ class CfdAeroModel : public structure::AeroModel {
   // real step with a checkpoint and osprey::Interrupted.
   void set_resume(bool r) { resume_ = r; }
 
+  // What a run at (mach, vf, dtau) is set up with, for the statement of each
+  // viscous or inviscid result (grid, step, inner convergence): the resolved
+  // case's grid (built again: generated or read), flow model, real step and
+  // inner-iteration limits, and the run's folder ("" without out_dir).
+  struct RunSetup {
+    std::string grid;  // "NI x NJ" per block, "+" between blocks
+    long long cells = 0;
+    std::string grid_description;
+    std::string flow_model;
+    double dtau = 0.0;               // unsteady.dtau of the run (0: from steps_per_period)
+    long long steps_per_period = 0;  // unsteady.steps_per_period
+    int inner_min = 0, inner_max = 0;
+    double inner_drop = 0.0;  // orders of the density residual that converge a real step
+    std::string dir;
+  };
+  RunSetup run_setup(double mach, double vf, double dtau) const;
+  // The folder of the run at (mach, vf, dtau) ("" without out_dir), cheaply.
+  std::string run_folder(double mach, double vf, double dtau) const {
+    return out_dir_.empty() ? "" : run_dir(mach, vf, dtau);
+  }
+
  private:
   Config case_config(double mach, double vf, double dtau) const;
   std::string run_dir(double mach, double vf, double dtau) const;

@@ -22,6 +22,7 @@
 #include "driver/cfd_aero_model.hpp"
 #include "driver/commands.hpp"
 #include "driver/environment.hpp"
+#include "driver/flutter_classes.hpp"
 #include "driver/interrupt.hpp"
 #include "driver/plotting.hpp"
 #include "driver/response_json.hpp"
@@ -52,14 +53,8 @@ class RecordingModel : public st::AeroModel {
 
  private:
   st::StabilityEvaluation record(st::StabilityEvaluation e, double dtau) {
-    if (e.has_response) {
-      char name[128];
-      if (dtau > 0)
-        std::snprintf(name, sizeof name, "/m%.4f_vf%.10f_dtau%.6f.csv", e.mach, e.vf, dtau);
-      else
-        std::snprintf(name, sizeof name, "/m%.4f_vf%.10f.csv", e.mach, e.vf);
-      st::write_response_csv(dir_ + name, e.response);
-    }
+    if (e.has_response)
+      st::write_response_csv(dir_ + "/" + recorded_response_name(e.mach, e.vf, dtau), e.response);
     return e;
   }
 
@@ -178,7 +173,7 @@ struct FlutterCliOptions {
 };
 
 void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
-                   const json& j, bool plots, bool cfd);
+                   const std::string& bnd, const json& j, bool plots, bool cfd);
 
 void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::string& out,
                      std::chrono::steady_clock::time_point t_start);
@@ -231,7 +226,8 @@ void run_flutter(const FlutterCliOptions& o) {
   sweep.precision(12);
   pts.precision(12);
   sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid,diverged,dtau,"
-           "steps_per_period,bdf2_damping,rerun,superseded,unconverged,growth_rate_dt0\n";
+           "steps_per_period,bdf2_damping,rerun,superseded,unconverged,growth_rate_dt0"
+        << sweep_class_header() << "\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   json jpoints = json::array(), jref = json::array();
   size_t evaluations = 0;
@@ -254,13 +250,15 @@ void run_flutter(const FlutterCliOptions& o) {
     const double mach = machs[mi];
     const st::FlutterSearchResult& res = results[mi];
     evaluations += res.samples.size();
-    for (auto& s : res.samples)
+    for (auto& s : res.samples) {
       sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
             << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
             << (s.valid ? 1 : 0) << "," << (s.diverged ? 1 : 0) << "," << s.dtau << ","
             << s.steps_per_period << "," << s.bdf2_damping << "," << (s.rerun ? 1 : 0) << ","
-            << (s.superseded ? 1 : 0) << "," << s.unconverged_fraction << "," << s.growth_rate_dt0
-            << "\n";
+            << (s.superseded ? 1 : 0) << "," << s.unconverged_fraction << "," << s.growth_rate_dt0;
+      write_sweep_class_columns(sweep, s);
+      sweep << "\n";
+    }
     for (auto& p : res.points) {
       pts << p.mach << "," << p.vf << "," << p.frequency_ratio << "," << p.kappa << ","
           << (p.onset ? "onset" : "recovery") << "," << p.vf_lo << "," << p.vf_hi << ","
@@ -312,20 +310,27 @@ void run_flutter(const FlutterCliOptions& o) {
     j["group_size"] = cfg.integer("flutter.group_size");
     j["runs_per_group"] = m.runs_per_group();
   }
+  // The class of the motion per sample, its ranges and changes (issue 27); the
+  // CFD runs' set-up is read again on the writing rank only.
+  if (root)
+    add_class_json(j, results, cfd ? static_cast<const CfdAeroModel*>(model.get()) : nullptr, out);
   j["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
   j["status"] = "completed";
-  par::root_only(
-      [&] { write_outputs(out, sweep.str(), pts.str(), j, cfg.boolean("flutter.plots"), cfd); });
+  par::root_only([&] {
+    write_outputs(out, sweep.str(), pts.str(), boundary_csv(results), j,
+                  cfg.boolean("flutter.plots"), cfd);
+  });
 }
 
 void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
-                   const json& j, bool plots, bool cfd) {
+                   const std::string& bnd, const json& j, bool plots, bool cfd) {
   write_file_atomic(out + "/sweep.csv", sweep);
   write_file_atomic(out + "/flutter_points.csv", pts);
-  // The boundary over Mach (issue 8): the same points, one row per flutter point.
-  write_file_atomic(out + "/boundary.csv", pts);
+  // The boundary over Mach (issue 8): the flutter points, one row each, and
+  // where the class of the motion changes (issue 27, flutter_classes.hpp).
+  write_file_atomic(out + "/boundary.csv", bnd);
   write_file_atomic(out + "/summary.json", j.dump(2) + "\n");
   std::cout << "wrote " << out << "/summary.json\n";
   if (plots)
@@ -333,6 +338,7 @@ void write_outputs(const std::string& out, const std::string& sweep, const std::
                     {out + "/sweep.csv", out + "/flutter_points.csv", out + "/flutter_sweep.png"});
   if (plots && cfd)
     run_plot_script("plot_boundary.py", {out + "/boundary.csv", out + "/boundary.png"});
+  if (plots) plot_classes(out);
 }
 
 // flutter.aero = "rom": a model per Mach number (identified from the CFD of

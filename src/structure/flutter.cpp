@@ -52,6 +52,8 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.growth_rate = best->real();
     s.frequency_ratio = std::abs(best->imag());
     s.valid = std::isfinite(s.growth_rate);
+    if (s.valid)
+      s.motion_class = s.growth_rate > 0 ? "unstable_about_original" : "stable_about_original";
   } else if (e.has_response) {
     s.source = "response";
     ResponseAnalysisOptions a = analysis;
@@ -77,6 +79,18 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     // with too few of them for a fit it is invalid and the search skips it.
     s.diverged = !e.stopped.empty();
     s.valid = r.fit.ok;
+    s.motion_class = s.diverged ? "diverged" : motion_class(r);
+    s.new_equilibrium = r.new_equilibrium;
+    s.lco = r.lco;
+    s.saturated = r.saturated;
+    s.mean_h_over_b = r.mean_h_over_b;
+    s.mean_alpha_deg = r.mean_alpha_deg;
+    s.mean_cl = r.mean_cl;
+    s.mean_cm = r.mean_cm;
+    s.lco_h_over_b = r.lco_h_over_b;
+    s.lco_alpha_deg = r.lco_alpha_deg;
+    s.steps = e.steps;
+    s.unconverged_steps = e.unconverged_steps;
   } else {
     throw InputError(
         "flutter search: the aerodynamic model returned neither eigenvalues nor a response");
@@ -174,6 +188,7 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
       out.push_back(assess_stability(ev[k], opt.mu, opt.analysis, opt.bdf2_correction));
       out.back().refinement = refinement;
       out.back().rerun = pts[k].dtau > 0;
+      out.back().requested_dtau = pts[k].dtau;
     }
     return out;
   };

@@ -82,6 +82,24 @@ struct StabilitySample {
   double unconverged_fraction = std::numeric_limits<double>::quiet_NaN();
   bool diverged = false;    // fitted on the response up to a divergence (evaluation.stopped)
   bool refinement = false;  // evaluated while refining a bracket (not in the sweep)
+  // The step the search asked for (MachVf::dtau; 0: the model's own), which
+  // names a CFD rerun's folder.
+  double requested_dtau = 0.0;
+  // Where the motion goes (reported, not used by the search): motion_class()
+  // of the response, "diverged" for a run whose flow broke in the free
+  // response, and for eigenvalues stable|unstable_about_original by the sign of
+  // the growth rate (the linear system about its one equilibrium) or
+  // "undetermined". Means, LCO amplitudes: ResponseSummary (NaN for eigenvalues).
+  std::string motion_class = "undetermined";
+  bool new_equilibrium = false, lco = false, saturated = false;
+  double mean_h_over_b = std::numeric_limits<double>::quiet_NaN();
+  double mean_alpha_deg = std::numeric_limits<double>::quiet_NaN();
+  double mean_cl = std::numeric_limits<double>::quiet_NaN();
+  double mean_cm = std::numeric_limits<double>::quiet_NaN();
+  double lco_h_over_b = std::numeric_limits<double>::quiet_NaN();
+  double lco_alpha_deg = std::numeric_limits<double>::quiet_NaN();
+  // CFD: real steps marched and those that ended at the inner cap (StabilityEvaluation).
+  long long steps = 0, unconverged_steps = 0;
 };
 // bdf2_correction: a response's sample takes the fit's dtau -> 0 growth rate
 // and frequency (growth_rate_dt0) where they exist, instead of the fitted ones.

@@ -535,6 +535,20 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
   return s;
 }
 
+std::string motion_class(const ResponseSummary& s) {
+  if (!s.determined) return "undetermined";
+  const char* about = s.new_equilibrium ? "_about_new" : "_about_original";
+  // A limit cycle is an envelope that grew and then held (nonlinear saturation).
+  // Within a few 1e-5 of a flutter point a linear response is a neutral
+  // oscillation whose envelope also holds, and the exchange between the modes
+  // after the release can raise it past the 1.2 x first peak of the lco test:
+  // counted as a limit cycle only when the fitted growth before it accounts for
+  // at least half (in ln) of that rise; otherwise the sign of the growth rate.
+  const bool grown = s.growth_rate * s.time_to_lco >= 0.5 * std::log(1.2);
+  if (s.lco && grown) return std::string("lco") + about;
+  return std::string(s.stable ? "stable" : "unstable") + about;
+}
+
 bool limit_cycle_reached(const ResponseSeries& r, ResponseAnalysisOptions opt) {
   if (r.size() < 3 || !(r.tau.back() > std::max(opt.free_from, r.tau.front()))) return false;
   opt.modal = false;

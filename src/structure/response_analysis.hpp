@@ -120,4 +120,18 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
 // there. Skips the matrix pencil; false while the record ends before free_from.
 bool limit_cycle_reached(const ResponseSeries& r, ResponseAnalysisOptions opt);
 
+// The class of the motion in the flutter-boundary vocabulary (docs/structure.md,
+// "Classes of the motion"), one word per sample so that a sweep over V_F shows
+// where the motion bifurcates to another equilibrium (seed chapter 8):
+//   stable_about_original | stable_about_new     decays (growth rate <= 0)
+//   lco_about_original    | lco_about_new        settled on a limit cycle (lco)
+//   unstable_about_original | unstable_about_new grows (also saturated growth)
+//   undetermined                                 no growth-rate fit
+// "about_new": the late motion is centred on a new equilibrium (new_equilibrium).
+// A limit cycle (lco, reached by growth: growth_rate x time_to_lco >= ln(1.2)/2,
+// which a neutral linear oscillation at a flutter point is not) wins over the
+// sign of the growth rate, which is that of the growing phase before it. (The flutter search adds
+// "diverged": the flow broke during the free response, StabilitySample::motion_class.)
+std::string motion_class(const ResponseSummary& s);
+
 }  // namespace osprey::structure
