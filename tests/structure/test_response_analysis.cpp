@@ -174,6 +174,89 @@ TEST(ResponseAnalysis, NewEquilibriumAndLimitCycle) {
   EXPECT_FALSE(d.lco);
 }
 
+// The flutter-boundary class of the motion (motion_class, issue 27) on
+// synthetic responses whose answer is known by construction: the three kinds of
+// the seed's multiple-equilibrium sweep at M 0.875 (chapter 8) and the plain
+// decay and growth about zero. Means and LCO amplitudes are those built in.
+TEST(ResponseAnalysis, MotionClassOfSyntheticResponses) {
+  // A decaying oscillation about a mean shifted to h/b 0.028 (alpha -1.12 deg).
+  const ResponseSummary sn =
+      analyze_response(synthetic(-0.03, 0.8, 0.02, 300.0, [](double t, double a, double w) {
+        return 0.028 * (1 - std::exp(-0.2 * t)) + 0.004 * std::exp(a * t) * std::sin(w * t);
+      }));
+  EXPECT_EQ(motion_class(sn), "stable_about_new");
+  EXPECT_NEAR(sn.mean_h_over_b, 0.028, 1e-4);
+  EXPECT_NEAR(sn.mean_alpha_deg, -40 * 0.028, 4e-3);
+
+  // Growth from 1e-3 saturating on a limit cycle of amplitude 0.05 about zero.
+  const ResponseSummary lo =
+      analyze_response(synthetic(0.05, 0.7, 0.02, 500.0, [](double t, double a, double w) {
+        double env = 0.05 / std::sqrt(1 + (0.05 * 0.05 / 1e-6 - 1) * std::exp(-2 * a * t));
+        return env * std::sin(w * t);
+      }));
+  EXPECT_EQ(motion_class(lo), "lco_about_original");
+  EXPECT_NEAR(lo.mean_h_over_b, 0.0, 1e-3);
+  EXPECT_NEAR(lo.lco_h_over_b, 0.05, 5e-4);
+  EXPECT_NEAR(lo.lco_alpha_deg, 40 * 0.05, 2e-2);
+
+  // The same growth onto a limit cycle of amplitude 0.01 about h/b 0.02.
+  const ResponseSummary ln =
+      analyze_response(synthetic(0.05, 0.7, 0.02, 500.0, [](double t, double a, double w) {
+        double env = 0.01 / std::sqrt(1 + (0.01 * 0.01 / 1e-6 - 1) * std::exp(-2 * a * t));
+        return 0.02 * (1 - std::exp(-0.1 * t)) + env * std::sin(w * t);
+      }));
+  EXPECT_EQ(motion_class(ln), "lco_about_new");
+  EXPECT_NEAR(ln.mean_h_over_b, 0.02, 1e-4);
+  EXPECT_NEAR(ln.mean_alpha_deg, -40 * 0.02, 4e-3);
+  EXPECT_NEAR(ln.lco_h_over_b, 0.01, 1e-4);
+
+  // Plain decay and unbounded growth about zero.
+  EXPECT_EQ(motion_class(analyze_response(synthetic(-0.01, 0.7, 0.05, 300.0))),
+            "stable_about_original");
+  EXPECT_EQ(motion_class(analyze_response(synthetic(0.01, 0.7, 0.05, 300.0))),
+            "unstable_about_original");
+
+  // A neutral oscillation (no growth) whose first half cycles are smaller (the
+  // exchange between the modes after a release does this at a flutter point):
+  // the envelope holds, so the analysis reports lco, but nothing grew to it, so
+  // its class is not a limit cycle.
+  const ResponseSummary nt =
+      analyze_response(synthetic(0.0, 0.7, 0.02, 300.0, [](double t, double, double w) {
+        return (t < 2 * M_PI / w ? 0.005 : 0.01) * std::sin(w * t);
+      }));
+  EXPECT_TRUE(nt.lco);
+  EXPECT_NEAR(nt.growth_rate, 0.0, 1e-4);
+  EXPECT_EQ(motion_class(nt).rfind("lco", 0), std::string::npos) << motion_class(nt);
+
+  // No peaks to fit: undetermined.
+  ResponseSummary none;
+  EXPECT_EQ(motion_class(none), "undetermined");
+}
+
+// The search's samples carry the class: "diverged" for a run whose flow broke
+// in its free response, the sign of the growth rate about the one equilibrium
+// for eigenvalues (no response, so no means).
+TEST(ResponseAnalysis, SampleMotionClass) {
+  StabilityEvaluation e;
+  e.has_response = true;
+  e.response = synthetic(0.05, 0.7, 0.02, 100.0);
+  e.vf = 1.0;
+  StabilitySample s = assess_stability(e, 60.0);
+  EXPECT_EQ(s.motion_class, "unstable_about_original");
+  EXPECT_TRUE(std::isfinite(s.mean_h_over_b));
+  e.stopped = "density < 0 at step 812";
+  s = assess_stability(e, 60.0);
+  EXPECT_EQ(s.motion_class, "diverged");
+  StabilityEvaluation ev;
+  ev.vf = 1.0;
+  ev.eigenvalues = {{-0.1, 0.5}, {-0.2, 1.5}};
+  s = assess_stability(ev, 60.0);
+  EXPECT_EQ(s.motion_class, "stable_about_original");
+  EXPECT_TRUE(std::isnan(s.mean_h_over_b));
+  ev.eigenvalues = {{-0.1, 0.5}, {0.02, 1.5}};
+  EXPECT_EQ(assess_stability(ev, 60.0).motion_class, "unstable_about_original");
+}
+
 // Stopping a run at its limit cycle (unsteady.stop_at_lco): growth saturating
 // at h/b 0.05 (the envelope of NewEquilibriumAndLimitCycle) is not a limit
 // cycle while the envelope still grows, is one once three cycles have stayed

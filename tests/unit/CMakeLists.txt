@@ -9,6 +9,7 @@ osprey_add_test(NAME unit_lusgs SOURCES test_lusgs.cpp LIBS ${_libs} LABELS unit
 osprey_add_test(NAME unit_fused SOURCES test_fused.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_config SOURCES test_config.cpp LIBS osprey_core LABELS unit)
 osprey_add_test(NAME unit_options_doc SOURCES test_options_doc.cpp LIBS osprey_driver LABELS unit)
+osprey_add_test(NAME unit_flutter_classes SOURCES test_flutter_classes.cpp LIBS osprey_driver LABELS unit)
 osprey_add_test(NAME unit_viscous SOURCES test_viscous.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_turbulence SOURCES test_turbulence.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_grid_motion SOURCES test_grid_motion.cpp LIBS osprey_driver LABELS unit KOKKOS)
