@@ -81,14 +81,18 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     s.valid = r.fit.ok;
     s.motion_class = s.diverged ? "diverged" : motion_class(r);
     s.new_equilibrium = r.new_equilibrium;
-    s.lco = r.lco;
+    // The limit cycle as the class has it: not the neutral oscillation of a
+    // linear response at a flutter point (motion_class), whose envelope also holds.
+    s.lco = s.motion_class.rfind("lco", 0) == 0;
     s.saturated = r.saturated;
     s.mean_h_over_b = r.mean_h_over_b;
     s.mean_alpha_deg = r.mean_alpha_deg;
     s.mean_cl = r.mean_cl;
     s.mean_cm = r.mean_cm;
-    s.lco_h_over_b = r.lco_h_over_b;
-    s.lco_alpha_deg = r.lco_alpha_deg;
+    if (s.lco) {
+      s.lco_h_over_b = r.lco_h_over_b;
+      s.lco_alpha_deg = r.lco_alpha_deg;
+    }
     s.steps = e.steps;
     s.unconverged_steps = e.unconverged_steps;
   } else {

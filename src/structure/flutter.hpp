@@ -89,7 +89,8 @@ struct StabilitySample {
   // of the response, "diverged" for a run whose flow broke in the free
   // response, and for eigenvalues stable|unstable_about_original by the sign of
   // the growth rate (the linear system about its one equilibrium) or
-  // "undetermined". Means, LCO amplitudes: ResponseSummary (NaN for eigenvalues).
+  // "undetermined". Means: ResponseSummary (NaN for eigenvalues); lco and the
+  // LCO amplitudes (half peak-to-peak) only where the class is lco_*.
   std::string motion_class = "undetermined";
   bool new_equilibrium = false, lco = false, saturated = false;
   double mean_h_over_b = std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,8 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +15,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "structure/response.hpp"
 
@@ -137,6 +141,81 @@ TEST(OspreyFlutterBoundary, IsogaiExampleMatchesTheEigenvalueReference) {
             2);
   EXPECT_NE(slurp(clog).find("'flutter.mach_case_set': only the CFD model"), std::string::npos)
       << slurp(clog);
+}
+
+// Issue 27: the class of the motion per sample on the analytic boundary (a
+// linear system, one equilibrium): stable about the original equilibrium below
+// V_F*, unstable above (samples within vf_tolerance of V_F*, whose growth rate
+// is round-off, left out); boundary.csv keeps flutter_points.csv's columns and
+// row first and adds the classes on either side; summary.json lists every
+// sample with its class, means and recorded response. The plots are asked for
+// with an interpreter that fails (OSPREY_PYTHON=/bin/false): the run succeeds.
+TEST(OspreyFlutterBoundary, AnalyticSamplesCarryTheirClass) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/inputs/isogai_analytic_flutter.toml";
+  const fs::path out = scratch("classes_out"), log = scratch("classes.log");
+  ASSERT_EQ(run("flutter-boundary " + input + " -o " + out.string() +
+                    " --set flutter.plots=true --set flutter.write_responses=true",
+                log),
+            0)
+      << slurp(log);
+  const nlohmann::json j = read_json(out / "summary.json");
+  ASSERT_FALSE(j["flutter_speed_index"].is_null()) << slurp(log);
+  const double vf_star = j["flutter_speed_index"].get<double>();
+  auto split = [](const std::string& line) {
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    return v;
+  };
+  std::istringstream sweep(slurp(out / "sweep.csv"));
+  std::string line;
+  std::getline(sweep, line);
+  const std::vector<std::string> head = split(line);
+  auto col = [&](const std::string& name) {
+    const size_t k = std::find(head.begin(), head.end(), name) - head.begin();
+    EXPECT_LT(k, head.size()) << name;
+    return k;
+  };
+  const size_t cvf = col("vf"), ccls = col("class"), cmh = col("mean_h_over_b"),
+               cma = col("mean_alpha_deg"), clh = col("lco_h_over_b");
+  col("mean_cl"), col("mean_cm"), col("lco_alpha_deg");
+  EXPECT_EQ(head[15], "growth_rate_dt0");  // the existing columns first, unchanged
+  int below = 0, above = 0, rows = 0;
+  while (std::getline(sweep, line)) {
+    const std::vector<std::string> r = split(line);
+    ASSERT_EQ(r.size(), head.size()) << line;
+    ++rows;
+    const double vf = std::stod(r[cvf]);
+    EXPECT_TRUE(std::isfinite(std::stod(r[cmh])) && std::isfinite(std::stod(r[cma]))) << line;
+    EXPECT_EQ(r[clh], "nan") << line;  // no limit cycle in a linear system
+    if (std::abs(vf - vf_star) <= 1e-5) continue;
+    EXPECT_EQ(r[ccls], vf < vf_star ? "stable_about_original" : "unstable_about_original") << line;
+    ++(vf < vf_star ? below : above);
+  }
+  EXPECT_GE(below, 8);
+  EXPECT_GE(above, 3);
+
+  const std::string pts = slurp(out / "flutter_points.csv");
+  const std::string bnd = slurp(out / "boundary.csv");
+  std::istringstream ps(pts), bs(bnd);
+  std::string ph, bh, prow, brow;
+  std::getline(ps, ph), std::getline(bs, bh), std::getline(ps, prow), std::getline(bs, brow);
+  EXPECT_EQ(bh, ph + ",class_below,class_above");
+  EXPECT_EQ(brow, prow + ",stable_about_original,unstable_about_original");
+  EXPECT_FALSE(std::getline(bs, brow)) << bnd;  // one equilibrium: no class-change row
+
+  ASSERT_EQ(j["samples"].size(), static_cast<size_t>(rows));
+  for (const auto& s : j["samples"]) {
+    ASSERT_TRUE(s["response"].is_string()) << s.dump();
+    EXPECT_TRUE(fs::exists(out / s["response"].get<std::string>())) << s.dump();
+    EXPECT_FALSE(s["new_equilibrium"].get<bool>());
+  }
+  ASSERT_EQ(j["class_ranges"].size(), 2u) << j["class_ranges"].dump();
+  EXPECT_EQ(j["class_ranges"][0]["class"], "stable_about_original");
+  EXPECT_EQ(j["class_ranges"][1]["class"], "unstable_about_original");
+  EXPECT_LE(j["class_ranges"][0]["vf_to"].get<double>(), vf_star);
+  EXPECT_GT(j["class_ranges"][1]["vf_from"].get<double>(), vf_star);
+  EXPECT_TRUE(j["class_changes"].empty());
 }
 
 // Issue 26: flutter.aero = "rom" with the analytic Wagner aerodynamics standing
