@@ -34,7 +34,10 @@ def read_points(path):
         return []
     if not d.size or not d.dtype.names:
         return []
-    return [(float(m), float(v), k == "onset") for m, v, k in zip(d["mach"], d["vf"], d["kind"])]
+    # Flutter points only: boundary.csv also has the rows where the class of the
+    # motion changes (kind equilibrium_change, class_change; issue 27).
+    return [(float(m), float(v), k == "onset") for m, v, k in zip(d["mach"], d["vf"], d["kind"])
+            if k in ("onset", "recovery")]
 
 
 def main(argv):
