@@ -1,8 +1,10 @@
 // `osprey flutter-boundary BOUNDARY.toml [-o DIR] [--set k=v ...]`: the flutter
 // speed index over Mach for the typical section with a pluggable aerodynamic
 // model (SPEC §9). Writes DIR/sweep.csv (every evaluation), DIR/flutter_points.csv
-// (= DIR/boundary.csv: mach, V_F, omega/omega_alpha, kappa of every flutter point),
-// DIR/summary.json, DIR/case.toml (the effective options) and DIR/flutter_sweep.png.
+// (mach, V_F, omega/omega_alpha, kappa of every flutter point), DIR/boundary.csv
+// (the same rows and columns, then the class of the motion either side, and rows
+// where the class changes: flutter_classes.hpp), DIR/summary.json, DIR/case.toml
+// (the effective options) and DIR/flutter_sweep.png.
 // For the analytic time-domain model the eigenvalue analysis of the same linear
 // system is run alongside and reported as the reference.
 #include <algorithm>
