@@ -53,7 +53,7 @@ def panels(samples, base, out, xkey):
         a.plot(x[-1:], alpha[-1:], "o", color=colour, ms=3)
         if xkey == "h" and s.get("mean_h_over_b") is not None and s.get("mean_alpha_deg") is not None:
             a.plot([s["mean_h_over_b"]], [s["mean_alpha_deg"]], "x", color="k", ms=6)
-        a.set_title("V_F %.4g: %s" % (s["vf"], s["class"]), fontsize=8)
+        a.set_title("V_F %.6g: %s" % (s["vf"], s["class"]), fontsize=8)
         a.tick_params(labelsize=6)
         a.set_xlabel("h/b" if xkey == "h" else "d alpha / d tau [deg]", fontsize=7)
         a.set_ylabel("alpha [deg]", fontsize=7)
