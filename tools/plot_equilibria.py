@@ -52,7 +52,12 @@ def main(argv):
         print("plot_equilibria.py: %s has no class column (written before issue 27)" % argv[1],
               file=sys.stderr)
         return 1
-    machs = np.unique(d["mach"]) if d.size else np.array([0.0])
+    if not np.isfinite(d["mean_h_over_b"]).any():
+        # Eigenvalue samples have no response and so no means.
+        print("plot_equilibria.py: no sample of %s has a response (eigenvalues): no plot" % argv[1],
+              file=sys.stderr)
+        return 0
+    machs = np.unique(d["mach"])
     fig, ax = plt.subplots(2, len(machs), figsize=(4.5 * len(machs), 6.5), sharex="col",
                            squeeze=False)
     for i, mach in enumerate(machs):

@@ -153,16 +153,16 @@ std::string recorded_response_name(double mach, double vf, double dtau) {
 
 void add_class_json(json& j, const std::vector<st::FlutterSearchResult>& results,
                     const CfdAeroModel* cfd, const std::string& out) {
-  // The grid is built again for the statement: once per Mach number and step
-  // (the overrides may differ between Mach numbers, the folder with V_F).
-  std::map<std::pair<double, double>, json> setups;
+  // The grid is built again for the statement, once per Mach number (the
+  // overrides may differ between Mach numbers; V_F and the step the search sets
+  // change neither the grid nor the inner-iteration limits).
+  std::map<double, json> setups;
   auto setup = [&](const st::StabilitySample& s) -> json {
-    const auto key = std::make_pair(s.mach, s.requested_dtau);
-    auto it = setups.find(key);
+    auto it = setups.find(s.mach);
     if (it == setups.end()) {
       json u;
       try {
-        const CfdAeroModel::RunSetup rs = cfd->run_setup(s.mach, s.vf, s.requested_dtau);
+        const CfdAeroModel::RunSetup rs = cfd->run_setup(s.mach, s.vf, 0.0);
         u = {{"grid", rs.grid},
              {"cells", rs.cells},
              {"grid_description", rs.grid_description},
@@ -177,7 +177,7 @@ void add_class_json(json& j, const std::vector<st::FlutterSearchResult>& results
         // search's results are written whatever the statement's fate.
         u = {{"setup_error", e.what()}};
       }
-      it = setups.emplace(key, u).first;
+      it = setups.emplace(s.mach, u).first;
     }
     json u = it->second;
     // The step the run marched with: that of its response, else the one asked for.
