@@ -79,7 +79,13 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     // with too few of them for a fit it is invalid and the search skips it.
     s.diverged = !e.stopped.empty();
     s.valid = r.fit.ok;
-    s.motion_class = s.diverged ? "diverged" : motion_class(r);
+    // The class's stable/unstable is the sign the search decides by (the
+    // dtau -> 0 growth rate with bdf2_correction), so that a flutter point
+    // always lies between a stable and an unstable sample.
+    ResponseSummary rc = r;
+    rc.growth_rate = s.growth_rate;
+    if (rc.determined) rc.stable = !(s.growth_rate > 0.0);
+    s.motion_class = s.diverged ? "diverged" : motion_class(rc);
     s.new_equilibrium = r.new_equilibrium;
     // The limit cycle as the class has it: not the neutral oscillation of a
     // linear response at a flutter point (motion_class), whose envelope also holds.

@@ -130,8 +130,9 @@ bool limit_cycle_reached(const ResponseSeries& r, ResponseAnalysisOptions opt);
 // "about_new": the late motion is centred on a new equilibrium (new_equilibrium).
 // A limit cycle (lco, reached by growth: growth_rate x time_to_lco >= ln(1.2)/2,
 // which a neutral linear oscillation at a flutter point is not) wins over the
-// sign of the growth rate, which is that of the growing phase before it. (The flutter search adds
-// "diverged": the flow broke during the free response, StabilitySample::motion_class.)
+// sign of the growth rate, which is that of the growing phase before it. (The
+// flutter search adds "diverged": the flow broke during the free response,
+// StabilitySample::motion_class.)
 std::string motion_class(const ResponseSummary& s);
 
 }  // namespace osprey::structure

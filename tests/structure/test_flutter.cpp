@@ -387,6 +387,11 @@ TEST(FlutterSearch, Bdf2CorrectionRemovesTheStepError) {
   for (const StabilitySample& s : corrected.samples) {
     EXPECT_TRUE(std::isfinite(s.growth_rate_dt0));
     EXPECT_EQ(s.growth_rate, s.growth_rate_dt0);
+    // The class of the motion follows the sign the search decides by (the
+    // corrected one), so the flutter point lies between stable and unstable.
+    EXPECT_EQ(s.motion_class,
+              s.growth_rate > 0 ? "unstable_about_original" : "stable_about_original")
+        << s.vf;
   }
   // Better than running every response again at 64 steps per period of its own
   // frequency (RerunsResponsesTheStepDoesNotResolve: error ratio 0.0192), at no extra run.
