@@ -44,8 +44,8 @@ void declare_case_options(Schema& s) {
       .max(50.0);
   s.choice("numerics.smoother", {"rk", "lusgs"},
            "Pseudo-time smoother of every grid level: the hybrid Runge-Kutta step (SPEC §6) or "
-           "LU-SGS (Yoon & Jameson 1988; Euler flow; for cells too thin for an explicit "
-           "scheme, docs/lusgs.md)")
+           "LU-SGS (Yoon & Jameson 1988; Euler, laminar and RANS-SA with the viscous spectral "
+           "radii in its operator; for cells too thin for an explicit scheme, docs/lusgs.md)")
       .def(d.lusgs.enabled ? "lusgs" : "rk");
   s.add("numerics.lusgs_cfl", OptType::Real, "LU-SGS: CFL number after the ramp")
       .def(d.lusgs.cfl)

@@ -27,9 +27,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.beta[0] != 1.0)
     throw InputError(
         "numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
-  if (opt_.lusgs.enabled && opt_.viscous.viscous())
-    throw InputError(
-        "numerics.smoother = \"lusgs\": Euler flow only (its Jacobian has no viscous part)");
   auto fine = std::make_unique<Level>();
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
@@ -148,10 +145,28 @@ Real LusgsOptions::cfl_at(long iteration) const {
 void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   Level& L = *levels_[l];
   prof::Scope step("lusgs_step", l);
-  residual(l, StageSpec{}, ghosts_current);
+  const Real cfl = opt_.lusgs.cfl_at(iterations_ - 1);
+  // Viscous flow: the residual's first pass also sets the cell viscosities
+  // and mu_T the operator reads, and f.dt = cfl V / (lam + c_visc lam_v),
+  // the LU-SGS step, which the SA update scales by its cfl_ratio.
+  StageSpec st;
+  st.time_step = viscous();
+  if (viscous()) L.cfl_step = cfl;
+  residual(l, st, ghosts_current);
   if (norms) *norms = residual_norms(L.g, L.f.res);
-  osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss,
-                     opt_.lusgs.cfl_at(iterations_ - 1));
+  // SA on the finest level, once per step as in rk_step: backward Euler with
+  // its production/destruction Jacobians (sa_implicit_update), from the
+  // fluxes of the state at the start of the step.
+  if (l == 0 && turbulent()) sa_residual_ = turbulence_step(L.g, L.f, L.visc, opt_.viscous);
+  LusgsViscous lv;
+  if (viscous()) {
+    lv.on = true;
+    lv.tr = opt_.viscous.transport;
+    lv.c_visc = opt_.viscous.c_visc;
+    lv.mu_l = L.visc.v.mu_l;
+    lv.mu_t = L.visc.v.mu_t;
+  }
+  osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss, cfl, lv);
   if (probe_) probe(l, "LU-SGS step");
   count_work(l, 1);
 }
@@ -564,7 +579,7 @@ void FlowSolver::viscous_step_start(int l) {
   Level& L = *levels_[l];
   viscous_state(L.g, L.f, L.visc, opt_.viscous);
   if (l == 0) update_eddy_viscosity(L.g, L.visc, opt_.viscous);
-  viscous_time_step(L.g, L.f, L.visc, opt_.viscous, L.cfl);
+  viscous_time_step(L.g, L.f, L.visc, opt_.viscous, opt_.lusgs.enabled ? L.cfl_step : L.cfl);
 }
 
 void FlowSolver::viscous_fluxes(int l) {

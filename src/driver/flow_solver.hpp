@@ -46,7 +46,7 @@ struct MultigridOptions {
 };
 
 // Pseudo-time smoother of every level: the explicit hybrid Runge-Kutta step
-// (SPEC §6) or LU-SGS (kernels/lusgs.hpp, Euler flow), whose CFL number grows
+// (SPEC §6) or LU-SGS (kernels/lusgs.hpp; Euler, laminar and RANS-SA), whose CFL number grows
 // geometrically from cfl_start to cfl over `ramp` cycles.
 struct LusgsOptions {
   bool enabled = false;
@@ -193,6 +193,7 @@ class FlowSolver {
     Field4 weights;       // prolongation weights from the next coarser level to this one
     DissipationParams diss;
     Real cfl = 0;
+    Real cfl_step = 0;  // LU-SGS: the ramped CFL number of the current step
     ViscousLevel visc;  // viscous and SA fields (empty for Euler)
   };
   // Residual R(W) + P (+ time source) of level l into f.res, dissipation fully

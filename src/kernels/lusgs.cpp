@@ -25,6 +25,27 @@ struct Sweep {
   IntView1 ni, nj;
   Field4 w, dw, res, si, sj;
   Field3 vol, li, lj, vgi, vgj;
+  // Viscous radii (LusgsViscous): zero for Euler, which then runs the same
+  // arithmetic as before bit for bit (x + 0 = x).
+  bool visc;
+  Transport tr;
+  Real c_visc;
+  Field3 mu;
+  Field4 mt, sic, sjc;
+
+  KOKKOS_INLINE_FUNCTION Real nu(int b, int j, int i) const {
+    return viscous_diffusivity(tr, w(b, 0, j, i), mu(b, j, i), mt(b, 0, j, i));
+  }
+  KOKKOS_INLINE_FUNCTION Real lv_i(int b, int j, int i) const {
+    if (!visc) return 0.0;
+    const Real sx = sic(b, 0, j, i), sy = sic(b, 1, j, i);
+    return nu(b, j, i) * (sx * sx + sy * sy) / vol(b, j, i);
+  }
+  KOKKOS_INLINE_FUNCTION Real lv_j(int b, int j, int i) const {
+    if (!visc) return 0.0;
+    const Real sx = sjc(b, 0, j, i), sy = sjc(b, 1, j, i);
+    return nu(b, j, i) * (sx * sx + sy * sy) / vol(b, j, i);
+  }
 
   // Coefficient of the split Jacobians in i (j): the dissipation's own
   // scaling of that direction, so that the implicit operator dominates the
@@ -38,10 +59,23 @@ struct Sweep {
     return matrix ? lj(b, j, i) : diss_scale(martinelli, sigma, lj(b, j, i), li(b, j, i));
   }
   KOKKOS_INLINE_FUNCTION Real diagonal(int b, int j, int i) const {
-    // V/dt with dt = cfl V / (lam_i + lam_j), the BDF coefficient, and the
-    // Jacobian's diagonal 0.5 omega sum_faces c.
-    return (li(b, j, i) + lj(b, j, i)) / cfl + tc * vol(b, j, i) +
-           omega * (coef_i(b, j, i) + coef_j(b, j, i));
+    // V/dt with dt = cfl V / (lam_i + lam_j [+ c_visc lv]), the BDF
+    // coefficient, the Jacobian's diagonal 0.5 omega sum_faces c and the
+    // viscous diagonal sum_faces lv = 2 (lv_i + lv_j).
+    if (!visc)
+      return (li(b, j, i) + lj(b, j, i)) / cfl + tc * vol(b, j, i) +
+             omega * (coef_i(b, j, i) + coef_j(b, j, i));
+    const Real lv = lv_i(b, j, i) + lv_j(b, j, i);
+    return (li(b, j, i) + lj(b, j, i) + c_visc * lv) / cfl + tc * vol(b, j, i) +
+           omega * (coef_i(b, j, i) + coef_j(b, j, i)) + 2.0 * lv;
+  }
+  // Off-diagonal scalar of a neighbour in i (j): 0.5 (omega c + 2 lv) dW, the
+  // Rusanov part and the viscous -lv_nb dW_nb in the form of off_diagonal.
+  KOKKOS_INLINE_FUNCTION Real split_i(int b, int j, int i) const {
+    return omega * coef_i(b, j, i) + 2.0 * lv_i(b, j, i);
+  }
+  KOKKOS_INLINE_FUNCTION Real split_j(int b, int j, int i) const {
+    return omega * coef_j(b, j, i) + 2.0 * lv_j(b, j, i);
   }
 
   // Lower neighbours (i-1, j), (i, j-1): the faces of the cell at (j, i), whose
@@ -50,12 +84,12 @@ struct Sweep {
     Cons acc{-res(b, 0, j, i), -res(b, 1, j, i), -res(b, 2, j, i), -res(b, 3, j, i)};
     if (i > 0) {
       const Cons o = off_diagonal(gas, load(w, b, j, i - 1), load(dw, b, j, i - 1), -si(b, 0, j, i),
-                                  -si(b, 1, j, i), -vgi(b, j, i), omega * coef_i(b, j, i - 1));
+                                  -si(b, 1, j, i), -vgi(b, j, i), split_i(b, j, i - 1));
       acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
     }
     if (j > 0) {
       const Cons o = off_diagonal(gas, load(w, b, j - 1, i), load(dw, b, j - 1, i), -sj(b, 0, j, i),
-                                  -sj(b, 1, j, i), -vgj(b, j, i), omega * coef_j(b, j - 1, i));
+                                  -sj(b, 1, j, i), -vgj(b, j, i), split_j(b, j - 1, i));
       acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
     }
     const Real d = 1.0 / diagonal(b, j, i);
@@ -68,13 +102,13 @@ struct Sweep {
     if (i + 1 < ni(b)) {
       const Cons o =
           off_diagonal(gas, load(w, b, j, i + 1), load(dw, b, j, i + 1), si(b, 0, j, i + 1),
-                       si(b, 1, j, i + 1), vgi(b, j, i + 1), omega * coef_i(b, j, i + 1));
+                       si(b, 1, j, i + 1), vgi(b, j, i + 1), split_i(b, j, i + 1));
       acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
     }
     if (j + 1 < nj(b)) {
       const Cons o =
           off_diagonal(gas, load(w, b, j + 1, i), load(dw, b, j + 1, i), sj(b, 0, j + 1, i),
-                       sj(b, 1, j + 1, i), vgj(b, j + 1, i), omega * coef_j(b, j + 1, i));
+                       sj(b, 1, j + 1, i), vgj(b, j + 1, i), split_j(b, j + 1, i));
       acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
     }
     const Real d = 1.0 / diagonal(b, j, i);
@@ -87,12 +121,13 @@ struct Sweep {
 }  // namespace
 
 void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const LusgsParams& lp,
-                const DissipationParams& dp, Real cfl) {
+                const DissipationParams& dp, Real cfl, const LusgsViscous& visc) {
   const auto& e = g.ext;
   const bool matrix = dp.matrix && (!dp.coarse || dp.matrix_coarse);
   const Sweep sw{gas,   lp.omega, cfl,     f.time_coef, matrix, dp.martinelli, dp.sigma,
                  e.ni,  e.nj,     f.w,     f.tmp,       f.res,  g.si,          g.sj,
-                 g.vol, f.lam_i,  f.lam_j, f.vgi,       f.vgj};
+                 g.vol, f.lam_i,  f.lam_j, f.vgi,       f.vgj,  visc.on,       visc.tr,
+                 visc.c_visc, visc.mu_l, visc.mu_t, g.sic, g.sjc};
   const IntView1 ni = e.ni, nj = e.nj;
   const int planes = e.ni_max + e.nj_max - 1;
   // Hyperplane s = i + j: the cells of a plane depend only on the previous

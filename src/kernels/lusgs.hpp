@@ -25,6 +25,7 @@
 // converged state is that of the explicit scheme (the same R).
 #pragma once
 #include "kernels/flow_fields.hpp"
+#include "kernels/viscous.hpp"
 
 namespace osprey {
 
@@ -33,11 +34,31 @@ struct LusgsParams {
   Real max_change = 0.2;  // cap of |d rho| / rho and |d p| / p per cell and step
 };
 
+// Viscous flow (laminar or RANS): the thin-layer scalar approximation of the
+// viscous flux Jacobian (Blazek, Computational Fluid Dynamics, 3rd ed., 2015,
+// eqs. 4.54 and 6.61-6.63; the viscous LU-SGS of Yoon & Kwak / Chen & Wang):
+// across a face with area vector S the viscous flux of every variable behaves
+// like -nu |S|^2 / V (W_nb - W_c), nu = max(4/3, gamma/Pr) (mu + mu_T) / rho
+// (viscous_diffusivity, the energy equation's coefficient bounds the others).
+// With the cell's direction vectors S_i, S_j (Geometry::sic, sjc) that gives
+// the direction radii lv_i = nu |S_i|^2 / V, lv_j = nu |S_j|^2 / V:
+//     dR_c/dW_nb += -lv_nb I,   dR_c/dW_c += 2 (lv_i + lv_j) I,
+// and the time-step part of D is that of viscous_local_time_step:
+//     V/dt = (lam_i + lam_j + c_visc (lv_i + lv_j)) / cfl.
+// mu_T is the SA eddy viscosity of the level (frozen on coarse levels).
+struct LusgsViscous {
+  bool on = false;
+  Transport tr;
+  Real c_visc = 4.0;
+  Field3 mu_l;  // laminar viscosity, cells (viscous_cell_state)
+  Field4 mu_t;  // (b, 1, j, i) eddy viscosity
+};
+
 // dt = cfl V / (lam_i + lam_j); f.res must hold the stage residual R(W) and
 // f.lam_i, f.lam_j the state's spectral radii. Writes dW into f.tmp and adds
 // it to f.w (cells only; ghosts are left to the next boundary fill). Returns
 // nothing: the caller's residual norms come from f.res.
 void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const LusgsParams& lp,
-                const DissipationParams& dp, Real cfl);
+                const DissipationParams& dp, Real cfl, const LusgsViscous& visc = {});
 
 }  // namespace osprey

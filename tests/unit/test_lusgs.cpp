@@ -1,7 +1,11 @@
 // LU-SGS sweeps (kernels/lusgs.hpp): the update solves the factored system
 // (D + L) D^-1 (D + U) dW = -R exactly (up to round-off), with the
 // matrix-free off-diagonal products recomputed here on the host; a zero
-// residual leaves the state bit-identical.
+// residual leaves the state bit-identical. The viscous variants add the
+// thin-layer viscous radii lv = nu |S|^2 / V (docs/lusgs.md), recomputed here
+// from the transport law independently of the kernel: the identity holds only
+// if the kernel's diagonal is exactly V/dt + tc V + omega (c_i + c_j) +
+// 2 (lv_i + lv_j) and its off-diagonal scalars 0.5 (omega c + 2 lv).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,17 +83,55 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
   const int ni = 10, nj = 7;
   LusgsCase st = make_setup(ni, nj, 1e-4);
   DissipationParams dp;
-  dp.martinelli = GetParam() == 1;
-  dp.matrix = GetParam() == 2;
+  dp.martinelli = GetParam() % 3 == 1;
+  dp.matrix = GetParam() % 3 == 2;
+  const bool viscous = GetParam() >= 3;
   LusgsParams lp;
   lp.omega = 1.3;
   lp.max_change = 10.0;  // no under-relaxation: the algebra alone
   const double cfl = 50.0;
   const HostField4 w0 = snapshot(st.f.w), r = snapshot(st.f.res);
-  lusgs_step(st.g, st.f, st.gas, lp, dp, cfl);
-  Kokkos::fence();
-  HostField4 w1(st.f.w), si(st.g.si), sj(st.g.sj);
+  HostField4 si(st.g.si), sj(st.g.sj), sic(st.g.sic), sjc(st.g.sjc);
   HostField3 vol(st.g.vol), li(st.f.lam_i), lj(st.f.lam_j), vgi(st.f.vgi), vgj(st.f.vgj);
+  // Viscosities with cell Reynolds numbers of order one, so that the viscous
+  // radii are comparable to the inviscid ones (random laminar and eddy parts).
+  LusgsViscous lvp;
+  std::vector<double> lvi(ni * nj, 0.0), lvj(ni * nj, 0.0);
+  if (viscous) {
+    lvp.on = true;
+    lvp.tr.mu_inf = 1e-3;
+    lvp.c_visc = 3.0;
+    lvp.mu_l = make_field3("mu_l", st.g.ext);
+    lvp.mu_t = make_field4("mu_t", st.g.ext, 1);
+    auto mu = Kokkos::create_mirror_view(lvp.mu_l.view());
+    auto mt = Kokkos::create_mirror_view(lvp.mu_t.view());
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> ml(ni * nj), mtt(ni * nj);
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const double s2 = sic(0, 0, j, i) * sic(0, 0, j, i) + sic(0, 1, j, i) * sic(0, 1, j, i);
+        const double m = w0(0, 0, j, i) * li(0, j, i) * vol(0, j, i) / s2;
+        ml[j * ni + i] = mu(0, j + NG, i + NG) = 0.2 * m * (0.5 + u(rng));
+        mtt[j * ni + i] = mt(0, 0, j + NG, i + NG) = 0.4 * m * u(rng);
+      }
+    Kokkos::deep_copy(lvp.mu_l.view(), mu);
+    Kokkos::deep_copy(lvp.mu_t.view(), mt);
+    const double gam = lvp.tr.gamma, pr = lvp.tr.prandtl, prt = lvp.tr.prandtl_t;
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const double a = ml[j * ni + i], t = mtt[j * ni + i];
+        const double nu = std::max(4.0 / 3.0 * (a + t), gam * (a / pr + t / prt)) / w0(0, 0, j, i);
+        auto s2 = [&](const HostField4& s) {
+          return s(0, 0, j, i) * s(0, 0, j, i) + s(0, 1, j, i) * s(0, 1, j, i);
+        };
+        lvi[j * ni + i] = nu * s2(sic) / vol(0, j, i);
+        lvj[j * ni + i] = nu * s2(sjc) / vol(0, j, i);
+      }
+  }
+  lusgs_step(st.g, st.f, st.gas, lp, dp, cfl, lvp);
+  Kokkos::fence();
+  HostField4 w1(st.f.w);
   auto ld = [](const HostField4& a, int j, int i) {
     return Cons{a(0, 0, j, i), a(0, 1, j, i), a(0, 2, j, i), a(0, 3, j, i)};
   };
@@ -99,10 +141,22 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
   auto cj = [&](int j, int i) {
     return dp.matrix ? lj(0, j, i) : diss_scale(dp.martinelli, dp.sigma, lj(0, j, i), li(0, j, i));
   };
+  auto lv = [&](int j, int i) { return lvi[j * ni + i] + lvj[j * ni + i]; };
   auto diag = [&](int j, int i) {
-    return (li(0, j, i) + lj(0, j, i)) / cfl + 0.7 * vol(0, j, i) +
-           lp.omega * (ci(j, i) + cj(j, i));
+    return (li(0, j, i) + lj(0, j, i) + lvp.c_visc * lv(j, i)) / cfl + 0.7 * vol(0, j, i) +
+           lp.omega * (ci(j, i) + cj(j, i)) + 2.0 * lv(j, i);
   };
+  // Off-diagonal scalars: Rusanov and viscous parts of the neighbour.
+  auto ki = [&](int j, int i) { return lp.omega * ci(j, i) + 2.0 * lvi[j * ni + i]; };
+  auto kj = [&](int j, int i) { return lp.omega * cj(j, i) + 2.0 * lvj[j * ni + i]; };
+  if (viscous) {
+    // The viscous part is a sizeable share of the diagonal, or the test
+    // could not see it.
+    double share = 1.0;
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) share = std::min(share, 2.0 * lv(j, i) / diag(j, i));
+    EXPECT_GT(share, 0.05);
+  }
   // dW, and the off-diagonal product of a neighbour's increment.
   std::vector<Cons> dw(ni * nj), dws(ni * nj);
   for (int j = 0; j < nj; ++j)
@@ -117,7 +171,7 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
     const Cons f0 = flux(st.gas, wn, sx, sy, vg);
     const double df[NVAR] = {f1.r - f0.r, f1.ru - f0.ru, f1.rv - f0.rv, f1.rE - f0.rE};
     const double dd[NVAR] = {d.r, d.ru, d.rv, d.rE};
-    for (int v = 0; v < NVAR; ++v) out[v] += 0.5 * (df[v] - lp.omega * c * dd[v]);
+    for (int v = 0; v < NVAR; ++v) out[v] += 0.5 * (df[v] - c * dd[v]);
   };
   // Backward relation: D dW* = D dW + U(dW).
   for (int j = 0; j < nj; ++j)
@@ -125,10 +179,10 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
       double u[NVAR] = {0, 0, 0, 0};
       if (i + 1 < ni)
         offd(ld(w0, j, i + 1), dw[j * ni + i + 1], si(0, 0, j, i + 1), si(0, 1, j, i + 1),
-             vgi(0, j, i + 1), ci(j, i + 1), u);
+             vgi(0, j, i + 1), ki(j, i + 1), u);
       if (j + 1 < nj)
         offd(ld(w0, j + 1, i), dw[(j + 1) * ni + i], sj(0, 0, j + 1, i), sj(0, 1, j + 1, i),
-             vgj(0, j + 1, i), cj(j + 1, i), u);
+             vgj(0, j + 1, i), kj(j + 1, i), u);
       const double d = diag(j, i);
       const Cons x = dw[j * ni + i];
       dws[j * ni + i] = {x.r + u[0] / d, x.ru + u[1] / d, x.rv + u[2] / d, x.rE + u[3] / d};
@@ -140,10 +194,10 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
       double l[NVAR] = {0, 0, 0, 0};
       if (i > 0)
         offd(ld(w0, j, i - 1), dws[j * ni + i - 1], -si(0, 0, j, i), -si(0, 1, j, i), -vgi(0, j, i),
-             ci(j, i - 1), l);
+             ki(j, i - 1), l);
       if (j > 0)
         offd(ld(w0, j - 1, i), dws[(j - 1) * ni + i], -sj(0, 0, j, i), -sj(0, 1, j, i),
-             -vgj(0, j, i), cj(j - 1, i), l);
+             -vgj(0, j, i), kj(j - 1, i), l);
       const Cons x = dws[j * ni + i];
       const double xs[NVAR] = {x.r, x.ru, x.rv, x.rE};
       for (int v = 0; v < NVAR; ++v) {
@@ -158,7 +212,8 @@ TEST_P(LusgsScaling, SweepsSolveTheFactoredSystem) {
   EXPECT_GT(dmax, 1e-3 * scale);
 }
 
-INSTANTIATE_TEST_SUITE_P(Lusgs, LusgsScaling, ::testing::Values(0, 1, 2));
+// 0-2: Euler with the sum, Martinelli and matrix coefficients; 3-5: the same, viscous.
+INSTANTIATE_TEST_SUITE_P(Lusgs, LusgsScaling, ::testing::Values(0, 1, 2, 3, 4, 5));
 
 TEST(Lusgs, ZeroResidualLeavesTheStateUnchanged) {
   LusgsCase st = make_setup(9, 6, 0.0);
