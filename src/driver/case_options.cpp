@@ -59,6 +59,17 @@ void declare_case_options(Schema& s) {
         "LU-SGS: cycles over which the CFL number grows geometrically to numerics.lusgs_cfl")
       .def(d.lusgs.ramp)
       .range(0, 1000000);
+  s.add("numerics.lusgs_sa_cfl", OptType::Real,
+        "LU-SGS, RANS-SA: largest CFL number of the SA pseudo step (times turbulence.cfl_ratio)")
+      .def(d.lusgs.sa_cfl)
+      .min(0.0, true)
+      .max(1e12);
+  s.add("numerics.lusgs_sa_max_decrease", OptType::Real,
+        "LU-SGS, RANS-SA: largest fraction of nu~ that one SA update may remove (1: only the "
+        "clip at zero, as with RK)")
+      .def(d.lusgs.sa_max_decrease)
+      .min(0.0, true)
+      .max(1.0);
   s.add("numerics.lusgs_omega", OptType::Real,
         "LU-SGS: factor on the spectral radii of the split Jacobians (>= 1 keeps the "
         "sweeps diagonally dominant)")
@@ -200,6 +211,8 @@ SolverOptions solver_options(const Config& c) {
   o.lusgs.cfl = c.real("numerics.lusgs_cfl");
   o.lusgs.cfl_start = c.real("numerics.lusgs_cfl_start");
   o.lusgs.ramp = static_cast<int>(c.integer("numerics.lusgs_ramp"));
+  o.lusgs.sa_cfl = c.real("numerics.lusgs_sa_cfl");
+  o.lusgs.sa_max_decrease = c.real("numerics.lusgs_sa_max_decrease");
   o.lusgs.params.omega = c.real("numerics.lusgs_omega");
   o.lusgs.params.max_change = c.real("numerics.lusgs_max_change");
   o.rk.alpha = c.reals("numerics.rk_alpha");

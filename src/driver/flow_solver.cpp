@@ -27,6 +27,7 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.beta[0] != 1.0)
     throw InputError(
         "numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
+  if (opt_.lusgs.enabled) opt_.viscous.sa.max_decrease = opt_.lusgs.sa_max_decrease;
   auto fine = std::make_unique<Level>();
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece
@@ -151,7 +152,7 @@ void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   // the LU-SGS step, which the SA update scales by its cfl_ratio.
   StageSpec st;
   st.time_step = viscous();
-  if (viscous()) L.cfl_step = cfl;
+  if (viscous()) L.cfl_step = std::min(cfl, opt_.lusgs.sa_cfl);
   residual(l, st, ghosts_current);
   if (norms) *norms = residual_norms(L.g, L.f.res);
   // SA on the finest level, once per step as in rk_step: backward Euler with

@@ -53,6 +53,13 @@ struct LusgsOptions {
   Real cfl = 1.0e3;
   Real cfl_start = 5.0;
   int ramp = 50;
+  // CFL number of the SA pseudo step under LU-SGS (the SA update then takes
+  // turbulence.cfl_ratio times it, as with RK): capped separately because
+  // the SA source linearisation, unlike the mean-flow operator, does not stay
+  // valid for arbitrarily large steps (docs/lusgs.md).
+  Real sa_cfl = 4.0;
+  // SaParams::max_decrease under LU-SGS (RK keeps 1, the plain clip).
+  Real sa_max_decrease = 0.5;
   LusgsParams params;
   Real cfl_at(long iteration) const;
 };

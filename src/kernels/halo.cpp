@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "kernels/parallel.hpp"
 #include "kernels/phase_timer.hpp"
+#include "kernels/turbulence.hpp"
 #include "kernels/viscous.hpp"
 
 namespace osprey {
@@ -950,19 +951,20 @@ struct SaSystem {
   Field3 dt, vol;
   Real ratio;
   bool neg, adi;
+  Real max_decrease;
   KOKKOS_INLINE_FUNCTION Real dia(int b, int j, int i) const {
     return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
   }
   // The solution x of cell (j, i): y of the j pass (tmp 2) before an i pass,
-  // else the update of rho nu~ (clipped at 0 for the standard model).
+  // else the update of rho nu~ (sa_apply_update: limited and clipped at 0 for
+  // the standard model).
   template <bool JDir>
   KOKKOS_INLINE_FUNCTION void store(int b, int j, int i, Real x) const {
     if (JDir && adi) {
       tmp(b, 2, j, i) = x;
       return;
     }
-    const Real v = nt(b, 0, j, i) + x;
-    nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+    nt(b, 0, j, i) = sa_apply_update(nt(b, 0, j, i), x, neg, max_decrease);
   }
 };
 
@@ -1038,10 +1040,11 @@ struct SaLineBackward {
 }  // namespace
 
 void halo_sa_line_update(const Geometry& g, const Field4& nt, const Field4& res, const Field4& lhs,
-                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi) {
+                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi,
+                         Real max_decrease) {
   const HaloPlan& h = *g.halo;
   Kokkos::fence();
-  const SaSystem s{nt, res, lhs, tmp, dt, g.vol, ratio, negative, adi};
+  const SaSystem s{nt, res, lhs, tmp, dt, g.vol, ratio, negative, adi, max_decrease};
   const Lines& J = h.jlines;
   const LineSegments sj{J.b, J.fixed, J.start, J.dir, J.count, J.first, J.last};
   run_line_tasks(J, SaLineForward<true>{s, sj, J.cin, J.cout},

@@ -77,6 +77,7 @@ void halo_smooth_residual(const Geometry& g, const FlowFields& f, const Smoothin
 // undivided grid's) and, with `adi`, the i lines, solved through the cuts by
 // the same pipeline, bitwise as on one rank.
 void halo_sa_line_update(const Geometry& g, const Field4& nt, const Field4& res, const Field4& lhs,
-                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi);
+                         const Field4& tmp, const Field3& dt, Real ratio, bool negative, bool adi,
+                         Real max_decrease);
 
 }  // namespace osprey

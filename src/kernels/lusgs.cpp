@@ -124,10 +124,10 @@ void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const Lu
                 const DissipationParams& dp, Real cfl, const LusgsViscous& visc) {
   const auto& e = g.ext;
   const bool matrix = dp.matrix && (!dp.coarse || dp.matrix_coarse);
-  const Sweep sw{gas,   lp.omega, cfl,     f.time_coef, matrix, dp.martinelli, dp.sigma,
-                 e.ni,  e.nj,     f.w,     f.tmp,       f.res,  g.si,          g.sj,
-                 g.vol, f.lam_i,  f.lam_j, f.vgi,       f.vgj,  visc.on,       visc.tr,
-                 visc.c_visc, visc.mu_l, visc.mu_t, g.sic, g.sjc};
+  const Sweep sw{gas,         lp.omega,  cfl,       f.time_coef, matrix, dp.martinelli, dp.sigma,
+                 e.ni,        e.nj,      f.w,       f.tmp,       f.res,  g.si,          g.sj,
+                 g.vol,       f.lam_i,   f.lam_j,   f.vgi,       f.vgj,  visc.on,       visc.tr,
+                 visc.c_visc, visc.mu_l, visc.mu_t, g.sic,       g.sjc};
   const IntView1 ni = e.ni, nj = e.nj;
   const int planes = e.ni_max + e.nj_max - 1;
   // Hyperplane s = i + j: the cells of a plane depend only on the previous

@@ -218,6 +218,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const Real ratio = sp.cfl_ratio;
   const bool neg = sp.negative, adi = sp.adi;
+  const Real cut = sp.max_decrease;
   // Thomas algorithm on a_k x_{k-1} + d_k x_k + c_k x_{k+1} = r_k along one
   // grid line, ghost neighbours lagged (x = 0 there); tmp holds c'_k and d'_k.
   // j lines: (D + J_j) y = -R, with D = vol / (ratio dt) + the full diagonal.
@@ -228,8 +229,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
     return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
   };
   auto apply = [=] KOKKOS_FUNCTION(int b, int j, int i, Real x) {
-    const Real v = nt(b, 0, j, i) + x;
-    nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+    nt(b, 0, j, i) = sa_apply_update(nt(b, 0, j, i), x, neg, cut);
   };
   // A column whose j = 0 face is a JMin-JMin connection (the C-grid wake cut)
   // is solved with its partner column as one line through the cut, like the
@@ -239,7 +239,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   // (the SA residual then stalls there). A decomposed level solves the same
   // lines through its cuts (halo.hpp).
   if (g.halo) {
-    halo_sa_line_update(g, nt, res, lhs, tmp, dt, ratio, neg, adi);
+    halo_sa_line_update(g, nt, res, lhs, tmp, dt, ratio, neg, adi, cut);
     return;
   }
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;

@@ -62,7 +62,22 @@ struct SaParams {
   Real nut_inf = 0.0;     // far-field nu~ (3 nu_inf, TMR)
   Real cfl_ratio = 6.0;   // pseudo time step of the SA update / mean-flow local time step
   bool adi = false;       // implicit update: j lines only, or j lines then i lines (ADI)
+  // Largest fraction of rho nu~ that one update may remove (standard model);
+  // 1 = no limit, the update is only clipped at zero. The LU-SGS smoother
+  // sets it below 1 (docs/lusgs.md): with its large SA steps a clipped cell
+  // can settle at nu~ = 0 with R != 0, a spurious fixed point of update+clip.
+  Real max_decrease = 1.0;
 };
+
+// rho nu~ after the implicit update x: SA-neg takes it as it is; the standard
+// model removes at most max_decrease of rho nu~ and clips at zero. R = 0
+// gives x = 0 and leaves rho nu~ unchanged either way.
+KOKKOS_INLINE_FUNCTION Real sa_apply_update(Real nt, Real x, bool negative, Real max_decrease) {
+  if (negative) return nt + x;
+  if (max_decrease < 1.0 && x < -max_decrease * nt) return nt - max_decrease * nt;
+  const Real v = nt + x;
+  return v > 0.0 ? v : 0.0;
+}
 
 KOKKOS_INLINE_FUNCTION Real sa_fv1(const SaConstants& c, Real chi) {
   const Real x3 = chi * chi * chi;

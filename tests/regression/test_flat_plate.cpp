@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/config.hpp"
 #include "driver/case_options.hpp"
@@ -82,4 +83,64 @@ TEST(FlatPlate, LaminarSkinFrictionAndIntegralThicknessesMatchBlasius) {
   // No pressure drag on a flat plate: the wall pressure acts normal to the
   // drag direction.
   EXPECT_NEAR(r.run.co.cd_pressure, 0.0, 1e-12);
+}
+
+namespace {
+
+// A steady run of the laminar plate to `drop` orders, with the C_d of the
+// state when the residual first passed drop - 1 (the convergence estimate).
+struct ConvergedDrag {
+  driver::SteadyResult run;
+  double cd_one_order_before = 0;
+};
+
+ConvergedDrag converge_plate(const std::vector<std::string>& sets, double drop) {
+  Schema schema;
+  driver::declare_case_options(schema);
+  const Config cfg =
+      Config::load(schema, osprey::testing::input_path("flatplate_laminar.toml"), sets);
+  driver::FlowSolver solver(mesh::build_grid(cfg), driver::solver_options(cfg));
+  driver::SteadyIterator it(solver);
+  ConvergedDrag r;
+  bool seen = false;
+  r.run = driver::converge(it, 20000, drop,
+                           [&](const driver::SteadyIterator::Step& st, driver::SteadyIterator& s) {
+                             if (!seen && st.drop >= drop - 1.0) {
+                               seen = true;
+                               r.cd_one_order_before = s.coefficients().cd;
+                             }
+                             return driver::SteadyAction::Continue;
+                           });
+  return r;
+}
+
+}  // namespace
+
+TEST(FlatPlate, ViscousLusgsConvergesToTheRungeKuttaSolution) {
+  // LU-SGS with the viscous spectral radii (docs/lusgs.md) changes only the
+  // path to R = 0: R itself is the RK stages' residual, so both smoothers
+  // must reach the same discrete solution. The tolerance comes from the
+  // runs' own convergence: with linear convergence the C_d error left at
+  // `drop` orders is about a tenth of its change over the last order, so
+  // 10 times the sum of the two changes bounds the difference of two correct
+  // runs; a wrong fixed point (a viscous term in R that the operator
+  // altered, a smoother that stalls) is far outside it.
+  const std::vector<std::string> g = {"grid.plate_cells=48", "grid.plate_cells_upstream=16",
+                                      "grid.cells_normal=32", "grid.levels=2",
+                                      "multigrid.levels=2"};
+  auto lu = g;
+  lu.push_back("numerics.smoother=lusgs");
+  const double drop = 7.0;
+  const ConvergedDrag a = converge_plate(g, drop);
+  const ConvergedDrag b = converge_plate(lu, drop);
+  ASSERT_TRUE(a.run.converged) << "RK drop " << a.run.drop;
+  ASSERT_TRUE(b.run.converged) << "LU-SGS drop " << b.run.drop;
+  const double tol = 10.0 * (std::fabs(a.run.co.cd - a.cd_one_order_before) +
+                             std::fabs(b.run.co.cd - b.cd_one_order_before));
+  std::printf("RK %ld cycles, LU-SGS %ld cycles: cd %.12e / %.12e, tolerance %.3e\n",
+              a.run.iterations, b.run.iterations, a.run.co.cd, b.run.co.cd, tol);
+  EXPECT_GT(a.run.co.cd, 0.0);
+  EXPECT_NEAR(b.run.co.cd, a.run.co.cd, tol);
+  // The tolerance is a convergence error, far below the answer itself.
+  EXPECT_LT(tol, 1e-5 * a.run.co.cd);
 }
