@@ -27,7 +27,12 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
   if (opt_.rk.beta[0] != 1.0)
     throw InputError(
         "numerics.rk_beta: the first stage must evaluate the dissipation (beta_1 = 1)");
-  if (opt_.lusgs.enabled) opt_.viscous.sa.max_decrease = opt_.lusgs.sa_max_decrease;
+  // LU-SGS's large SA pseudo steps (docs/lusgs.md): the production rate in
+  // the SA diagonal, and the optional limit of the decrease per update.
+  if (opt_.lusgs.enabled) {
+    opt_.viscous.sa.max_decrease = opt_.lusgs.sa_max_decrease;
+    opt_.viscous.sa.production_in_diagonal = true;
+  }
   auto fine = std::make_unique<Level>();
   if (par::size() > 1) {
     // Domain decomposition: cuts at multiples of 2^(levels-1), so each piece

@@ -22,7 +22,8 @@
 //
 // With omega >= 1 the factored operator is diagonally dominant for any dt, so
 // the step is stable at CFL numbers of 1e3-1e6; R = 0 gives dW = 0, so the
-// converged state is that of the explicit scheme (the same R).
+// converged state is that of the explicit scheme (the same R). Viscous flow
+// adds the thin-layer viscous radii (LusgsViscous below, docs/lusgs.md).
 #pragma once
 #include "kernels/flow_fields.hpp"
 #include "kernels/viscous.hpp"

@@ -81,6 +81,7 @@ struct Residual {
   Field3 vol, mu_l;
   SaConstants c;
   Real tc;
+  bool pdiag;
   Residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
            const TurbulenceFields& t, const SaParams& sp)
       : q(v.q),
@@ -96,7 +97,8 @@ struct Residual {
         vol(g.vol),
         mu_l(v.mu_l),
         c(sp.c),
-        tc(f.time_coef) {}
+        tc(f.time_coef),
+        pdiag(sp.production_in_diagonal) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     const Real rho = w(b, 0, j, i), rnt = nt(b, 0, j, i), nut = q(b, 3, j, i);
     const Real nu = mu_l(b, j, i) / rho;
@@ -113,6 +115,7 @@ struct Residual {
              vo * (src.s + diff);
     Real diag =
         fi(b, 1, j, i + 1) - fi(b, 2, j, i) + fj(b, 1, j + 1, i) - fj(b, 2, j, i) + vo * src.jac;
+    if (pdiag) diag += vo * src.prod;
     // BDF2 (or backward-Euler) real-time term, linear in rho nu~: exact in the
     // implicit operator, so the dual-time update needs no point-implicit factor.
     if (tc > 0.0) {

@@ -67,6 +67,12 @@ struct SaParams {
   // sets it below 1 (docs/lusgs.md): with its large SA steps a clipped cell
   // can settle at nu~ = 0 with R != 0, a spurious fixed point of update+clip.
   Real max_decrease = 1.0;
+  // Adds the positive production rate P / nu~ to the diagonal of the implicit
+  // operator (LU-SGS; docs/lusgs.md): with the large pseudo steps of LU-SGS
+  // the explicit production overshoots where nu~ is small and S~ large (the
+  // laminar leading-edge region) and the update falls into a two-cycle. R = 0
+  // still gives a zero update, so the converged state is unchanged.
+  bool production_in_diagonal = false;
 };
 
 // rho nu~ after the implicit update x: SA-neg takes it as it is; the standard
@@ -100,8 +106,11 @@ KOKKOS_INLINE_FUNCTION Real sa_diffusivity(const SaConstants& c, Real mu, Real r
 // Production minus destruction per unit volume, rho (P - D), and jac >= 0, the
 // part of -d(rho (P - D))/d(rho nu~) = -d(P - D)/d nu~ that is kept in the
 // implicit operator (destruction, and production where it decreases with nu~).
+// prod >= 0 is the production rate P / nu~ where it is positive: not part of
+// the Jacobian (it would make the operator lose diagonal dominance), but a
+// damping that SaParams::production_in_diagonal adds to the diagonal.
 struct SaSource {
-  Real s, jac;
+  Real s, jac, prod;
 };
 KOKKOS_INLINE_FUNCTION SaSource sa_source(const SaConstants& c, Real rho, Real nut, Real nu,
                                           Real omega, Real d) {
@@ -110,7 +119,7 @@ KOKKOS_INLINE_FUNCTION SaSource sa_source(const SaConstants& c, Real rho, Real n
     // SA-neg: both terms drive nu~ back to zero.
     const Real p = c.cb1 * (1.0 - c.ct3) * omega * nut;
     const Real dn = -c.cw1() * (nut / d) * (nut / d);
-    return {rho * (p - dn), -c.cb1 * (1.0 - c.ct3) * omega - 2.0 * c.cw1() * nut / (d * d)};
+    return {rho * (p - dn), -c.cb1 * (1.0 - c.ct3) * omega - 2.0 * c.cw1() * nut / (d * d), 0.0};
   }
   const Real chi = nut / nu;
   const Real fv1 = sa_fv1(c, chi);
@@ -141,7 +150,7 @@ KOKKOS_INLINE_FUNCTION SaSource sa_source(const SaConstants& c, Real rho, Real n
       r_free && g > 0.0 ? fw / g * cw36 / (g6 + cw36) * (1.0 + c.cw2 * (6.0 * r5 - 1.0)) : 0.0;
   const Real jac =
       kmath::fmax(0.0, 2.0 * dc * nut + c.cw1() * dfw * r * nut / (d * d)) + kmath::fmax(0.0, -pc);
-  return {rho * (pc * nut - dc * nut * nut), jac};
+  return {rho * (pc * nut - dc * nut * nut), jac, kmath::fmax(0.0, pc)};
 }
 
 // Fields of the SA equation on one grid level.
