@@ -153,8 +153,9 @@ void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   prof::Scope step("lusgs_step", l);
   const Real cfl = opt_.lusgs.cfl_at(iterations_ - 1);
   // Viscous flow: the residual's first pass also sets the cell viscosities
-  // and mu_T the operator reads, and f.dt = cfl V / (lam + c_visc lam_v),
-  // the LU-SGS step, which the SA update scales by its cfl_ratio.
+  // and mu_T the operator reads, and f.dt = cfl_sa V / (lam + c_visc lam_v)
+  // with cfl_sa = min(cfl, lusgs_sa_cfl): the SA pseudo step, which the SA
+  // update scales by its cfl_ratio (the mean-flow diagonal uses cfl itself).
   StageSpec st;
   st.time_step = viscous();
   if (viscous()) L.cfl_step = std::min(cfl, opt_.lusgs.sa_cfl);
