@@ -46,13 +46,20 @@ struct MultigridOptions {
 };
 
 // Pseudo-time smoother of every level: the explicit hybrid Runge-Kutta step
-// (SPEC §6) or LU-SGS (kernels/lusgs.hpp, Euler flow), whose CFL number grows
+// (SPEC §6) or LU-SGS (kernels/lusgs.hpp; Euler, laminar and RANS-SA), whose CFL number grows
 // geometrically from cfl_start to cfl over `ramp` cycles.
 struct LusgsOptions {
   bool enabled = false;
   Real cfl = 1.0e3;
   Real cfl_start = 5.0;
   int ramp = 50;
+  // CFL number of the SA pseudo step under LU-SGS (the SA update then takes
+  // turbulence.cfl_ratio times it, as with RK): capped separately because
+  // the SA source linearisation, unlike the mean-flow operator, does not stay
+  // valid for arbitrarily large steps (docs/lusgs.md).
+  Real sa_cfl = 4.0;
+  // SaParams::max_decrease under LU-SGS (RK keeps 1, the plain clip).
+  Real sa_max_decrease = 0.5;
   LusgsParams params;
   Real cfl_at(long iteration) const;
 };
@@ -193,6 +200,7 @@ class FlowSolver {
     Field4 weights;       // prolongation weights from the next coarser level to this one
     DissipationParams diss;
     Real cfl = 0;
+    Real cfl_step = 0;  // LU-SGS: the ramped CFL number of the current step
     ViscousLevel visc;  // viscous and SA fields (empty for Euler)
   };
   // Residual R(W) + P (+ time source) of level l into f.res, dissipation fully

@@ -81,6 +81,7 @@ struct Residual {
   Field3 vol, mu_l;
   SaConstants c;
   Real tc;
+  bool pdiag;
   Residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
            const TurbulenceFields& t, const SaParams& sp)
       : q(v.q),
@@ -96,7 +97,8 @@ struct Residual {
         vol(g.vol),
         mu_l(v.mu_l),
         c(sp.c),
-        tc(f.time_coef) {}
+        tc(f.time_coef),
+        pdiag(sp.production_in_diagonal) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     const Real rho = w(b, 0, j, i), rnt = nt(b, 0, j, i), nut = q(b, 3, j, i);
     const Real nu = mu_l(b, j, i) / rho;
@@ -113,6 +115,7 @@ struct Residual {
              vo * (src.s + diff);
     Real diag =
         fi(b, 1, j, i + 1) - fi(b, 2, j, i) + fj(b, 1, j + 1, i) - fj(b, 2, j, i) + vo * src.jac;
+    if (pdiag) diag += vo * src.prod;
     // BDF2 (or backward-Euler) real-time term, linear in rho nu~: exact in the
     // implicit operator, so the dual-time update needs no point-implicit factor.
     if (tc > 0.0) {
@@ -218,6 +221,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const Real ratio = sp.cfl_ratio;
   const bool neg = sp.negative, adi = sp.adi;
+  const Real cut = sp.max_decrease;
   // Thomas algorithm on a_k x_{k-1} + d_k x_k + c_k x_{k+1} = r_k along one
   // grid line, ghost neighbours lagged (x = 0 there); tmp holds c'_k and d'_k.
   // j lines: (D + J_j) y = -R, with D = vol / (ratio dt) + the full diagonal.
@@ -228,8 +232,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
     return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
   };
   auto apply = [=] KOKKOS_FUNCTION(int b, int j, int i, Real x) {
-    const Real v = nt(b, 0, j, i) + x;
-    nt(b, 0, j, i) = (neg || v > 0.0) ? v : 0.0;
+    nt(b, 0, j, i) = sa_apply_update(nt(b, 0, j, i), x, neg, cut);
   };
   // A column whose j = 0 face is a JMin-JMin connection (the C-grid wake cut)
   // is solved with its partner column as one line through the cut, like the
@@ -239,7 +242,7 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
   // (the SA residual then stalls there). A decomposed level solves the same
   // lines through its cuts (halo.hpp).
   if (g.halo) {
-    halo_sa_line_update(g, nt, res, lhs, tmp, dt, ratio, neg, adi);
+    halo_sa_line_update(g, nt, res, lhs, tmp, dt, ratio, neg, adi, cut);
     return;
   }
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
