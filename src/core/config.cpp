@@ -181,7 +181,12 @@ void check_range(const std::string& src, const OptionSpec& s, double v) {
 // range is the range of int: a value that would wrap is refused here instead of
 // reaching a later check wrapped; an option read into a wider type declares its range.
 long long checked_integer(const std::string& src, const OptionSpec& s, long long v) {
+  // hipcc compiles every translation unit for the device as well, where long
+  // double is a 64-bit double; this host function never runs there, so the
+  // assertion holds only for the host pass that generates the code used.
+#if !defined(__HIP_DEVICE_COMPILE__)
   static_assert(std::numeric_limits<long double>::digits >= 64, "long double holds any int64");
+#endif
   const double lo = std::isfinite(s.min) ? s.min : std::numeric_limits<int>::min();
   const double hi = std::isfinite(s.max) ? s.max : std::numeric_limits<int>::max();
   const long double x = v;
