@@ -3,7 +3,7 @@
 add_library(osprey_driver
   environment.cpp interrupt.cpp plotting.cpp flow_solver.cpp viscous_model.cpp viscous_options.cpp
   viscous_outputs.cpp steady_run.cpp case_options.cpp run_outputs.cpp
-  unsteady_options.cpp unsteady_run.cpp cmd_run_unsteady.cpp cfd_aero_model.cpp
+  unsteady_options.cpp unsteady_run.cpp batch_run.cpp cmd_run_unsteady.cpp cfd_aero_model.cpp
   cmd_info.cpp cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_run.cpp cmd_options.cpp cmd_grid.cpp
   cmd_sweep.cpp cmd_identify.cpp rom_driver.cpp ensemble.cpp parallel_outputs.cpp free_transition.cpp)
 target_include_directories(osprey_driver PUBLIC ${PROJECT_SOURCE_DIR}/src)

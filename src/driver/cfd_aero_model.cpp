@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/checksum.hpp"
 #include "core/error.hpp"
+#include "driver/batch_run.hpp"
 #include "driver/case_options.hpp"
 #include "driver/ensemble.hpp"
 #include "driver/interrupt.hpp"
@@ -121,14 +122,16 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
   ens.restart();
   nlohmann::json mine = nlohmann::json::array();
   const long n = static_cast<long>(points.size());
-  for (long k = ens.next(); k < n; k = ens.next()) {
+  // One run of the queue (or a point of a batch to be run on its own): its
+  // evaluation or failure; false when it was interrupted.
+  auto run_one = [&](long k, const st::StabilityEvaluation* done) {
     st::StabilityEvaluation e;
     Failure f = Failure::None;
     std::string err;
     int sig = 0;
     try {
       const Ensemble::OnGroup on(ens);
-      e = evaluate_at_step(points[k].mach, points[k].vf, points[k].dtau);
+      e = done ? *done : evaluate_at_step(points[k].mach, points[k].vf, points[k].dtau);
     } catch (const Interrupted& x) {
       f = Failure::Interrupt, err = x.what(), sig = x.signal();
     } catch (const InputError& x) {
@@ -142,7 +145,58 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
     }
     // The group's root speaks for the group (its ranks hold the same response).
     if (ens.group_root()) mine.push_back(pack(k, e, f, err, sig));
-    if (f == Failure::Interrupt) break;  // no further runs from the queue
+    return f != Failure::Interrupt;
+  };
+  if (batch_ <= 1) {
+    for (long k = ens.next(); k < n; k = ens.next())
+      if (!run_one(k, nullptr)) break;  // no further runs from the queue
+  } else {
+    if (ens.group_size() > 1)
+      throw InputError("--batch: a batch runs on one rank; use --group-size 1");
+    // Batches: the points of one Mach number and real step (one grid, one
+    // flow), in the order of the list, up to batch_ at a time; the queue
+    // hands out whole batches.
+    std::vector<std::vector<long>> batches;
+    std::vector<std::pair<double, double>> keys;
+    std::vector<long> open;  // the batch each key fills now
+    for (long k = 0; k < n; ++k) {
+      const std::pair<double, double> key{points[k].mach, points[k].dtau};
+      std::size_t q = 0;
+      while (q < keys.size() && keys[q] != key) ++q;
+      if (q == keys.size()) keys.push_back(key), open.push_back(-1);
+      if (open[q] < 0 || static_cast<int>(batches[open[q]].size()) >= batch_) {
+        open[q] = static_cast<long>(batches.size());
+        batches.emplace_back();
+      }
+      batches[open[q]].push_back(k);
+    }
+    const long nbatch = static_cast<long>(batches.size());
+    bool go = true;
+    for (long q = ens.next(); go && q < nbatch; q = ens.next()) {
+      const std::vector<long>& ks = batches[q];
+      std::vector<st::MachVf> pts;
+      for (long k : ks) pts.push_back(points[k]);
+      std::vector<st::StabilityEvaluation> evs;
+      std::vector<char> failed;
+      bool whole = false;
+      try {
+        const Ensemble::OnGroup on(ens);
+        evs = evaluate_batch(pts, failed);
+        whole = true;
+      } catch (const Interrupted& x) {
+        // As a single run's: the point reports it and the queue stops.
+        if (ens.group_root())
+          mine.push_back(
+              pack(ks[0], st::StabilityEvaluation{}, Failure::Interrupt, x.what(), x.signal()));
+        go = false;
+        break;
+      } catch (const std::exception&) {
+        // A batch that fails as a whole (its steady start, its set-up): each
+        // point on its own, which reports the error its own run meets.
+      }
+      for (std::size_t p = 0; go && p < ks.size(); ++p)
+        go = run_one(ks[p], whole && !failed[p] ? &evs[p] : nullptr);
+    }
   }
   std::vector<st::StabilityEvaluation> out(points.size());
   std::vector<int> seen(points.size(), 0);
@@ -228,16 +282,10 @@ std::string CfdAeroModel::run_dir(double mach, double vf, double dtau) const {
   return out_dir_ + name;
 }
 
-// Resuming (resume_): a run folder holds the finished evaluation
-// (evaluation.json) or, for a run that was stopped, its checkpoint.bin; both
-// carry the CRC-32 of the run's resolved case (its case.toml text), so a
-// folder of another case or set-up is never taken for this run's.
-st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, double dtau) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Config cfg = case_config(mach, vf, dtau);
-  const std::string dir = out_dir_.empty() ? "" : run_dir(mach, vf, dtau);
-  const std::string key = hex32(crc32(cfg.dump()));
-  if (resume_ && !dir.empty()) {
+bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, double mach, double vf,
+                           st::StabilityEvaluation& e) const {
+  if (!resume_ || dir.empty()) return false;
+  {
     // The group's rank 0 reads; every rank of the group gets the same answer.
     std::string saved;
     par::root_only([&] {
@@ -246,7 +294,6 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     });
     par::broadcast(saved);
     if (!saved.empty()) {
-      st::StabilityEvaluation e;
       bool same = false;
       par::every_rank([&] {
         try {
@@ -263,9 +310,42 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
         if (!quiet_ && par::root())
           std::cout << "  cfd run M " << mach << " V_F " << vf << ": resumed from " << dir
                     << "/evaluation.json" << std::endl;
-        return e;
+        return true;
       }
     }
+  }
+  return false;
+}
+
+void CfdAeroModel::write_run(const std::string& dir, const std::string& key,
+                             const st::StabilityEvaluation& e, const std::string& steps_csv) const {
+  if (dir.empty()) return;
+  const std::string ckpt = dir + "/checkpoint.bin", ckpt_key = dir + "/checkpoint.case_crc32";
+  par::root_only([&] {
+    std::filesystem::create_directories(dir);
+    st::write_response_csv(dir + "/response.csv", e.response);
+    write_file_atomic(dir + "/steps.csv", steps_csv);
+    const nlohmann::json j{{"case_crc32", key}, {"evaluation", pack(0, e, Failure::None, "")}};
+    write_file_atomic(dir + "/evaluation.json", j.dump(1) + "\n");
+    // The evaluation supersedes the run's checkpoint.
+    std::error_code ec;
+    std::filesystem::remove(ckpt, ec);
+    std::filesystem::remove(ckpt_key, ec);
+  });
+}
+
+// Resuming (resume_): a run folder holds the finished evaluation
+// (evaluation.json) or, for a run that was stopped, its checkpoint.bin; both
+// carry the CRC-32 of the run's resolved case (its case.toml text), so a
+// folder of another case or set-up is never taken for this run's.
+st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, double dtau) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Config cfg = case_config(mach, vf, dtau);
+  const std::string dir = out_dir_.empty() ? "" : run_dir(mach, vf, dtau);
+  const std::string key = hex32(crc32(cfg.dump()));
+  {
+    st::StabilityEvaluation e;
+    if (resumed(dir, key, mach, vf, e)) return e;
   }
   const st::TypicalSection section(st::section_from_config(cfg));
   const st::MotionSpec motion = st::motion_from_config(cfg);
@@ -332,17 +412,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.steps = run.steps_done();
   e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!dir.empty())
-    par::root_only([&] {
-      st::write_response_csv(dir + "/response.csv", e.response);
-      write_file_atomic(dir + "/steps.csv", run.steps_csv());
-      const nlohmann::json j{{"case_crc32", key}, {"evaluation", pack(0, e, Failure::None, "")}};
-      write_file_atomic(dir + "/evaluation.json", j.dump(1) + "\n");
-      // The evaluation supersedes the run's checkpoint.
-      std::error_code ec;
-      std::filesystem::remove(ckpt, ec);
-      std::filesystem::remove(ckpt_key, ec);
-    });
+  write_run(dir, key, e, run.steps_csv());
   if (!quiet_ && par::root()) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
@@ -355,6 +425,83 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     std::cout << std::endl;
   }
   return e;
+}
+
+std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
+    const std::vector<st::MachVf>& points, std::vector<char>& failed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = points.size();
+  std::vector<st::StabilityEvaluation> out(n);
+  failed.assign(n, 0);
+  std::vector<Config> cfgs;
+  std::vector<std::string> dirs, keys;
+  std::vector<std::size_t> todo;  // the points not taken from a stopped search's folders
+  for (std::size_t k = 0; k < n; ++k) {
+    const st::MachVf& p = points[k];
+    cfgs.push_back(case_config(p.mach, p.vf, p.dtau));
+    dirs.push_back(out_dir_.empty() ? "" : run_dir(p.mach, p.vf, p.dtau));
+    keys.push_back(hex32(crc32(cfgs.back().dump())));
+    if (!resumed(dirs[k], keys[k], p.mach, p.vf, out[k])) todo.push_back(k);
+  }
+  if (todo.empty()) return out;
+  if (todo.size() == 1) {  // no batch of one: the run on its own
+    failed[todo[0]] = 1;
+    return out;
+  }
+  // The points differ in structure.vf only (one Mach number, one real step):
+  // the grid, the flow options and the run control of the first are all's.
+  const Config& c0 = cfgs[todo[0]];
+  const RunControl rc = run_control(c0);
+  const mesh::Grid grid = mesh::build_grid(c0);
+  const SolverOptions so = solver_options(c0);
+  std::vector<BatchCase> cases;
+  for (std::size_t k : todo)
+    cases.push_back({st::TypicalSection(st::section_from_config(cfgs[k])),
+                     st::motion_from_config(cfgs[k]), st::start_from_config(cfgs[k]),
+                     unsteady_settings(cfgs[k])});
+  FlowSolver solver(grid, so, static_cast<int>(todo.size()));
+  BatchRun run(solver, cases);
+  run.start([&] { return std::make_unique<FlowSolver>(grid, so); }, rc.max_iterations,
+            rc.target_drop);
+  long steps = 0;
+  while (!run.done()) {
+    run.step();
+    ++steps;
+    if (run.done()) break;
+    if (const int sig = stop_signal(false))
+      throw Interrupted(sig, signal_name(sig) + " in a batch of " + std::to_string(todo.size()) +
+                                 " coupled runs at M " + exact(points[todo[0]].mach) +
+                                 " after real step " + std::to_string(steps) +
+                                 " (no checkpoints: a resumed search runs the batch again)");
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (std::size_t q = 0; q < todo.size(); ++q) {
+    const std::size_t k = todo[q];
+    const int c = static_cast<int>(q);
+    if (run.failed(c)) {  // run again on its own (its fault, its evaluation)
+      failed[k] = 1;
+      continue;
+    }
+    st::StabilityEvaluation& e = out[k];
+    e.mach = points[k].mach;
+    e.vf = points[k].vf;
+    e.has_response = true;
+    e.response = run.response(c);
+    e.free_from = run.free_from(c);
+    e.steps = run.steps_done(c);
+    e.unconverged_steps = run.unconverged_steps(c);
+    write_run(dirs[k], keys[k], e, run.steps_csv(c));
+    if (!quiet_ && par::root()) {
+      const st::ResponseSummary a = run.analyze(c);
+      std::cout << "  cfd run M " << e.mach << " V_F " << e.vf << ": growth rate " << a.growth_rate
+                << ", omega/omega_alpha " << a.frequency_ratio << " (" << a.steps_per_period
+                << " steps per period, dtau " << run.dtau(c) << "), " << e.steps << " steps ("
+                << e.unconverged_steps << " with unconverged inner iterations), "
+                << run.total_cycles(c) << " cycles, " << s << " s (batch of " << todo.size() << ")"
+                << std::endl;
+    }
+  }
+  return out;
 }
 
 }  // namespace osprey::driver

@@ -63,8 +63,24 @@ class CfdAeroModel : public structure::AeroModel {
   // matches (cfd_aero_model.cpp). A SIGTERM/SIGINT ends a run after its current
   // real step with a checkpoint and osprey::Interrupted.
   void set_resume(bool r) { resume_ = r; }
+  // `--batch K` (driver/batch_run.hpp): evaluate_all runs the points of one
+  // Mach number and real step as batches of up to K cases in one solver
+  // (each case equal to its own run bit for bit); 1: one run at a time.
+  void set_batch(int k) { batch_ = k < 1 ? 1 : k; }
+  int batch() const { return batch_; }
 
  private:
+  // The evaluations of `points` (one Mach number and real step) as one batch;
+  // failed[k]: point k is to be run on its own (its flow broke in the batch).
+  std::vector<structure::StabilityEvaluation> evaluate_batch(
+      const std::vector<structure::MachVf>& points, std::vector<char>& failed);
+  // A finished evaluation of a stopped search in `dir` (resume), if any.
+  bool resumed(const std::string& dir, const std::string& key, double mach, double vf,
+               structure::StabilityEvaluation& e) const;
+  // response.csv, steps.csv and evaluation.json of a finished run in `dir`.
+  void write_run(const std::string& dir, const std::string& key,
+                 const structure::StabilityEvaluation& e, const std::string& steps_csv) const;
+  int batch_ = 1;
   Config case_config(double mach, double vf, double dtau) const;
   std::string run_dir(double mach, double vf, double dtau) const;
   bool resume_ = false;

@@ -175,6 +175,7 @@ struct FlutterCliOptions {
   std::vector<std::string> case_sets;  // overrides of flutter.case in every coupled run
   int group_size = 0;                  // 0: flutter.group_size
   bool resume = false;                 // take finished runs from DIR/runs (CfdAeroModel)
+  int batch = 1;                       // coupled runs per solver (driver/batch_run.hpp)
 };
 
 void write_outputs(const std::string& out, const std::string& sweep, const std::string& pts,
@@ -205,6 +206,8 @@ void run_flutter(const FlutterCliOptions& o) {
   auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
   if (cfd) static_cast<CfdAeroModel&>(*model).set_resume(o.resume);
+  if (cfd) static_cast<CfdAeroModel&>(*model).set_batch(o.batch);
+  if (!cfd && o.batch > 1) throw InputError("--batch: needs flutter.aero = \"cfd\"");
   par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
   if (root && cfd) {
     const auto& m = static_cast<const CfdAeroModel&>(*model);
@@ -602,6 +605,10 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
                 "taken from runs/, a stopped run continues from its checkpoint)");
   cmd->add_option("-g,--group-size", o->group_size,
                   "MPI ranks per coupled run (default: flutter.group_size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--batch", o->batch,
+                  "aero = cfd: run up to K coupled runs of one Mach number in one solver, each "
+                  "equal to its own run (one rank per group; docs/batch.md)")
       ->check(CLI::PositiveNumber);
   cmd->callback([o, &result]() {
     // Every rank runs the search (the CFD model spreads its runs over the ranks);

@@ -20,7 +20,37 @@ Real auto_coarse_eps2(bool viscous) {
   return viscous ? 0.0625 : 0.03;
 }
 
-FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(opt) {
+mesh::Grid replicate_grid(const mesh::Grid& grid, int cases) {
+  mesh::Grid r;
+  const int nb = static_cast<int>(grid.blocks.size());
+  for (int c = 0; c < cases; ++c)
+    for (const mesh::Block& b : grid.blocks) {
+      mesh::Block k = b;
+      for (mesh::BoundarySegment& seg : k.segments)
+        if (seg.type == mesh::BcType::Connection) seg.donor_block += c * nb;
+      r.blocks.push_back(std::move(k));
+    }
+  return r;
+}
+
+FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int cases)
+    : cases_(std::max(cases, 1)), opt_(opt) {
+  if (cases_ > 1) {
+    // What a case of a batch cannot have (driver/batch_run.hpp): state shared
+    // across its blocks that the batch would share across cases, or a
+    // per-case parameter that the kernels take as one value.
+    if (par::size() > 1)
+      throw InputError(
+          "--batch: a batch runs on one rank (use groups of one rank: --group-size 1)");
+    if (opt_.viscous.viscous())
+      throw InputError("--batch: Euler flow only (flow.model = \"euler\")");
+    if (opt_.lusgs.enabled)
+      throw InputError("--batch: the explicit Runge-Kutta smoother only (numerics.smoother)");
+    if (opt_.bc.far.vortex)
+      throw InputError("--batch: no far-field vortex (its circulation follows each case's lift)");
+  }
+  const mesh::Grid batch = cases_ > 1 ? replicate_grid(grid_in, cases_) : mesh::Grid();
+  const mesh::Grid& grid = cases_ > 1 ? batch : grid_in;
   if (opt_.diss.coarse_eps2 < 0) opt_.diss.coarse_eps2 = auto_coarse_eps2(opt_.viscous.viscous());
   if (opt_.rk.alpha.empty() || opt_.rk.alpha.size() != opt_.rk.beta.size())
     throw InputError("numerics: rk_alpha and rk_beta must have the same, non-zero length");
@@ -63,6 +93,27 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, const SolverOptions& opt) : opt_(
       L.rsum = make_field4("rsum", L.g.ext, NVAR);
     }
     if (l + 1 < levels()) L.weights = prolongation_weights(L.g, levels_[l + 1]->g);
+  }
+  if (cases_ > 1) {
+    for (auto& L : levels_) {
+      L->f.time_coef_b = RealView1("time_coef_b", L->g.ext.nb);
+      L->f.active = IntView1("active", L->g.ext.nb);
+      Kokkos::deep_copy(L->f.active, 1);
+    }
+    active_.assign(cases_, 1);
+    case_norms_.resize(cases_);
+    // The wall list runs block by block, so each case's faces are one range.
+    const FaceList& wl = levels_[0]->g.bc.wall;
+    auto hb = Kokkos::create_mirror_view_and_copy(HostSpace(), wl.block);
+    const int nbc = levels_[0]->g.ext.nb / cases_;
+    for (int k = 1; k < wl.n; ++k)
+      if (hb(k) < hb(k - 1)) throw std::logic_error("batch: the wall faces are not in block order");
+    case_wall_begin_.assign(cases_ + 1, wl.n);
+    for (int c = cases_; c >= 0; --c) {
+      int k = c < cases_ ? case_wall_begin_[c + 1] : wl.n;
+      while (k > 0 && hb(k - 1) >= c * nbc) --k;
+      case_wall_begin_[c] = k;
+    }
   }
   fine_cells_ = static_cast<double>(local_cells());
   global_cells_ = decomp_ ? static_cast<long>(grid.cells()) : local_cells();
@@ -181,7 +232,16 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
       sa_residual_ = turbulence_step(L.g, L.f, L.visc, opt_.viscous);
     if (m == 0 && norms) {
       prof::Scope t("residual_norms", l);
-      *norms = residual_norms(L.g, L.f.res);
+      if (cases_ > 1) {
+        // Each case's own reduction (its run's box over its blocks); a
+        // stopped case keeps its last norms.
+        const int nbc = blocks_per_case();
+        for (int c = 0; c < cases_; ++c)
+          if (active_[c]) case_norms_[c] = residual_norms(L.g, L.f.res, c * nbc, (c + 1) * nbc);
+        *norms = case_norms_[0];
+      } else {
+        *norms = residual_norms(L.g, L.f.res);
+      }
     }
     // Before the implicit smoothing, which spreads one non-finite value along
     // both grid lines through the cell.
@@ -245,7 +305,7 @@ void FlowSolver::cycle(int l, ResidualNorms* norms, bool ghosts_current) {
     sp.time_step_scaled = false;  // a correction is already a state change
     smooth_residual(F.g, F.f, sp);
   }
-  add_correction(F.g, F.f.res, F.f.w, opt_.gas);
+  add_correction(F.g, F.f.res, F.f.w, opt_.gas, 0.5, F.f.active);
   if (probe_) probe(l, "correction from level " + std::to_string(l + 1));
   prolong_scope.stop();
   for (int k = 0; k < opt_.mg.post_smooth; ++k) rk_step(l, nullptr);
@@ -324,11 +384,24 @@ void FlowSolver::update_auxiliary() {
   aux_current_ = true;
 }
 
-Coefficients FlowSolver::coefficients() {
+void FlowSolver::set_active_cases(const std::vector<char>& on) {
+  if (cases_ == 1 || on == active_) return;
+  active_ = on;
+  const int nbc = blocks_per_case();
+  auto h = Kokkos::create_mirror_view(levels_[0]->f.active);
+  for (int b = 0; b < h.extent_int(0); ++b) h(b) = active_[b / nbc] ? 1 : 0;
+  for (auto& L : levels_) Kokkos::deep_copy(L->f.active, h);
+}
+
+Coefficients FlowSolver::case_coefficients(int c, Real xref, Real yref) {
   prof::Scope t("coefficients");
   update_auxiliary();
-  const WallForces wf =
-      wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, opt_.xref, opt_.yref);
+  const WallForces wf = wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, xref, yref,
+                                             case_wall_begin_[c], case_wall_begin_[c + 1]);
+  return to_coefficients(wf);
+}
+
+Coefficients FlowSolver::to_coefficients(const WallForces& wf) const {
   const FreeStream& fs = opt_.bc.far.fs;
   const Real q = fs.q() * opt_.chord;
   const Real ca = std::cos(fs.alpha), sa = std::sin(fs.alpha);
@@ -338,6 +411,18 @@ Coefficients FlowSolver::coefficients() {
   c.cd_pressure = c.cd;
   // Nose-up positive: a clockwise moment in the x-y plane.
   c.cm = -wf.mz / (q * opt_.chord);
+  return c;
+}
+
+Coefficients FlowSolver::coefficients() {
+  prof::Scope t("coefficients");
+  update_auxiliary();
+  const WallForces wf =
+      wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, opt_.xref, opt_.yref);
+  Coefficients c = to_coefficients(wf);
+  const FreeStream& fs = opt_.bc.far.fs;
+  const Real q = fs.q() * opt_.chord;
+  const Real ca = std::cos(fs.alpha), sa = std::sin(fs.alpha);
   if (viscous()) {
     const WallForces vf = wall_friction_forces(levels_[0]->g, levels_[0]->f, levels_[0]->visc,
                                                opt_.viscous, opt_.xref, opt_.yref);

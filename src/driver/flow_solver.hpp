@@ -94,9 +94,16 @@ struct Coefficients {
 // converges to a steady state (docs/viscous.md).
 Real auto_coarse_eps2(bool viscous);
 
+// K copies of `grid` as one grid: case c has the blocks [c nb, (c + 1) nb),
+// its connections (the wake cut) among its own blocks (driver/batch_run.hpp).
+mesh::Grid replicate_grid(const mesh::Grid& grid, int cases);
+
 class FlowSolver {
  public:
-  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt);
+  // `cases` > 1: a batch of that many independent cases of `grid` packed
+  // along the block index (replicate_grid), on one rank, Euler flow with the
+  // explicit smoother only (driver/batch_run.hpp says why).
+  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt, int cases = 1);
 
   void set_freestream();
   // One multigrid cycle (one RK step on a single grid). Returns the finest-level
@@ -119,6 +126,19 @@ class FlowSolver {
   StateFault diagnose_cycle();
 
   int levels() const { return static_cast<int>(levels_.size()); }
+
+  // --- batched ensembles (driver/batch_run.hpp) ---
+  int cases() const { return cases_; }
+  int blocks_per_case() const { return levels_[0]->g.ext.nb / cases_; }
+  // Finest-level residual norms of each case from the last iterate() (a batch):
+  // taken where iterate() takes the whole level's, over the case's blocks.
+  const std::vector<ResidualNorms>& case_norms() const { return case_norms_; }
+  // Which cases the cycles update (the others keep their state): FlowFields::active.
+  void set_active_cases(const std::vector<char>& on);
+  const std::vector<char>& active_cases() const { return active_; }
+  // Force and moment coefficients of case c about (xref, yref), as
+  // coefficients() gives them in that case's own run.
+  Coefficients case_coefficients(int c, Real xref, Real yref);
   // Null on one rank; else how the grid is cut over the ranks.
   const Decomposition* decomposition() const { return decomp_.get(); }
   long cells() const;
@@ -252,6 +272,12 @@ class FlowSolver {
   // repeated call on an unchanged state (root-only outputs) must not exchange.
   bool aux_current_ = false;
   long local_cells() const;
+
+  int cases_ = 1;
+  std::vector<ResidualNorms> case_norms_;
+  std::vector<char> active_;
+  std::vector<int> case_wall_begin_;  // wall faces [begin[c], begin[c + 1]) of case c
+  Coefficients to_coefficients(const WallForces& wf) const;
 
   SolverOptions opt_;
   std::vector<std::unique_ptr<Level>> levels_;

@@ -97,6 +97,36 @@ void DualTimeFlow::begin_step(double dt, bool bdf2) {
   Kokkos::fence();
 }
 
+void DualTimeFlow::move_cases(const std::vector<st::RigidGridMotion>& motions) {
+  const int nbc = s_.blocks_per_case();
+  std::vector<RigidMotion> per_block;
+  for (const st::RigidGridMotion& m : motions)
+    for (int b = 0; b < nbc; ++b) per_block.push_back(to_kernel(m));
+  for (int l = 0; l < s_.levels(); ++l)
+    apply_rigid_motions(s_.geometry(l), s_.fields(l), ref_[l], per_block);
+}
+
+void DualTimeFlow::begin_step_cases(const std::vector<double>& dt, bool bdf2) {
+  const int nbc = s_.blocks_per_case();
+  std::vector<Real> dt_b;
+  for (double d : dt)
+    for (int b = 0; b < nbc; ++b) dt_b.push_back(d);
+  // The weights of begin_step, per block; time_coef (their maximum) selects
+  // the unsteady kernels, which read time_coef_b.
+  auto h = Kokkos::create_mirror_view(s_.fields(0).time_coef_b);
+  Real tmax = 0.0;
+  for (std::size_t b = 0; b < dt_b.size(); ++b) {
+    h(b) = bdf2 ? 1.5 / dt_b[b] : 1.0 / dt_b[b];
+    tmax = std::max(tmax, h(b));
+  }
+  for (int l = 0; l < s_.levels(); ++l) {
+    Kokkos::deep_copy(s_.fields(l).time_coef_b, h);
+    s_.fields(l).time_coef = tmax;
+  }
+  bdf_source(s_.geometry(0), s_.fields(0).tsrc, wn_, wnm1_, dt_b, bdf2);
+  Kokkos::fence();
+}
+
 void DualTimeFlow::end_step() {
   Kokkos::deep_copy(wnm1_.view(), wn_.view());
   Kokkos::deep_copy(wn_.view(), s_.fields(0).w.view());
@@ -107,7 +137,41 @@ void DualTimeFlow::end_step() {
 }
 
 void DualTimeFlow::stop() {
-  for (int l = 0; l < s_.levels(); ++l) s_.fields(l).time_coef = 0.0;
+  for (int l = 0; l < s_.levels(); ++l) {
+    s_.fields(l).time_coef = 0.0;
+    if (s_.fields(l).time_coef_b.extent(0) > 0) Kokkos::deep_copy(s_.fields(l).time_coef_b, 0.0);
+  }
+}
+
+RunTiming unsteady_timing(const st::TypicalSection& section, const st::MotionSpec& motion,
+                          const UnsteadySettings& u) {
+  RunTiming t;
+  const double vf = section.params().vf;
+  switch (motion.kind) {
+    case st::MotionKind::Sinusoidal:
+      t.omega_ref = motion.sinusoid.reduced_frequency * section.ustar(vf);
+      break;
+    case st::MotionKind::Release:
+      t.omega_ref = motion.release.frequency > 0
+                        ? motion.release.frequency
+                        : section.omega()(std::clamp(motion.release.mode, 1, 2) - 1);
+      break;
+    case st::MotionKind::Free:
+      t.omega_ref = section.omega()(0);
+      break;
+    case st::MotionKind::Excitation:
+      // The highest excited reduced frequency: steps_per_period resolves it.
+      t.omega_ref = motion.excitation.k_max * section.ustar(vf);
+      break;
+  }
+  const double period = 2.0 * M_PI / t.omega_ref;
+  t.dtau = u.dtau > 0 ? u.dtau : period / u.steps_per_period;
+  t.total_steps = static_cast<long>(std::ceil(u.periods * period / t.dtau - 1e-9));
+  if (motion.kind == st::MotionKind::Excitation)  // the record's length, not unsteady.periods
+    t.total_steps = static_cast<long>(
+        std::ceil(motion.excitation.length / (section.ustar(vf) * t.dtau) - 1e-9));
+  t.lco_interval = std::max(1L, std::lround(0.5 * period / t.dtau));
+  return t;
 }
 
 // --- UnsteadyRun ------------------------------------------------------------
@@ -122,31 +186,12 @@ UnsteadyRun::UnsteadyRun(FlowSolver& s, const st::TypicalSection& section,
       geo_{s.options().chord, u.x_le, u.y_le, section.params().a},
       units_{s.options().bc.far.fs.mach, section.params().vf, section.params().mu},
       flow_(s, geo_.x_ea(), geo_.y_ea()) {
+  const RunTiming t = unsteady_timing(section, motion, u);
+  omega_ref_ = t.omega_ref;
+  dtau_ = t.dtau;
+  total_steps_ = t.total_steps;
+  lco_interval_ = t.lco_interval;
   const double vf = section.params().vf;
-  switch (motion.kind) {
-    case st::MotionKind::Sinusoidal:
-      omega_ref_ = motion.sinusoid.reduced_frequency * section.ustar(vf);
-      break;
-    case st::MotionKind::Release:
-      omega_ref_ = motion.release.frequency > 0
-                       ? motion.release.frequency
-                       : section.omega()(std::clamp(motion.release.mode, 1, 2) - 1);
-      break;
-    case st::MotionKind::Free:
-      omega_ref_ = section.omega()(0);
-      break;
-    case st::MotionKind::Excitation:
-      // The highest excited reduced frequency: steps_per_period resolves it.
-      omega_ref_ = motion.excitation.k_max * section.ustar(vf);
-      break;
-  }
-  const double period = 2.0 * M_PI / omega_ref_;
-  dtau_ = u.dtau > 0 ? u.dtau : period / u.steps_per_period;
-  total_steps_ = static_cast<long>(std::ceil(u.periods * period / dtau_ - 1e-9));
-  if (motion.kind == st::MotionKind::Excitation)  // the record's length, not unsteady.periods
-    total_steps_ =
-        static_cast<long>(std::ceil(motion.excitation.length / (section.ustar(vf) * dtau_) - 1e-9));
-  lco_interval_ = std::max(1L, std::lround(0.5 * period / dtau_));
   dt_flow_ = units_.tflow_from_tau(dtau_);
   model_ = st::make_structural_model(section, vf, motion, dtau_, start);
   sa_column_ = s.turbulent();
@@ -310,15 +355,24 @@ void UnsteadyRun::check_limit_cycle() {
   lco_reached_ = st::limit_cycle_reached(response_, analysis_options());
 }
 
+std::string steps_csv_line(const StepReport& r, const st::FlowUnits& units,
+                           const st::SectionMotion& m, const st::AeroLoads& loads,
+                           const double* drop_sa) {
+  std::ostringstream o;
+  o.precision(10);
+  o << r.step << "," << r.tau << "," << units.tflow_from_tau(r.tau) << "," << r.cycles << ","
+    << r.drop << ",";
+  if (drop_sa) o << *drop_sa << ",";
+  o << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
+    << m.alpha * 180.0 / M_PI << "," << loads.cl << "," << loads.cm_ea << "," << loads.cd;
+  return o.str();
+}
+
 void UnsteadyRun::record(const StepReport& r) {
   const st::SectionMotion m = model_->motion();
   std::ostringstream o;
   o.precision(10);
-  o << r.step << "," << r.tau << "," << units_.tflow_from_tau(r.tau) << "," << r.cycles << ","
-    << r.drop << ",";
-  if (sa_column_) o << r.drop_sa << ",";
-  o << r.residual << "," << (r.converged ? 1 : 0) << "," << m.h_over_b << ","
-    << m.alpha * 180.0 / M_PI << "," << loads_.cl << "," << loads_.cm_ea << "," << loads_.cd;
+  o << steps_csv_line(r, units_, m, loads_, sa_column_ ? &r.drop_sa : nullptr);
   if (xtr_columns_) {
     const FreeTransition* ft = s_.free_transition();
     o << "," << (ft ? ft->xtr_upper() : std::nan("")) << ","

@@ -49,6 +49,10 @@ class DualTimeFlow {
   // Opens a real step of `dt` flow time units: BDF2 or backward Euler weights
   // (mean flow and SA alike).
   void begin_step(double dt, bool bdf2);
+  // A batch (FlowSolver::cases() > 1, Euler): every case c moves with
+  // motions[c] (pivots as at construction), and opens its step of dt[c].
+  void move_cases(const std::vector<structure::RigidGridMotion>& motions);
+  void begin_step_cases(const std::vector<double>& dt, bool bdf2);
   // Closes it: W^(n-1) = W^n, W^n = W (and rho nu~).
   void end_step();
   // Back to steady pseudo-time iterations (no time terms).
@@ -83,6 +87,19 @@ struct StepReport {
   double drop_sa = 0;
   bool converged = false;
 };
+
+// Real-time step, run length and limit-cycle check interval of a coupled run
+// (UnsteadyRun; each case of a batch, batch_run.hpp).
+struct RunTiming {
+  double omega_ref = 1, dtau = 0;
+  long total_steps = 0, lco_interval = 1;
+};
+RunTiming unsteady_timing(const structure::TypicalSection& section,
+                          const structure::MotionSpec& motion, const UnsteadySettings& u);
+// One line of steps.csv (Euler columns; the SA and x_tr columns follow it).
+std::string steps_csv_line(const StepReport& r, const structure::FlowUnits& units,
+                           const structure::SectionMotion& m, const structure::AeroLoads& loads,
+                           const double* drop_sa);
 
 class UnsteadyRun {
  public:

@@ -29,6 +29,15 @@ struct FlowFields {
   // through the FAS forcing). time_coef = 0 in steady runs.
   Field4 tsrc;
   Real time_coef = 0.0;
+  // Batched ensembles (driver/batch_run.hpp): several cases packed along the
+  // block index, each with its own real time step. When allocated (one entry
+  // per block), time_coef_b replaces time_coef in the kernels and time_coef
+  // is their maximum (it only selects the unsteady kernels then); `active`
+  // masks the state updates of the finest level: 0 for the blocks of a case
+  // whose inner iterations have stopped, so that it runs exactly the cycles
+  // of its own run while the others go on. Both empty outside a batch.
+  RealView1 time_coef_b;
+  IntView1 active;
   // The grid moves (ug, vgi, vgj may be non-zero): set with the grid motion;
   // the fused residual skips reading the grid speeds of static grids.
   bool moving = false;

@@ -46,6 +46,10 @@ struct FusedResidual {
   Real enthalpy, scale_on;
   ResidualStage st;
   Real tc;  // dual-time coefficient (0: steady)
+  // Per block in a batch (FlowFields::time_coef_b), else empty (tc); the
+  // switch is a 0/1 real like the options above.
+  RealView1 tcb;
+  Real tc_per_block;
 
   FusedResidual(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                 const BoundaryParams& bp, const Gas& ga, const ResidualStage& s)
@@ -78,7 +82,9 @@ struct FusedResidual {
         enthalpy(dp.enthalpy ? 1.0 : 0.0),
         scale_on(s.scale ? 1.0 : 0.0),
         st(s),
-        tc(f.time_coef) {}
+        tc(f.time_coef),
+        tcb(f.time_coef_b),
+        tc_per_block(f.time_coef_b.extent(0) > 0 ? 1.0 : 0.0) {}
 
   // Spectral-radius factor of the scalar dissipation of a cell in direction
   // I (i, else j), and the anisotropy factor of the matrix dissipation.
@@ -215,8 +221,9 @@ struct FusedResidual {
       Real r = rc[v] - d[v];
       if (Coarse) r += P(b, v, j, i);
       if (Unsteady) {
-        const Real src = tc * vo * w(b, v, j, i) + ts(b, v, j, i);
-        r = tc > 0.0 ? r + src : r;
+        const Real tcv = tc_per_block > 0.0 ? tcb(b) : tc;
+        const Real src = tcv * vo * w(b, v, j, i) + ts(b, v, j, i);
+        r = tcv > 0.0 ? r + src : r;
       }
       res(b, v, j, i) = r * c;
     }

@@ -38,26 +38,75 @@ KOKKOS_INLINE_FUNCTION Real face_moment(Real fx, Real fy, Real px, Real py, Real
   return (fx - px) * sy - (fy - py) * sx;
 }
 
-void transform_points(const Field4& out, const Field4& ref, const RigidMotion& m, Real c, Real s) {
+// The motion of block b with its (cos theta, sin theta): one for every block
+// (a single run) or the block's case's (a batch). Both give place() and
+// rotate() the same operands, so a case moves to the same bits either way.
+struct OneMotion {
+  RigidMotion m;
+  Real c, s;
+  KOKKOS_INLINE_FUNCTION const RigidMotion& motion(int) const { return m; }
+  KOKKOS_INLINE_FUNCTION Real cos_of(int) const { return c; }
+  KOKKOS_INLINE_FUNCTION Real sin_of(int) const { return s; }
+};
+struct BlockMotions {
+  Kokkos::View<RigidMotion*, Layout, MemSpace> m;
+  RealView1 c, s;
+  KOKKOS_INLINE_FUNCTION const RigidMotion& motion(int b) const { return m(b); }
+  KOKKOS_INLINE_FUNCTION Real cos_of(int b) const { return c(b); }
+  KOKKOS_INLINE_FUNCTION Real sin_of(int b) const { return s(b); }
+};
+
+template <class M>
+void transform_points(const Field4& out, const Field4& ref, const M& mo) {
   Kokkos::parallel_for(
       "grid_motion_points", whole(ref), KOKKOS_LAMBDA(int b, int j, int i) {
-        place(m, c, s, ref(b, 0, j, i), ref(b, 1, j, i), out(b, 0, j, i), out(b, 1, j, i));
+        place(mo.motion(b), mo.cos_of(b), mo.sin_of(b), ref(b, 0, j, i), ref(b, 1, j, i),
+              out(b, 0, j, i), out(b, 1, j, i));
       });
 }
 
-void rotate_vectors(const Field4& out, const Field4& ref, Real c, Real s) {
+template <class M>
+void rotate_vectors(const Field4& out, const Field4& ref, const M& mo) {
   Kokkos::parallel_for(
       "grid_motion_vectors", whole(ref), KOKKOS_LAMBDA(int b, int j, int i) {
-        rotate(c, s, ref(b, 0, j, i), ref(b, 1, j, i), out(b, 0, j, i), out(b, 1, j, i));
+        rotate(mo.cos_of(b), mo.sin_of(b), ref(b, 0, j, i), ref(b, 1, j, i), out(b, 0, j, i),
+               out(b, 1, j, i));
       });
 }
 
 // vg = d' . S + theta' m on every face of one direction.
-void face_speeds(const Field3& vg, const Field4& S, const Field3& mom, const RigidMotion& m) {
+template <class M>
+void face_speeds(const Field3& vg, const Field4& S, const Field3& mom, const M& mo) {
   Kokkos::parallel_for(
       "grid_motion_face_speed", whole(S), KOKKOS_LAMBDA(int b, int j, int i) {
+        const RigidMotion& m = mo.motion(b);
         vg(b, j, i) = m.vx * S(b, 0, j, i) + m.vy * S(b, 1, j, i) + m.theta_dot * mom(b, j, i);
       });
+}
+
+template <class M>
+void move_level(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref, const M& mo) {
+  f.moving = true;  // the fused residual reads the grid speeds from now on
+  if (ref.xn.data()) transform_points(g.xn, ref.xn, mo);
+  transform_points(g.fci, ref.fci, mo);
+  transform_points(g.fcj, ref.fcj, mo);
+  transform_points(g.xc, ref.xc, mo);
+  rotate_vectors(g.si, ref.si, mo);
+  rotate_vectors(g.sj, ref.sj, mo);
+  rotate_vectors(g.sic, ref.sic, mo);
+  rotate_vectors(g.sjc, ref.sjc, mo);
+  face_speeds(f.vgi, g.si, ref.mi, mo);
+  face_speeds(f.vgj, g.sj, ref.mj, mo);
+  // Cell grid velocity at the centroid (spectral radii, wall mirror states).
+  const Field4 xc = g.xc, ug = f.ug;
+  Kokkos::parallel_for(
+      "grid_motion_cell_velocity", whole(xc), KOKKOS_LAMBDA(int b, int j, int i) {
+        const RigidMotion& m = mo.motion(b);
+        const Real rx = xc(b, 0, j, i) - (m.px + m.dx), ry = xc(b, 1, j, i) - (m.py + m.dy);
+        ug(b, 0, j, i) = m.vx - m.theta_dot * ry;
+        ug(b, 1, j, i) = m.vy + m.theta_dot * rx;
+      });
+  Kokkos::fence();
 }
 
 }  // namespace
@@ -108,30 +157,32 @@ ReferenceGeometry capture_reference(const Geometry& g, Real px, Real py, const G
 
 void apply_rigid_motion(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
                         const RigidMotion& motion) {
-  f.moving = true;  // the fused residual reads the grid speeds from now on
   RigidMotion m = motion;
   m.px = ref.px;
   m.py = ref.py;
-  const Real c = kmath::cos(m.theta), s = kmath::sin(m.theta);
-  if (ref.xn.data()) transform_points(g.xn, ref.xn, m, c, s);
-  transform_points(g.fci, ref.fci, m, c, s);
-  transform_points(g.fcj, ref.fcj, m, c, s);
-  transform_points(g.xc, ref.xc, m, c, s);
-  rotate_vectors(g.si, ref.si, c, s);
-  rotate_vectors(g.sj, ref.sj, c, s);
-  rotate_vectors(g.sic, ref.sic, c, s);
-  rotate_vectors(g.sjc, ref.sjc, c, s);
-  face_speeds(f.vgi, g.si, ref.mi, m);
-  face_speeds(f.vgj, g.sj, ref.mj, m);
-  // Cell grid velocity at the centroid (spectral radii, wall mirror states).
-  const Field4 xc = g.xc, ug = f.ug;
-  Kokkos::parallel_for(
-      "grid_motion_cell_velocity", whole(xc), KOKKOS_LAMBDA(int b, int j, int i) {
-        const Real rx = xc(b, 0, j, i) - (m.px + m.dx), ry = xc(b, 1, j, i) - (m.py + m.dy);
-        ug(b, 0, j, i) = m.vx - m.theta_dot * ry;
-        ug(b, 1, j, i) = m.vy + m.theta_dot * rx;
-      });
-  Kokkos::fence();
+  move_level(g, f, ref, OneMotion{m, kmath::cos(m.theta), kmath::sin(m.theta)});
+}
+
+void apply_rigid_motions(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
+                         const std::vector<RigidMotion>& per_block) {
+  const int nb = static_cast<int>(per_block.size());
+  BlockMotions mo{Kokkos::View<RigidMotion*, Layout, MemSpace>("block_motion", nb),
+                  RealView1("block_motion_cos", nb), RealView1("block_motion_sin", nb)};
+  auto hm = Kokkos::create_mirror_view(mo.m);
+  auto hc = Kokkos::create_mirror_view(mo.c);
+  auto hs = Kokkos::create_mirror_view(mo.s);
+  for (int b = 0; b < nb; ++b) {
+    hm(b) = per_block[b];
+    hm(b).px = ref.px;
+    hm(b).py = ref.py;
+    // On the host, as apply_rigid_motion takes them.
+    hc(b) = kmath::cos(hm(b).theta);
+    hs(b) = kmath::sin(hm(b).theta);
+  }
+  Kokkos::deep_copy(mo.m, hm);
+  Kokkos::deep_copy(mo.c, hc);
+  Kokkos::deep_copy(mo.s, hs);
+  move_level(g, f, ref, mo);
 }
 
 void move_points(const Field4& out, const Field4& ref_points, const ReferenceGeometry& ref,
@@ -139,7 +190,7 @@ void move_points(const Field4& out, const Field4& ref_points, const ReferenceGeo
   RigidMotion m = motion;
   m.px = ref.px;
   m.py = ref.py;
-  transform_points(out, ref_points, m, kmath::cos(m.theta), kmath::sin(m.theta));
+  transform_points(out, ref_points, OneMotion{m, kmath::cos(m.theta), kmath::sin(m.theta)});
   Kokkos::fence();
 }
 
@@ -153,6 +204,28 @@ void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const F
   const Real a = bdf2 ? -2.0 / dt : -1.0 / dt, b2 = bdf2 ? 0.5 / dt : 0.0;
   for_each_cell(
       "bdf_source", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        for (int v = 0; v < nvar; ++v)
+          tsrc(b, v, j, i) = vol(b, j, i) * (a * wn(b, v, j, i) + b2 * wnm1(b, v, j, i));
+      });
+}
+
+void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const Field4& wnm1,
+                const std::vector<Real>& dt_per_block, bool bdf2, int nvar) {
+  const Field3 vol = g.vol;
+  const int nb = static_cast<int>(dt_per_block.size());
+  RealView1 ca("bdf_a", nb), cb("bdf_b", nb);
+  auto ha = Kokkos::create_mirror_view(ca);
+  auto hb = Kokkos::create_mirror_view(cb);
+  for (int b = 0; b < nb; ++b) {  // the coefficients of the one-step bdf_source, per block
+    const Real dt = dt_per_block[b];
+    ha(b) = bdf2 ? -2.0 / dt : -1.0 / dt;
+    hb(b) = bdf2 ? 0.5 / dt : 0.0;
+  }
+  Kokkos::deep_copy(ca, ha);
+  Kokkos::deep_copy(cb, hb);
+  for_each_cell(
+      "bdf_source_batch", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real a = ca(b), b2 = cb(b);
         for (int v = 0; v < nvar; ++v)
           tsrc(b, v, j, i) = vol(b, j, i) * (a * wn(b, v, j, i) + b2 * wnm1(b, v, j, i));
       });

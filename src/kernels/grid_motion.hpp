@@ -19,6 +19,8 @@
 // carry the sum of their children's m (agglomeration), so the same closure
 // holds on every level and the FAS forcing sees consistent grid fluxes.
 #pragma once
+#include <vector>
+
 #include "kernels/flow_fields.hpp"
 
 namespace osprey {
@@ -52,6 +54,12 @@ ReferenceGeometry capture_reference(const Geometry& g, Real px, Real py,
 void apply_rigid_motion(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
                         const RigidMotion& m);
 
+// Batched ensembles: every block b moves with motion[b] (its case's), in the
+// same launches as one motion; apply_rigid_motion is this with one motion
+// for every block.
+void apply_rigid_motions(const Geometry& g, FlowFields& f, const ReferenceGeometry& ref,
+                         const std::vector<RigidMotion>& per_block);
+
 // Moves a further point field of level `ref` (b, 2, j, i), e.g. the viscous
 // auxiliary-cell centroids ViscousFields::xv, with the grid: `out` = image of
 // its reference copy `ref_points` under `m`, like the nodes and centroids.
@@ -68,5 +76,8 @@ Field4 copy_points(const Field4& points);
 // `nvar` variables: NVAR for the mean flow, 1 for rho nu~ (TurbulenceFields::tsrc).
 void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const Field4& wnm1,
                 Real dt, bool bdf2, int nvar = NVAR);
+// The same with the real time step of each block (a batch of cases).
+void bdf_source(const Geometry& g, const Field4& tsrc, const Field4& wn, const Field4& wnm1,
+                const std::vector<Real>& dt_per_block, bool bdf2, int nvar = NVAR);
 
 }  // namespace osprey

@@ -1,6 +1,7 @@
 #include "kernels/reductions.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "kernels/halo.hpp"
 #include "kernels/parallel.hpp"
@@ -9,11 +10,18 @@ namespace osprey {
 namespace {}
 
 ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
+  return residual_norms(g, res, 0, g.ext.nb);
+}
+
+ResidualNorms residual_norms(const Geometry& g, const Field4& res, int b0, int b1) {
   const Field3 vol = g.vol;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   Sum4 s;
+  // The whole pack is pack_cells_policy's box; a case of a batch, the same
+  // box over its blocks (so the same tiles and order of the sum: its norms
+  // equal its own run's to the bit).
   Kokkos::parallel_reduce(
-      "residual_norms", pack_cells_policy(g.ext),
+      "residual_norms", box_policy(b0, 0, 0, b1, g.ext.nj_max, g.ext.ni_max),
       KOKKOS_LAMBDA(int b, int j, int i, Sum4& acc) {
         if (i >= ni(b) || j >= nj(b)) return;
         const Real iv = 1.0 / vol(b, j, i);
@@ -24,7 +32,7 @@ ResidualNorms residual_norms(const Geometry& g, const Field4& res) {
       },
       s);
   ResidualNorms n;
-  for (int b = 0; b < g.ext.nb; ++b) n.cells += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
+  for (int b = b0; b < b1; ++b) n.cells += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
   if (g.halo) {  // decomposed: over all ranks
     for (int v = 0; v < NVAR; ++v) s.v[v] = par::sum(s.v[v]);
     n.cells = par::sum(n.cells);
@@ -128,15 +136,18 @@ struct PressureForceTerm {
 }  // namespace
 
 WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const BoundaryParams& bp,
-                                Real xref, Real yref) {
+                                Real xref, Real yref, int k0, int k1) {
   const FaceList& fl = g.bc.wall;
   WallForces out;
+  if (k1 < 0) k1 = fl.n;
   // A rank of a decomposed level may hold no wall, but joins the global sum.
   if (fl.n == 0 && !g.halo) return out;
   const PressureForceTerm term{f.p,         g.faces(), fl.block, fl.side,
                                fl.t,        g.ext.ni,  g.ext.nj, bp.linear_wall_pressure,
                                bp.far.fs.p, xref,      yref};
   if (g.halo) {
+    if (k0 != 0 || k1 != fl.n)
+      throw std::logic_error("wall_pressure_forces: a face range of a decomposed level");
     // Decomposed: the same per-face terms, summed in the serial face order.
     Kokkos::View<Real* [3], Layout, MemSpace> terms("wall_force_terms", fl.n);
     for_each_index(
@@ -151,7 +162,7 @@ WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const Bo
   }
   Sum4 s;
   Kokkos::parallel_reduce(
-      "wall_pressure_forces", index_policy(fl.n),
+      "wall_pressure_forces", index_policy(k0, k1),
       KOKKOS_LAMBDA(int k, Sum4& acc) {
         Real Fx, Fy, Mz;
         term(k, Fx, Fy, Mz);

@@ -25,6 +25,9 @@ struct ResidualNorms {
   long cells = 0;
 };
 ResidualNorms residual_norms(const Geometry& g, const Field4& res);
+// Over the blocks [b0, b1) only (one case of a batch; not decomposed levels'
+// global sum unless the range is the whole pack).
+ResidualNorms residual_norms(const Geometry& g, const Field4& res, int b0, int b1);
 
 // First interior cell (lowest block, j, i) whose state is NaN or has
 // non-positive density or pressure; found = false when all are physical.
@@ -53,8 +56,10 @@ KOKKOS_INLINE_FUNCTION Real wall_pressure(const Field3& p, bool linear, int b, i
 struct WallForces {
   Real fx = 0, fy = 0, mz = 0;
 };
+// `k0`, `k1`: the wall faces [k0, k1) of the level's list only (one case of a
+// batch; k1 < 0: to the end), summed as the whole list of that case's run.
 WallForces wall_pressure_forces(const Geometry& g, const FlowFields& f, const BoundaryParams& bp,
-                                Real xref, Real yref);
+                                Real xref, Real yref, int k0 = 0, int k1 = -1);
 
 // Per wall face (in face-list order): block, segment, side, t, centre and p_w.
 struct WallFaceData {

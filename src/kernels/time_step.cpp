@@ -18,9 +18,12 @@ void local_time_step(const Geometry& g, const FlowFields& f, Real cfl) {
 void stage_residual(const Geometry& g, const FlowFields& f) {
   const Field4 rc = f.rc, rd = f.rd, P = f.forcing, res = f.res, w = f.w, ts = f.tsrc;
   const Field3 vol = g.vol;
-  const Real tc = f.time_coef;
+  const Real tc0 = f.time_coef;
+  const RealView1 tcb = f.time_coef_b;
+  const bool per_block = tcb.extent(0) > 0;
   for_each_cell(
       "stage_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        const Real tc = per_block ? tcb(b) : tc0;
         for (int v = 0; v < NVAR; ++v) {
           Real r = rc(b, v, j, i) - rd(b, v, j, i) + P(b, v, j, i);
           if (tc > 0.0) r += tc * vol(b, j, i) * w(b, v, j, i) + ts(b, v, j, i);
@@ -324,9 +327,14 @@ void update(const Geometry& g, const FlowFields& f, Real alpha) {
   // point-implicitly at the new stage, which divides the update by
   // 1 + alpha dt* time_coef and keeps the explicit stages stable when dt*
   // exceeds 2 dt / 3 (Melson, Sanetrik & Atkins, NASA CP-3224, 1993).
-  const Real tc = f.time_coef;
+  const Real tc0 = f.time_coef;
+  const RealView1 tcb = f.time_coef_b;
+  const IntView1 act = f.active;
+  const bool per_block = tcb.extent(0) > 0, masked = act.extent(0) > 0;
   for_each_cell_vec(
       "rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        if (masked && act(b) == 0) return;  // a case of a batch that stopped its cycles
+        const Real tc = per_block ? tcb(b) : tc0;
         const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
         // The smoothing's scaling back (V / dt), as smooth_residual applies it.
         const Real u = Unscale ? vol(b, j, i) / dt(b, j, i) : 1.0;

@@ -140,10 +140,13 @@ void difference(const Geometry& g, const Field4& a, const Field4& b, const Field
       });
 }
 
-void add_correction(const Geometry& g, const Field4& d, const Field4& w, const Gas& gas,
-                    Real keep) {
+void add_correction(const Geometry& g, const Field4& d, const Field4& w, const Gas& gas, Real keep,
+                    const IntView1& active) {
+  const IntView1 act = active;
+  const bool masked = act.extent(0) > 0;
   for_each_cell(
       "mg_apply_correction", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        if (masked && act(b) == 0) return;  // a case of a batch that stopped its cycles
         const Cons c = load(w, b, j, i), dc = load(d, b, j, i);
         const Real p0 = gas.pressure(c);
         Real theta = 1.0;

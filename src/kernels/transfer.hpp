@@ -43,8 +43,9 @@ void difference(const Geometry& g, const Field4& a, const Field4& b, const Field
 // largest theta in 1, 1/2, 1/4, ... (down to 2^-10) that keeps both is used.
 // A safeguard for the transients of an impulsive start on grids with extreme
 // aspect ratios: converged corrections are small and never limited.
+// `active` (FlowFields::active, empty: every block): blocks with 0 keep w.
 void add_correction(const Geometry& g, const Field4& d, const Field4& w, const Gas& gas,
-                    Real keep = 0.5);
+                    Real keep = 0.5, const IntView1& active = IntView1());
 
 // w = c in every cell, ghosts included.
 void set_uniform(const Geometry& g, const Field4& w, const Cons& c);

@@ -1,0 +1,266 @@
+#include "driver/batch_run.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace osprey::driver {
+namespace st = osprey::structure;
+
+// One case of the batch: what UnsteadyRun holds for its run, less the flow.
+struct BatchRun::Case {
+  BatchCase in;
+  st::SectionGeometry geo;
+  st::FlowUnits units;
+  RunTiming timing;
+  double dt_flow = 0;
+  std::unique_ptr<st::StructuralModel> model;
+  st::RigidGridMotion motion;  // of its blocks now
+  st::AeroLoads loads;
+  st::ResponseSeries response;
+  std::string steps_csv;
+  long step = 0, total_cycles = 0, unconverged = 0;
+  bool lco_reached = false, failed = false;
+  bool done() const { return failed || step >= timing.total_steps || lco_reached; }
+  st::RigidGridMotion rigid(const st::SectionMotion& m) const {
+    return st::rigid_grid_motion(m, geo, units);
+  }
+  st::ResponseAnalysisOptions analysis_options() const {  // UnsteadyRun::analysis_options
+    st::ResponseAnalysisOptions a;
+    a.tau0 = in.u.fit_tau0;
+    a.h0 = in.u.fit_h0;
+    const double ff = st::free_response_start(in.section, in.motion);
+    a.free_from = std::isfinite(ff) ? ff : 0.0;
+    a.skip_cycles = in.u.skip_cycles;
+    a.vf = in.section.params().vf;
+    a.mu = in.section.params().mu;
+    return a;
+  }
+};
+
+BatchRun::BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases) : s_(s) {
+  if (static_cast<int>(cases.size()) != s.cases())
+    throw std::logic_error("BatchRun: the solver holds another number of cases");
+  for (const BatchCase& bc : cases) {
+    auto c = std::make_unique<Case>(
+        Case{bc, {}, {}, {}, 0, nullptr, {}, {}, {}, {}, 0, 0, 0, false, false});
+    c->geo = {s.options().chord, bc.u.x_le, bc.u.y_le, bc.section.params().a};
+    c->units = {s.options().bc.far.fs.mach, bc.section.params().vf, bc.section.params().mu};
+    c->timing = unsteady_timing(bc.section, bc.motion, bc.u);
+    c->dt_flow = c->units.tflow_from_tau(c->timing.dtau);
+    c->model = st::make_structural_model(bc.section, bc.section.params().vf, bc.motion,
+                                         c->timing.dtau, bc.start);
+    c->steps_csv = "step,tau,t_flow,cycles,drop,res_rho,converged,h_over_b,alpha_deg,cl,cm_ea,cd\n";
+    cases_.push_back(std::move(c));
+  }
+  // One reference geometry for all: the cases rotate about one elastic axis
+  // and step in lockstep.
+  const Case& c0 = *cases_[0];
+  for (const auto& c : cases_) {
+    if (c->geo.x_ea() != c0.geo.x_ea() || c->geo.y_ea() != c0.geo.y_ea())
+      throw InputError("--batch: the cases of a batch need the same elastic axis (structure.a)");
+    if (c->in.u.first_step_bdf2 != c0.in.u.first_step_bdf2)
+      throw InputError("--batch: the cases of a batch need the same unsteady.first_step_bdf2");
+  }
+  flow_ = std::make_unique<DualTimeFlow>(s, c0.geo.x_ea(), c0.geo.y_ea());
+}
+
+BatchRun::~BatchRun() = default;
+
+st::AeroLoads BatchRun::loads_of(int k) {
+  // Moments about the case's current (translated) elastic axis.
+  const st::RigidGridMotion& g = cases_[k]->motion;
+  const Coefficients c = s_.case_coefficients(k, g.pivot_x + g.dx, g.pivot_y + g.dy);
+  return {c.cl, c.cm, c.cd};
+}
+
+void BatchRun::start(const std::function<std::unique_ptr<FlowSolver>()>& make_single,
+                     long max_iterations, double target_drop) {
+  const int nbc = s_.blocks_per_case();
+  std::vector<st::RigidGridMotion> g0(cases());
+  for (int k = 0; k < cases(); ++k) {
+    g0[k] = cases_[k]->rigid(cases_[k]->model->motion());
+    g0[k].theta_dot = g0[k].vx = g0[k].vy = 0.0;  // the steady state is at rest
+    cases_[k]->motion = g0[k];
+  }
+  // Each distinct start position once, on a solver of one case, exactly as
+  // the case's own run converges it (UnsteadyRun::start after the
+  // full-multigrid start); the state goes into every case that starts there.
+  std::vector<char> started(cases(), 0);
+  for (int k = 0; k < cases(); ++k) {
+    if (started[k]) continue;
+    std::unique_ptr<FlowSolver> one = make_single();
+    const BatchCase& in = cases_[k]->in;
+    UnsteadyRun run(*one, in.section, in.motion, in.start, in.u);
+    one->full_multigrid_start();
+    run.start(max_iterations, target_drop);
+    for (int q = k; q < cases(); ++q) {
+      if (started[q] || g0[q].theta != g0[k].theta || g0[q].dx != g0[k].dx || g0[q].dy != g0[k].dy)
+        continue;
+      started[q] = 1;
+      const auto dst =
+          Kokkos::subview(s_.fields(0).w.view(), std::make_pair(q * nbc, (q + 1) * nbc),
+                          Kokkos::ALL, Kokkos::ALL, Kokkos::ALL);
+      Kokkos::deep_copy(dst, one->fields(0).w.view());
+    }
+    s_.set_iterations(one->iterations());
+  }
+  Kokkos::fence();
+  flow_->move_cases(g0);
+  flow_->stop();
+  flow_->reset_history();
+  for (int k = 0; k < cases(); ++k) {
+    Case& c = *cases_[k];
+    c.loads = loads_of(k);
+    c.response.clear();
+    c.response.append(c.model->motion(), c.loads);
+    c.step = 0;
+  }
+}
+
+void BatchRun::fail(int k) {
+  // Out of the batch; its blocks get the last accepted state (finite, so that
+  // the state checks of the others' cycles do not find it again).
+  Case& c = *cases_[k];
+  c.failed = true;
+  const int nbc = s_.blocks_per_case();
+  const auto blocks = std::make_pair(k * nbc, (k + 1) * nbc);
+  Kokkos::deep_copy(
+      Kokkos::subview(s_.fields(0).w.view(), blocks, Kokkos::ALL, Kokkos::ALL, Kokkos::ALL),
+      Kokkos::subview(flow_->wn().view(), blocks, Kokkos::ALL, Kokkos::ALL, Kokkos::ALL));
+  Kokkos::fence();
+}
+
+void BatchRun::step() {
+  const int n = cases();
+  std::vector<char> running(n, 0);
+  std::vector<StepReport> r(n);
+  std::vector<st::SectionMotion> m(n);
+  std::vector<double> r0(n, 0.0), dt(n);
+  bool bdf2 = false;
+  for (int k = 0; k < n; ++k) {
+    Case& c = *cases_[k];
+    dt[k] = c.dt_flow;
+    if (c.done()) continue;
+    running[k] = 1;
+    r[k].step = c.step + 1;
+    m[k] = c.model->begin_step();
+    bdf2 = c.step > 0 || c.in.u.first_step_bdf2;  // the same for all: lockstep
+    c.motion = c.rigid(m[k]);
+  }
+  std::vector<st::RigidGridMotion> motions(n);
+  for (int k = 0; k < n; ++k) motions[k] = cases_[k]->motion;
+  flow_->begin_step_cases(dt, bdf2);
+  flow_->move_cases(motions);
+  const int inner_max = [&] {
+    int v = 0;
+    for (int k = 0; k < n; ++k)
+      if (running[k]) v = std::max(v, cases_[k]->in.u.inner_max);
+    return v;
+  }();
+  std::vector<char> stepping = running;  // still cycling in this step
+  for (int it = 1; it <= inner_max; ++it) {
+    for (int k = 0; k < n; ++k)
+      if (stepping[k] && it > cases_[k]->in.u.inner_max) stepping[k] = 0;
+    bool any = false;
+    for (char v : stepping) any = any || v;
+    if (!any) break;
+    s_.set_active_cases(stepping);
+    s_.iterate();
+    // A broken case leaves the batch (it is run on its own by the caller).
+    for (;;) {
+      const StateFault bad = s_.check_state();
+      if (!bad.found) break;
+      const int k = bad.block / s_.blocks_per_case();
+      if (k < 0 || k >= n || cases_[k]->failed)
+        throw std::logic_error("batch: a non-physical state outside the running cases");
+      fail(k);
+      stepping[k] = running[k] = 0;
+    }
+    bool moved = false;
+    for (int k = 0; k < n; ++k) {
+      if (!stepping[k]) continue;
+      Case& c = *cases_[k];
+      const ResidualNorms& nk = s_.case_norms()[k];
+      if (!std::isfinite(nk.rms[0])) {
+        fail(k);
+        stepping[k] = running[k] = 0;
+        continue;
+      }
+      r[k].cycles = it;
+      if (it == 1) r0[k] = nk.rms[0];
+      r[k].residual = nk.rms[0];
+      r[k].drop = r0[k] > 0 && nk.rms[0] > 0 ? std::log10(r0[k] / nk.rms[0]) : 0.0;
+      if (c.model->responds_to_loads() && it % c.in.u.structure_interval == 0) {
+        m[k] = c.model->update(loads_of(k));
+        c.motion = c.rigid(m[k]);
+        motions[k] = c.motion;
+        moved = true;
+      }
+      if (it >= c.in.u.inner_min && r[k].drop >= c.in.u.inner_drop) {
+        r[k].converged = true;
+        stepping[k] = 0;  // masked from the next cycle on
+      }
+    }
+    if (moved) flow_->move_cases(motions);
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!running[k]) continue;
+    Case& c = *cases_[k];
+    c.loads = loads_of(k);
+    c.model->update(c.loads);
+    c.model->accept();
+  }
+  flow_->end_step();
+  for (int k = 0; k < n; ++k) {
+    if (!running[k]) continue;
+    Case& c = *cases_[k];
+    ++c.step;
+    ++case_steps_;
+    c.total_cycles += r[k].cycles;
+    if (!r[k].converged) ++c.unconverged;
+    r[k].tau = c.model->tau();
+    c.response.append(c.model->motion(), c.loads);
+    c.steps_csv += steps_csv_line(r[k], c.units, c.model->motion(), c.loads, nullptr) + "\n";
+    if (c.in.u.stop_at_lco && c.model->responds_to_loads() && c.step % c.timing.lco_interval == 0)
+      c.lco_reached = st::limit_cycle_reached(c.response, c.analysis_options());
+  }
+  s_.set_active_cases(std::vector<char>(n, 1));
+}
+
+bool BatchRun::done() const {
+  for (const auto& c : cases_)
+    if (!c->done()) return false;
+  return true;
+}
+
+bool BatchRun::failed(int c) const {
+  return cases_[c]->failed;
+}
+const st::ResponseSeries& BatchRun::response(int c) const {
+  return cases_[c]->response;
+}
+const std::string& BatchRun::steps_csv(int c) const {
+  return cases_[c]->steps_csv;
+}
+long BatchRun::steps_done(int c) const {
+  return cases_[c]->step;
+}
+long BatchRun::unconverged_steps(int c) const {
+  return cases_[c]->unconverged;
+}
+long BatchRun::total_cycles(int c) const {
+  return cases_[c]->total_cycles;
+}
+double BatchRun::dtau(int c) const {
+  return cases_[c]->timing.dtau;
+}
+double BatchRun::free_from(int c) const {
+  return st::free_response_start(cases_[c]->in.section, cases_[c]->in.motion);
+}
+st::ResponseSummary BatchRun::analyze(int c) const {
+  return st::analyze_response(cases_[c]->response, cases_[c]->analysis_options());
+}
+
+}  // namespace osprey::driver
