@@ -6,3 +6,6 @@ target_link_libraries(bench_kernels PRIVATE osprey_driver osprey_build_flags)
 if(OSPREY_HOST_ARCH)
   target_compile_options(bench_kernels PRIVATE -march=${OSPREY_HOST_ARCH})
 endif()
+# Batched ensembles against one run after another (perf/batch_bench.sh).
+add_executable(bench_batch bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE osprey_driver osprey_build_flags)

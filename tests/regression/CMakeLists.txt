@@ -10,3 +10,4 @@ osprey_add_test(NAME regression_steady_restart SOURCES test_steady_restart.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 300)
 osprey_add_test(NAME regression_free_transition SOURCES test_free_transition.cpp
                 LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 300)
+osprey_add_test(NAME regression_batch SOURCES test_batch.cpp LIBS osprey_driver LABELS regression KOKKOS TIMEOUT 600)
