@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   driver::Environment env(argc, argv);
   std::string case_file = "inputs/isogai_euler_coarse.toml", mode = "batch", json_file;
   int k = 8, steps = 16;
+  std::vector<std::string> sets = {"motion.release_periods=0.03125", "run.max_iterations=100"};
   for (int a = 1; a < argc; ++a) {
     const std::string o = argv[a];
     auto next = [&]() -> std::string { return a + 1 < argc ? argv[++a] : ""; };
@@ -41,9 +42,11 @@ int main(int argc, char** argv) {
       steps = std::stoi(next());
     else if (o == "--json")
       json_file = next();
+    else if (o == "--set")
+      sets.push_back(next());
     else {
       std::cerr << "usage: bench_batch [--case CASE.toml] [--mode batch|single] [--cases K] "
-                   "[--steps N] [--json FILE]\n";
+                   "[--steps N] [--set KEY=VALUE ...] [--json FILE]\n";
       return 2;
     }
   }
@@ -51,9 +54,9 @@ int main(int argc, char** argv) {
   driver::declare_case_options(schema);
   // The coupled (free) phase from the third step on; a shorter steady start.
   auto config = [&](double vf) {
-    return Config::load(schema, case_file,
-                        {"structure.vf=" + std::to_string(vf), "motion.release_periods=0.03125",
-                         "run.max_iterations=100"});
+    std::vector<std::string> all = sets;
+    all.push_back("structure.vf=" + std::to_string(vf));
+    return Config::load(schema, case_file, all);
   };
   std::vector<Config> cfgs;
   std::vector<driver::BatchCase> cases;

@@ -233,8 +233,11 @@ struct FusedResidual {
 template <bool Diss, bool Matrix, bool Coarse, bool Unsteady, bool Aniso>
 void launch(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
             const BoundaryParams& bp, const Gas& gas, const ResidualStage& st) {
+  // A batch's masked cases are skipped: their residuals are not used (their
+  // state is not updated, their norms not taken), and stale ones stay finite.
   for_each_cell_split(Diss ? "fused_residual" : "fused_residual_convective", g.ext,
-                      FusedResidual<Diss, Matrix, Coarse, Unsteady, Aniso>(g, f, dp, bp, gas, st));
+                      FusedResidual<Diss, Matrix, Coarse, Unsteady, Aniso>(g, f, dp, bp, gas, st),
+                      f.active);
 }
 
 template <bool Unsteady, bool Aniso>

@@ -240,8 +240,13 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
 // the row so that the compiler sees its members as loop invariants (stores to
 // the fields cannot alias a local copy). On GPUs f(b, j, i) over
 // for_each_cell's index space, consecutive threads along i (coalesced).
+// `active` (FlowFields::active; empty: all): blocks with 0 are skipped (the
+// masked cases of a batch, whose results are not used).
 template <class F>
-void for_each_cell_split(const std::string& name, const PackExtents& e, const F& f) {
+void for_each_cell_split(const std::string& name, const PackExtents& e, const F& f,
+                         const IntView1& active = IntView1()) {
+  const IntView1 act = active;
+  const bool masked = act.extent(0) > 0;
 #if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
   const IntView1 ni = e.ni, nj = e.nj;
   const int lj = e.nj_max;
@@ -251,7 +256,7 @@ void for_each_cell_split(const std::string& name, const PackExtents& e, const F&
       KOKKOS_LAMBDA(int r) OSPREY_FLATTEN {
         const int b = r / lj, j = r % lj;
         const int n_i = ni(b), n_j = nj(b);
-        if (j >= n_j) return;
+        if (j >= n_j || (masked && act(b) == 0)) return;
         const F fl = f;
         if (j == 0 || j == n_j - 1 || n_i < 3) {
           for (int i = 0; i < n_i; ++i) fl(b, j, i);
@@ -265,7 +270,10 @@ void for_each_cell_split(const std::string& name, const PackExtents& e, const F&
         fl(b, j, n_i - 1);
       });
 #else
-  for_each_cell(name, e, Region::Cells, f);
+  for_each_cell(
+      name, e, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        if (!masked || act(b) != 0) f(b, j, i);
+      });
 #endif
 }
 

@@ -206,6 +206,38 @@ TEST(FlutterBoundary, TwoGroupsGiveTheSerialBoundary) {
   EXPECT_FALSE(fs::exists(bad / "summary.json"));
 }
 
+// Batched ensembles (driver/batch_run.hpp) under MPI: `--batch 3` on two
+// ranks in two groups of one rank (each takes whole batches from the queue:
+// the three V_F points of a Mach number) gives every run folder of the serial
+// search without batches bit for bit (response.csv, steps.csv,
+// evaluation.json) and so the same sweep and boundary. The finer-step reruns
+// are batches of one (one per real step), run as single runs.
+TEST(FlutterBoundary, BatchesOnTwoRanksEqualTheSerialRuns) {
+  const fs::path one = scratch("flutter_b1"), two = scratch("flutter_b2");
+  const std::string args = "flutter-boundary " + kDir + "small_flutter.toml -o ";
+  ASSERT_EQ(mpirun(1, args + one.string(), one.string() + ".log"), 0)
+      << slurp(one.string() + ".log");
+  ASSERT_EQ(mpirun(2, args + two.string() + " --batch 3", two.string() + ".log"), 0)
+      << slurp(two.string() + ".log");
+  EXPECT_NE(slurp(two.string() + ".log").find("(batch of 3)"), std::string::npos);
+  for (const char* f : {"sweep.csv", "boundary.csv"})
+    EXPECT_EQ(slurp(one / f), slurp(two / f)) << f;
+  int runs = 0;
+  for (const auto& d : fs::directory_iterator(one / "runs")) {
+    const fs::path b = two / "runs" / d.path().filename();
+    for (const char* f : {"response.csv", "steps.csv", "evaluation.json"})
+      EXPECT_EQ(slurp(d.path() / f), slurp(b / f)) << b / f;
+    ++runs;
+  }
+  EXPECT_GE(runs, 12);
+  EXPECT_EQ(std::distance(fs::directory_iterator(two / "runs"), fs::directory_iterator{}), runs);
+  // A batch needs groups of one rank.
+  const fs::path bad = scratch("flutter_b_bad");
+  EXPECT_EQ(mpirun(2, args + bad.string() + " --batch 3 --group-size 2", bad.string() + ".log"), 2);
+  EXPECT_NE(slurp(bad.string() + ".log").find("--group-size 1"), std::string::npos)
+      << slurp(bad.string() + ".log");
+}
+
 // The boundary file's case overrides: flutter.mach_case_set applies at its
 // Mach number only, after flutter.periods and before the command line's
 // --case-set; a wrong entry stops the search before any run, naming the key.
