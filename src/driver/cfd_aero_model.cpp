@@ -301,10 +301,6 @@ CfdAeroModel::RunSetup CfdAeroModel::run_setup(double mach, double vf, double dt
   return r;
 }
 
-// Resuming (resume_): a run folder holds the finished evaluation
-// (evaluation.json) or, for a run that was stopped, its checkpoint.bin; both
-// carry the CRC-32 of the run's resolved case (its case.toml text), so a
-// folder of another case or set-up is never taken for this run's.
 bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, double mach, double vf,
                            st::StabilityEvaluation& e) const {
   if (!resume_ || dir.empty()) return false;
