@@ -10,6 +10,17 @@ target_include_directories(osprey_kernels PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos osprey_mesh osprey_core
                       PRIVATE osprey_build_flags)
 string(TOUPPER "${OSPREY_EXEC_SPACE}" _es)
+# "Default" is Kokkos' default space, a host one unless Kokkos has a device:
+# then it is OpenMP where Kokkos has it, else Serial, with their code paths and
+# the host flags below (a plain `cmake -S . -B build` without the presets got
+# neither: 2.6 times the CPU time per cycle).
+if(_es STREQUAL "DEFAULT" AND NOT "CUDA" IN_LIST Kokkos_DEVICES AND NOT "HIP" IN_LIST Kokkos_DEVICES)
+  if("OPENMP" IN_LIST Kokkos_DEVICES)
+    set(_es "OPENMP")
+  elseif("SERIAL" IN_LIST Kokkos_DEVICES)
+    set(_es "SERIAL")
+  endif()
+endif()
 # Host back-ends: the kernels are compiled for OSPREY_HOST_ARCH (default
 # x86-64-v3: AVX2 and FMA, every x86-64 server CPU of the last decade, where
 # the configure step can run it), which doubles the vector width of the stage

@@ -319,7 +319,10 @@ void smooth_residual(const Geometry& g, const FlowFields& f, const SmoothingPara
 
 namespace {
 
-template <bool First, bool Unscale>
+// Batch: the fields carry a batch's per-block time coefficients or mask. A
+// separate instantiation keeps the single-run loop free of the per-cell
+// branch, which stopped it vectorising (4 % more CPU time per Euler cycle).
+template <bool First, bool Unscale, bool Batch>
 void update(const Geometry& g, const FlowFields& f, Real alpha) {
   const Field4 w = f.w, w0 = f.w0, res = f.res;
   const Field3 dt = f.dt, vol = g.vol;
@@ -333,8 +336,8 @@ void update(const Geometry& g, const FlowFields& f, Real alpha) {
   const bool per_block = tcb.extent(0) > 0, masked = act.extent(0) > 0;
   for_each_cell_vec(
       "rk_stage_update", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-        if (masked && act(b) == 0) return;  // a case of a batch that stopped its cycles
-        const Real tc = per_block ? tcb(b) : tc0;
+        if (Batch && masked && act(b) == 0) return;  // a case of a batch that stopped its cycles
+        const Real tc = Batch && per_block ? tcb(b) : tc0;
         const Real c = alpha * dt(b, j, i) / (vol(b, j, i) * (1.0 + alpha * dt(b, j, i) * tc));
         // The smoothing's scaling back (V / dt), as smooth_residual applies it.
         const Real u = Unscale ? vol(b, j, i) / dt(b, j, i) : 1.0;
@@ -349,13 +352,21 @@ void update(const Geometry& g, const FlowFields& f, Real alpha) {
       });
 }
 
+template <bool Batch>
+void rk_update_batch(const Geometry& g, const FlowFields& f, Real alpha, bool first, bool unscale) {
+  if (first)
+    unscale ? update<true, true, Batch>(g, f, alpha) : update<true, false, Batch>(g, f, alpha);
+  else
+    unscale ? update<false, true, Batch>(g, f, alpha) : update<false, false, Batch>(g, f, alpha);
+}
+
 }  // namespace
 
 void rk_update(const Geometry& g, const FlowFields& f, Real alpha, bool first, bool unscale) {
-  if (first)
-    unscale ? update<true, true>(g, f, alpha) : update<true, false>(g, f, alpha);
+  if (f.time_coef_b.extent(0) > 0 || f.active.extent(0) > 0)
+    rk_update_batch<true>(g, f, alpha, first, unscale);
   else
-    unscale ? update<false, true>(g, f, alpha) : update<false, false>(g, f, alpha);
+    rk_update_batch<false>(g, f, alpha, first, unscale);
 }
 
 }  // namespace osprey
