@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -48,7 +49,59 @@ json vec2_json(const Eigen::Vector2d& v) {
   return json::array({json_number(v(0)), json_number(v(1))});
 }
 
+// The record of a finished run of exactly this set-up in `dir` (a search that
+// was stopped and started again): a run writes case.toml after its response and
+// steps, so case.toml marks it complete, and its text equal to this run's dump
+// means the same case, design and solver settings.
+std::optional<CfdRecord> finished_run(const std::string& dir, const std::string& dump,
+                                      double ustar) {
+  namespace fs = std::filesystem;
+  if (dir.empty() || !fs::exists(dir + "/case.toml") || !fs::exists(dir + "/response.csv") ||
+      !fs::exists(dir + "/steps.csv") || read_file_bytes(dir + "/case.toml") != dump)
+    return std::nullopt;
+  const st::ResponseSeries r = st::read_response_csv(dir + "/response.csv");
+  if (!r.has_loads) throw InputError(dir + "/response.csv: no cl/cm columns (not a ROM run's)");
+  CfdRecord out;
+  if (r.size() < 3) throw InputError(dir + "/response.csv: fewer than 3 samples");
+  out.record = record_from_response(r, ustar * (r.tau[1] - r.tau[0]));
+  out.cl0 = r.cl[0];
+  out.cm0 = r.cm[0];
+  // steps.csv: one line per real step; its 'converged' column says whether the
+  // inner iterations reached their target.
+  std::istringstream in(read_file_bytes(dir + "/steps.csv"));
+  std::string line;
+  std::getline(in, line);
+  int col = -1, c = 0;
+  for (size_t a = 0, b; a <= line.size(); a = b + 1, ++c) {
+    b = line.find(',', a);
+    if (b == std::string::npos) b = line.size();
+    if (line.compare(a, b - a, "converged") == 0) col = c;
+  }
+  if (col < 0) throw InputError(dir + "/steps.csv: line 1: no 'converged' column");
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    ++out.steps;
+    size_t a = 0;
+    for (int k = 0; k < col && a != std::string::npos; ++k) a = line.find(',', a) + 1;
+    if (a == std::string::npos || a == 0 || line.compare(a, 1, "0") == 0) ++out.unconverged_steps;
+  }
+  return out;
+}
+
 }  // namespace
+
+st::IdentificationRecord record_from_response(const st::ResponseSeries& r, double ds) {
+  st::IdentificationRecord rec;
+  const long n = static_cast<long>(r.size());
+  rec.ds = ds;
+  rec.u.resize(2, n);
+  rec.y.resize(2, n);
+  for (long k = 0; k < n; ++k) {
+    rec.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
+    rec.y.col(k) << r.cl[k] - r.cl[0], r.cm[k] - r.cm[0];
+  }
+  return rec;
+}
 
 const Schema& identify_schema() {
   // A Config refers to its schema: one that outlives every run's.
@@ -88,6 +141,15 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
                      ": key 'unsteady.dtau': the identification step is set by rom.kmax and "
                      "rom.steps_per_period; remove unsteady.dtau");
   const st::TypicalSection section(st::section_from_config(cfg));
+  const double ustar = section.ustar(section.params().vf);
+  if (auto done = finished_run(dir, cfg.dump(), ustar)) {
+    if (!quiet && par::root())
+      std::cout << "  excitation run M " << mach << " (" << st::excitation_signal_name(x.signal)
+                << ", variant " << x.variant << "): reusing the finished run in " << dir << " ("
+                << done->steps << " steps, " << done->unconverged_steps
+                << " with unconverged inner iterations; same case.toml)" << std::endl;
+    return *done;
+  }
   const st::MotionSpec motion = st::motion_from_config(cfg);
   const RunControl rc = run_control(cfg);
   const UnsteadySettings us = unsteady_settings(cfg);
@@ -110,16 +172,9 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
   }
   const st::ResponseSeries& r = run.response();
   CfdRecord out;
-  const long n = static_cast<long>(r.size());
-  out.record.ds = section.ustar(section.params().vf) * run.dtau();
-  out.record.u.resize(2, n);
-  out.record.y.resize(2, n);
+  out.record = record_from_response(r, ustar * run.dtau());
   out.cl0 = r.cl[0];
   out.cm0 = r.cm[0];
-  for (long k = 0; k < n; ++k) {
-    out.record.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
-    out.record.y.col(k) << r.cl[k] - out.cl0, r.cm[k] - out.cm0;
-  }
   out.steps = run.steps_done();
   out.unconverged_steps = run.unconverged_steps();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "structure/response.hpp"
 #include "structure/rom.hpp"
 #include "structure/rom_flutter.hpp"
 
@@ -20,10 +21,16 @@ namespace osprey::driver {
 // The options of `osprey identify`: a case file's (those of `osprey run`) and [rom].
 const Schema& identify_schema();
 
+// The (h/b, alpha) -> (C_l, C_m) record of a response series, loads relative to
+// the first sample, at step ds in s = U t / b.
+structure::IdentificationRecord record_from_response(const structure::ResponseSeries& r, double ds);
+
 // One prescribed-excitation CFD run of `case_file` at `mach` (with `sets`, the
 // caller's overrides, applied first), its record in the ROM's units: u = (h/b,
 // alpha [rad]), y = (C_l - C_l0, C_m - C_m0) about the elastic axis, step
-// ds = U* dtau semichords. `dir` (may be empty): response.csv and steps.csv of the run.
+// ds = U* dtau semichords. `dir` (may be empty): response.csv, steps.csv and
+// case.toml of the run. A finished run of the same case.toml already in `dir`
+// (a stopped search started again) is read back instead of run again.
 struct CfdRecord {
   structure::IdentificationRecord record;
   double cl0 = 0.0, cm0 = 0.0;

@@ -66,19 +66,20 @@ void ResponseSeries::append(const SectionMotion& m, const AeroLoads& l) {
 std::string response_csv_text(const ResponseSeries& r) {
   std::string out = "tau,h_over_b,alpha_deg,eta1,eta2,cl,cm,cd\n";
   out.reserve(out.size() + r.size() * 8 * 18);
-  char buf[320];
   const double nan = std::nan("");
   for (size_t i = 0; i < r.size(); ++i) {
     double e1 = r.has_eta ? r.eta1[i] : nan, e2 = r.has_eta ? r.eta2[i] : nan;
     double l1 = r.has_loads ? r.cl[i] : nan, l2 = r.has_loads ? r.cm[i] : nan,
            l3 = r.has_loads ? r.cd[i] : nan;
-    // 12 significant digits: far below any physical resolution, and a fitted
-    // growth rate survives the round trip to ~1e-10 relative. tau gets the
-    // digits that read back exactly: at 12, times closer than 1e-12 relative
-    // merge and the file would not read back (times must increase strictly).
-    std::snprintf(buf, sizeof buf, "%s,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
-                  exact_text(r.tau[i]).c_str(), r.h_over_b[i], r.alpha_deg[i], e1, e2, l1, l2, l3);
-    out += buf;
+    // Every value in the shortest text that reads back exactly: times closer
+    // than 1e-12 relative must not merge (they must increase strictly), and a
+    // record read back (a stopped ROM search reusing its finished runs,
+    // rom_driver.cpp) must give the model of the run that wrote it, bit for bit.
+    for (double v : {r.tau[i], r.h_over_b[i], r.alpha_deg[i], e1, e2, l1, l2, l3}) {
+      out += exact_text(v);
+      out += ',';
+    }
+    out.back() = '\n';
   }
   return out;
 }

@@ -304,6 +304,41 @@ TEST(OspreyIdentify, BadDesignNamesTheKey) {
   EXPECT_NE(slurp(log).find("unsteady.dtau"), std::string::npos) << slurp(log);
 }
 
+// A stopped ROM search started again reads back the excitation runs it had
+// finished (their case.toml equal to the run's) and gives the model it would
+// have given, bit for bit; a run whose case.toml differs is run again.
+TEST(OspreyIdentify, ReusesFinishedRunsBitForBit) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/inputs/isogai_euler_demo.toml";
+  const fs::path dir = scratch("identify_reuse");
+  const std::string cmd = "identify " + input + " -o " + dir.string() +
+                          " --set rom.length=60 --set rom.validation_length=101"
+                          " --set rom.steps_per_period=8 --set unsteady.inner_max=8"
+                          " --set run.max_iterations=100";
+  auto count = [](const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+  };
+  const fs::path log = scratch("identify_reuse.log");
+  ASSERT_EQ(run(cmd, log), 0) << slurp(log);
+  EXPECT_EQ(count(slurp(log), "reusing the finished run"), 0u) << slurp(log);
+  const std::string first = slurp(dir / "rom.json");
+  ASSERT_FALSE(first.empty());
+
+  ASSERT_EQ(run(cmd, log), 0) << slurp(log);
+  EXPECT_EQ(count(slurp(log), "reusing the finished run"), 2u) << slurp(log);
+  EXPECT_EQ(slurp(dir / "rom.json"), first);
+
+  // Another set-up in the identification folder: that run again, the other read back.
+  { std::ofstream(dir / "identification" / "case.toml", std::ios::app) << "# edited\n"; }
+  ASSERT_EQ(run(cmd, log), 0) << slurp(log);
+  EXPECT_EQ(count(slurp(log), "reusing the finished run"), 1u) << slurp(log);
+  EXPECT_NE(slurp(log).find("reusing the finished run in " + (dir / "validation").string()),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_EQ(slurp(dir / "rom.json"), first);
+}
+
 // Issue 21: a response without 3 peaks (all zero, constant, two peaks) is
 // "undetermined": summary.json is written with "stable", the growth rate and
 // the frequency null and a note, and the command exits 2 naming the file and
