@@ -6,6 +6,7 @@ add_library(osprey_driver
   unsteady_options.cpp unsteady_run.cpp batch_run.cpp cmd_run_unsteady.cpp cfd_aero_model.cpp
   cmd_info.cpp cmd_analyze.cpp cmd_flutter.cpp cmd_ibl.cpp cmd_run.cpp cmd_options.cpp cmd_grid.cpp
   cmd_sweep.cpp cmd_identify.cpp rom_driver.cpp ensemble.cpp parallel_outputs.cpp free_transition.cpp
+  steady_case.cpp steady_batch.cpp
   flutter_classes.cpp)
 target_include_directories(osprey_driver PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_driver PUBLIC osprey_kernels osprey_io osprey_mesh osprey_structure

@@ -42,6 +42,10 @@ struct BatchRun::Case {
 BatchRun::BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases) : s_(s) {
   if (static_cast<int>(cases.size()) != s.cases())
     throw std::logic_error("BatchRun: the solver holds another number of cases");
+  // The steady batch of a sweep updates each case's vortex (steady_batch.cpp);
+  // the coupled steps here would need the same per case.
+  if (s.options().bc.far.vortex)
+    throw InputError("--batch: no far-field vortex (its circulation follows each case's lift)");
   for (const BatchCase& bc : cases) {
     auto c = std::make_unique<Case>(
         Case{bc, {}, {}, {}, 0, nullptr, {}, {}, {}, {}, 0, 0, 0, false, false});

@@ -22,6 +22,7 @@
 #include "driver/parallel_outputs.hpp"
 #include "driver/plotting.hpp"
 #include "driver/run_outputs.hpp"
+#include "driver/steady_case.hpp"
 #include "driver/steady_run.hpp"
 #include "driver/unsteady_run.hpp"
 #include "driver/viscous_outputs.hpp"
@@ -56,41 +57,13 @@ std::string hms(double s) {
   return b;
 }
 
-// The inputs of a case (its file and every file option) and the outputs of
-// `osprey run` in its folder, for refuse_overwriting_inputs.
-std::vector<std::string> case_inputs(const Schema& schema, const Config& cfg,
-                                     const std::string& case_file) {
-  std::vector<std::string> in{case_file};
-  for (const OptionSpec& o : schema.options())
-    if (o.type == OptType::File && cfg.has(o.key) && o.key != "run.restart" &&
-        o.key != "unsteady.restart")  // continuing in place replaces the checkpoint read
-      in.push_back(cfg.file(o.key));
-  return in;
-}
-const std::vector<std::string> kRunOutputs = {
-    "case.toml",       "summary.json",  "history.csv", "surface.csv",   "flow.h5",
-    "flow.xdmf",       "checkpoint.h5", "diverged.h5", "diverged.xdmf", "cp.png",
-    "convergence.png", "response.csv",  "steps.csv",   "peaks.csv",     "checkpoint.bin",
-    "transition.csv",  "transition.png"};
-
 int run_case(const RunArgs& a) {
   using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  Schema schema;
-  declare_case_options(schema);
-  const Config cfg = Config::load(schema, a.case_file, a.sets);
-  const RunControl rc = run_control(cfg);
-  std::string name = rc.name.empty() ? std::filesystem::path(a.case_file).stem().string() : rc.name;
-  std::string out = a.out_dir;
-  if (out.empty()) out = cfg.string("output.directory");
-  if (out.empty()) out = "out/" + name;
-  refuse_overwriting_inputs(out, kRunOutputs, case_inputs(schema, cfg, a.case_file));
-  par::root_only([&] {
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec) throw IoError(out + ": cannot create the output folder: " + ec.message());
-    remove_stale_temporaries(out);
-  });
+  SteadyCase sc = open_case(a.case_file, a.out_dir, a.sets, a.quiet);
+  const Config& cfg = sc.cfg;
+  const RunControl& rc = sc.rc;
+  const std::string& out = sc.out;
+  const auto t0 = sc.t0;
   const bool root = Environment::root();
   const bool tty = !a.quiet && isatty(fileno(stdout));
   auto say = [&](const std::string& m) {
@@ -109,38 +82,35 @@ int run_case(const RunArgs& a) {
   if (const Decomposition* d = solver.decomposition()) say("decomposition: " + d->part.describe());
   par::root_only([&] { write_file_atomic(out + "/case.toml", cfg.dump()); });
 
-  long it0 = 0;
   double r0 = 0;  // density residual of the first iteration (the reference of the drop)
-  std::ostringstream hist;
-  hist.precision(10);
-  const std::string hist_header = std::string("iteration,work_units,wall_s,res_rho,res_rhou,") +
-                                  "res_rhov,res_rhoE,drop,cl,cd,cm" +
-                                  (solver.turbulent() ? ",res_nut" : "") + "\n";
+  const std::string hist_header = history_header(solver.turbulent());
   if (!rc.restart_file.empty()) {
     const SteadyRestart rs = restart_steady(solver, rc.restart_file);
-    it0 = rs.iteration;
+    sc.it0 = rs.iteration;
     r0 = rs.residual_reference;
     // The history continues the checkpoint's, so history.csv covers the whole run.
-    hist << (rs.history.compare(0, hist_header.size(), hist_header) == 0 ? rs.history
-                                                                         : hist_header);
-    say("restarted from " + rc.restart_file + " at iteration " + std::to_string(it0) +
+    sc.hist =
+        rs.history.compare(0, hist_header.size(), hist_header) == 0 ? rs.history : hist_header;
+    say("restarted from " + rc.restart_file + " at iteration " + std::to_string(sc.it0) +
         (rs.verified ? "" : " (the file has no checksum: written by an older osprey)"));
     if (!rs.note.empty()) say("note: " + rs.note);
   } else {
-    hist << hist_header;
+    sc.hist = hist_header;
     solver.full_multigrid_start();
   }
   const std::string ckpt = out + "/checkpoint.h5";
   const bool decomposed = solver.decomposition() != nullptr;
 
-  SteadyIterator iter(solver, it0, r0);
-  long it = it0;
-  double drop = 0;
-  Coefficients co;
+  SteadyIterator iter(solver, sc.it0, r0);
+  sc.it = sc.it0;
+  const long it0 = sc.it0;
+  long& it = sc.it;
+  double& drop = sc.drop;
+  Coefficients& co = sc.co;
   auto last_print = clock::now();
   const double t_loop0 = std::chrono::duration<double>(clock::now() - t0).count();
   auto write_history = [&] {
-    par::root_only([&] { write_file_atomic(out + "/history.csv", hist.str()); });
+    par::root_only([&] { write_file_atomic(out + "/history.csv", sc.hist); });
   };
   // Free transition: one row per update (transition.csv), written with the
   // history (the checkpoint holds the same text).
@@ -149,52 +119,14 @@ int run_case(const RunArgs& a) {
       par::root_only([&] { write_file_atomic(out + "/transition.csv", ft->csv()); });
   };
   auto write_checkpoint = [&] {
-    write_steady_checkpoint(solver, ckpt, it, iter.reference(), hist.str());
+    write_steady_checkpoint(solver, ckpt, it, iter.reference(), sc.hist);
     write_history();  // a kill loses no more of history.csv than of the run
     write_transition();
-  };
-  // summary.json; `status`: completed, interrupted (signal) or diverged.
-  auto write_summary = [&](const std::string& status, const std::string& why) {
-    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    const long iters = it - it0;
-    nlohmann::json j;
-    j["case"] = name;
-    j["status"] = status;
-    if (!why.empty()) j["stopped_by"] = why;
-    j["cells"] = solver.cells();
-    j["iterations"] = it;
-    j["cycles"] = iters;
-    j["first_iteration"] = it0;
-    j["multigrid_levels"] = solver.levels();
-    j["work_units"] = solver.work_units();
-    j["residual_drop"] = drop;
-    j["rate_per_cycle"] = iters > 0 ? std::pow(10.0, -drop / static_cast<double>(iters)) : 1.0;
-    j["converged"] = drop >= rc.target_drop && solver.transition_settled();
-    j["cl"] = co.cl;
-    j["cd"] = co.cd;
-    j["cm"] = co.cm;
-    j["cd_pressure"] = co.cd_pressure;
-    j["cd_friction"] = co.cd_friction;
-    if (solver.viscous()) {
-      j["flow_model"] = cfg.string("flow.model");
-      j["reynolds"] = opt.viscous.reynolds;
-      // NASA TMR flat plate: C_f at x = 0.97 (TMR reports x = 0.97008).
-      if (cfg.string("grid.source") == "flatplate")
-        if (auto cf = skin_friction_at(solver, 0.97)) j["cf_x097"] = *cf;
-    }
-    add_transition_summary(solver, j, wall);
-    j["mach"] = opt.bc.far.fs.mach;
-    j["alpha_deg"] = cfg.real("flow.alpha_deg");
-    j["wall_seconds"] = wall;
-    j["ranks"] = Environment::size();
-    j["threads"] = compat::concurrency<ExecSpace>();
-    par::root_only([&] { write_file_atomic(out + "/summary.json", j.dump(2) + "\n"); });
   };
   // After every cycle: the history row, progress, the stop signal, checkpoints.
   auto each = [&](const SteadyIterator::Step& st, SteadyIterator& si) {
     it = st.iteration;
     drop = st.drop;
-    const ResidualNorms& n = st.norms;
     const bool done =
         (drop >= rc.target_drop && solver.transition_settled()) || it == it0 + rc.max_iterations;
     const bool hist_row = (it - it0) % rc.history_interval == 0 || done;
@@ -203,13 +135,7 @@ int run_case(const RunArgs& a) {
                            : ((it - it0) % 100 == 0);
     if (hist_row || print) co = si.coefficients();
     const double wall = std::chrono::duration<double>(now - t0).count();
-    if (hist_row) {
-      hist << it << "," << solver.work_units() << "," << wall << "," << n.rms[0] << "," << n.rms[1]
-           << "," << n.rms[2] << "," << n.rms[3] << "," << drop << "," << co.cl << "," << co.cd
-           << "," << co.cm;
-      if (solver.turbulent()) hist << "," << solver.turbulence_residual();
-      hist << "\n";
-    }
+    if (hist_row) append_history_row(sc, solver, wall, st.norms);
     if (print && root && !a.quiet) {
       const double el = wall - t_loop0;
       const double ips = (it - it0) / std::max(el, 1e-9);
@@ -230,7 +156,7 @@ int run_case(const RunArgs& a) {
       if (tty && root) std::cout << "\n";
       co = solver.coefficients();
       write_checkpoint();
-      write_summary("interrupted", signal_name(sig));
+      write_steady_summary(sc, solver, "interrupted", signal_name(sig));
       throw Interrupted(sig, signal_name(sig) + " at iteration " + std::to_string(it) + ": wrote " +
                                  ckpt +
                                  ", history.csv and summary.json; continue with "
@@ -253,37 +179,11 @@ int run_case(const RunArgs& a) {
     m << "; state before the failing cycle: " << out << "/diverged.xdmf (cell field 'diverged')";
     write_history();
     write_transition();
-    write_summary("diverged", e.what());
+    write_steady_summary(sc, solver, "diverged", e.what());
     throw DivergenceError(m.str());
   }
   if (tty && root) std::cout << "\n";
-  co = solver.coefficients();
-  write_checkpoint();
-  if (cfg.boolean("output.flow_file"))
-    write_flow_file(solver, out + "/flow.h5", flow_file_data(solver, true), true);
-  write_surface_csv(solver, out + "/surface.csv");  // every rank (decomposed: gathered)
-  write_summary("completed", "");
-  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-  bool plots = false;
-  if (root && cfg.boolean("output.plots")) {
-    plots =
-        run_plot_script("plot_case.py", {out + "/surface.csv", out + "/history.csv", out}, a.quiet);
-    if (solver.free_transition())
-      run_plot_script("plot_transition.py",
-                      {out + "/surface.csv", out + "/summary.json", out + "/transition.csv", out},
-                      a.quiet);
-  }
-  if (const FreeTransition* ft = solver.free_transition()) say(ft->describe());
-  // The same counts as summary.json: iterations (of the whole run), cycles (of this process).
-  say("done: " + std::to_string(it) + " iterations" +
-      (it0 > 0 ? " (" + std::to_string(it - it0) + " in this run, restarted at " +
-                     std::to_string(it0) + ")"
-               : "") +
-      ", residual drop " + fmt(drop, 3) + " orders, cl " + fmt(co.cl, 6) + ", cd " + fmt(co.cd, 6) +
-      ", cm " + fmt(co.cm, 6) + ", " + fmt(wall, 3) + " s");
-  say("outputs in " + out + ": summary.json history.csv surface.csv" +
-      std::string(cfg.boolean("output.flow_file") ? " flow.h5 flow.xdmf" : "") +
-      (plots ? " cp.png convergence.png" : ""));
+  finish_steady_case(sc, solver, iter.reference());
   return 0;
 }
 

@@ -1,4 +1,4 @@
-// `osprey sweep SWEEP.toml [-o DIR] [--group-size N] [--quiet]`: an ensemble of
+// `osprey sweep SWEEP.toml [-o DIR] [--group-size N] [--batch K] [--quiet]`: an ensemble of
 // cases, each a base case file plus overrides, run by groups of ranks.
 //
 //   [sweep]
@@ -34,6 +34,7 @@
 #include "driver/commands.hpp"
 #include "driver/ensemble.hpp"
 #include "driver/environment.hpp"
+#include "driver/steady_batch.hpp"
 #include "kernels/parallel.hpp"
 
 namespace osprey::driver {
@@ -45,6 +46,7 @@ struct SweepArgs {
   std::string file;
   std::string out_dir;
   int group_size = 0;  // 0: from the file
+  int batch = 1;       // --batch K: up to K steady cases that differ in their free stream at once
   bool quiet = false;
 };
 
@@ -283,6 +285,8 @@ void write_table(const SweepPlan& p, const std::vector<int>& group_of) {
 
 int run_sweep(const SweepArgs& a) {
   const SweepPlan p = read_plan(a);
+  if (a.batch > 1 && p.group_size > 1)
+    throw InputError("--batch: a batch runs on one rank (use groups of one rank: --group-size 1)");
   const bool wroot = Environment::root();
   par::root_only([&] {
     std::error_code ec;
@@ -296,33 +300,62 @@ int run_sweep(const SweepArgs& a) {
     std::cout << "osprey sweep " << a.file << ": " << p.cases.size() << " cases, "
               << Environment::size() << " rank(s) in " << ens.groups() << " group(s) of "
               << p.group_size << ", base " << p.base << std::endl;
+  std::vector<SweepCaseRun> runs(p.cases.size());
+  for (size_t k = 0; k < p.cases.size(); ++k) {
+    runs[k] = {p.base, case_dir(p, k), p.common};
+    for (auto& [key, v] : p.cases[k].overrides) runs[k].sets.push_back(key + "=" + v);
+  }
+  // The queue hands out batches: consecutive cases whose options differ only
+  // in the free stream, up to --batch of them; any other case alone.
+  std::vector<std::vector<size_t>> batches;
+  std::string prev;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const std::string key = a.batch > 1 ? steady_batch_key(runs[k]) : std::string();
+    if (!key.empty() && key == prev && static_cast<int>(batches.back().size()) < a.batch)
+      batches.back().push_back(k);
+    else
+      batches.push_back({k});
+    prev = key;
+  }
+  if (wroot && !a.quiet && a.batch > 1)
+    std::cout << "--batch " << a.batch << ": " << batches.size() << " batch(es)" << std::endl;
   std::vector<int> mine;
-  for (long k = ens.next(); k < static_cast<long>(p.cases.size()); k = ens.next()) {
-    const std::string dir = case_dir(p, static_cast<size_t>(k));
-    std::vector<std::string> sets = p.common;
-    for (auto& [key, v] : p.cases[k].overrides) sets.push_back(key + "=" + v);
-    if (ens.group_root()) {
-      fs::create_directories(dir);
-      fs::remove(dir + "/error.txt");
-    }
-    std::string err;
+  for (long b = ens.next(); b < static_cast<long>(batches.size()); b = ens.next()) {
+    const std::vector<size_t>& bk = batches[b];
+    if (ens.group_root())
+      for (size_t k : bk) {
+        fs::create_directories(runs[k].out);
+        fs::remove(runs[k].out + "/error.txt");
+      }
+    std::vector<std::string> err(bk.size());
     try {
       const Ensemble::OnGroup on(ens);
-      run_case_file(p.base, dir, sets, true);
-    } catch (const std::exception& e) {
-      err = e.what();
-    }
-    if (ens.group_root()) {
-      if (!err.empty()) write_file_atomic(dir + "/error.txt", err + "\n");
-      if (!a.quiet) {
-        std::ostringstream l;
-        l << "case " << k << " (group " << group << "):";
-        for (auto& [key, v] : p.cases[k].overrides) l << " " << key << "=" << v;
-        l << (err.empty() ? "  ok" : "  FAILED: " + err) << "\n";
-        std::cout << l.str() << std::flush;
+      if (bk.size() == 1) {
+        run_case_file(p.base, runs[bk[0]].out, runs[bk[0]].sets, true);
+      } else {
+        std::vector<SweepCaseRun> these;
+        for (size_t k : bk) these.push_back(runs[k]);
+        err = run_steady_batch(these, true);
       }
+    } catch (const std::exception& e) {
+      for (auto& x : err) x = e.what();
     }
-    mine.push_back(static_cast<int>(k));
+    for (size_t q = 0; q < bk.size(); ++q) {
+      const size_t k = bk[q];
+      if (ens.group_root()) {
+        if (!err[q].empty()) write_file_atomic(runs[k].out + "/error.txt", err[q] + "\n");
+        if (!a.quiet) {
+          std::ostringstream l;
+          l << "case " << k << " (group " << group;
+          if (bk.size() > 1) l << ", batch of " << bk.size();
+          l << "):";
+          for (auto& [key, v] : p.cases[k].overrides) l << " " << key << "=" << v;
+          l << (err[q].empty() ? "  ok" : "  FAILED: " + err[q]) << "\n";
+          std::cout << l.str() << std::flush;
+        }
+      }
+      mine.push_back(static_cast<int>(k));
+    }
   }
   // Which group ran which case, for the table (group leaders' lists to rank 0).
   for (int k : mine) group_of[k] = group;
@@ -357,6 +390,10 @@ void add_sweep_command(CLI::App& app, CommandResult& result) {
   cmd->add_option("-o,--output", args->out_dir,
                   "Output folder (default: sweep.output or out/<sweep>)");
   cmd->add_option("-g,--group-size", args->group_size, "Ranks per case (default: sweep.group_size)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--batch", args->batch,
+                  "Run up to K consecutive steady Euler cases that differ only in flow.mach / "
+                  "flow.alpha_deg as one batch (docs/batch.md)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args, &result]() { result.exit_code = run_sweep(*args); });

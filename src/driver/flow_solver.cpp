@@ -46,8 +46,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int 
       throw InputError("--batch: Euler flow only (flow.model = \"euler\")");
     if (opt_.lusgs.enabled)
       throw InputError("--batch: the explicit Runge-Kutta smoother only (numerics.smoother)");
-    if (opt_.bc.far.vortex)
-      throw InputError("--batch: no far-field vortex (its circulation follows each case's lift)");
   }
   const mesh::Grid batch = cases_ > 1 ? replicate_grid(grid_in, cases_) : mesh::Grid();
   const mesh::Grid& grid = cases_ > 1 ? batch : grid_in;
@@ -137,9 +135,17 @@ long FlowSolver::local_cells() const {
 }
 
 void FlowSolver::set_freestream() {
-  const Cons c = opt_.gas.cons(opt_.bc.far.fs.prim());
   aux_current_ = false;
-  for (auto& L : levels_) set_uniform(L->g, L->f.w, c);
+  if (!case_far_.empty()) {
+    const int nbc = blocks_per_case();
+    for (int k = 0; k < cases_; ++k) {
+      const Cons c = opt_.gas.cons(case_far_[k].fs.prim());
+      for (auto& L : levels_) set_uniform(L->g, L->f.w, c, k * nbc, (k + 1) * nbc);
+    }
+  } else {
+    const Cons c = opt_.gas.cons(opt_.bc.far.fs.prim());
+    for (auto& L : levels_) set_uniform(L->g, L->f.w, c);
+  }
   if (turbulent())
     for (auto& L : levels_) set_turbulence_freestream(L->g, L->visc, opt_.viscous);
   Kokkos::fence();
@@ -418,13 +424,41 @@ void FlowSolver::set_active_cases(const std::vector<char>& on) {
 Coefficients FlowSolver::case_coefficients(int c, Real xref, Real yref) {
   prof::Scope t("coefficients");
   update_auxiliary();
-  const WallForces wf = wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, xref, yref,
+  BoundaryParams bp = opt_.bc;
+  bp.far = case_far(c);  // p_inf of the wall forces
+  const WallForces wf = wall_pressure_forces(levels_[0]->g, levels_[0]->f, bp, xref, yref,
                                              case_wall_begin_[c], case_wall_begin_[c + 1]);
-  return to_coefficients(wf);
+  return to_coefficients(wf, bp.far.fs);
 }
 
-Coefficients FlowSolver::to_coefficients(const WallForces& wf) const {
-  const FreeStream& fs = opt_.bc.far.fs;
+void FlowSolver::set_case_freestreams(const std::vector<FarFieldParams>& far) {
+  if (cases_ == 1 || static_cast<int>(far.size()) != cases_)
+    throw std::logic_error("set_case_freestreams: one far field per case of a batch");
+  case_far_ = far;
+  upload_case_far();
+  set_freestream();
+}
+
+void FlowSolver::set_case_circulations_from_lift(const std::vector<Real>& cl,
+                                                 const std::vector<char>& on) {
+  if (case_far_.empty())
+    throw std::logic_error("set_case_circulations_from_lift: no case far fields");
+  for (int c = 0; c < cases_; ++c)
+    if (on[c]) case_far_[c].circulation = 0.5 * case_far_[c].fs.mach * opt_.chord * cl[c];
+  upload_case_far();
+}
+
+void FlowSolver::upload_case_far() {
+  auto& v = opt_.bc.far_block;
+  const int nb = levels_[0]->g.ext.nb, nbc = blocks_per_case();
+  if (v.extent_int(0) != nb) v = Kokkos::View<FarFieldParams*, MemSpace>("far_block", nb);
+  auto h = Kokkos::create_mirror_view(v);
+  for (int b = 0; b < nb; ++b) h(b) = case_far_[b / nbc];
+  Kokkos::deep_copy(v, h);
+  aux_current_ = false;
+}
+
+Coefficients FlowSolver::to_coefficients(const WallForces& wf, const FreeStream& fs) const {
   const Real q = fs.q() * opt_.chord;
   const Real ca = std::cos(fs.alpha), sa = std::sin(fs.alpha);
   Coefficients c;
@@ -441,7 +475,7 @@ Coefficients FlowSolver::coefficients() {
   update_auxiliary();
   const WallForces wf =
       wall_pressure_forces(levels_[0]->g, levels_[0]->f, opt_.bc, opt_.xref, opt_.yref);
-  Coefficients c = to_coefficients(wf);
+  Coefficients c = to_coefficients(wf, opt_.bc.far.fs);
   const FreeStream& fs = opt_.bc.far.fs;
   const Real q = fs.q() * opt_.chord;
   const Real ca = std::cos(fs.alpha), sa = std::sin(fs.alpha);

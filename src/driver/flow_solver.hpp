@@ -146,6 +146,17 @@ class FlowSolver {
   // Force and moment coefficients of case c about (xref, yref), as
   // coefficients() gives them in that case's own run.
   Coefficients case_coefficients(int c, Real xref, Real yref);
+  // Cases that differ in their free stream (Mach number, angle of attack; a
+  // steady sweep, driver/steady_batch.hpp): the far-field parameters of each
+  // case, its blocks set to its free stream. Without it every case has
+  // options().bc.far.
+  void set_case_freestreams(const std::vector<FarFieldParams>& far);
+  const FarFieldParams& case_far(int c) const {
+    return case_far_.empty() ? opt_.bc.far : case_far_[c];
+  }
+  // The far-field point vortex of each case from its lift, Gamma = 0.5 |u_inf| c C_l
+  // (set_circulation_from_lift of its own run); cases with on[c] == 0 keep theirs.
+  void set_case_circulations_from_lift(const std::vector<Real>& cl, const std::vector<char>& on);
   // Null on one rank; else how the grid is cut over the ranks.
   const Decomposition* decomposition() const { return decomp_.get(); }
   long cells() const;
@@ -284,8 +295,10 @@ class FlowSolver {
   int cases_ = 1;
   std::vector<ResidualNorms> case_norms_;
   std::vector<char> active_;
-  std::vector<int> case_wall_begin_;  // wall faces [begin[c], begin[c + 1]) of case c
-  Coefficients to_coefficients(const WallForces& wf) const;
+  std::vector<int> case_wall_begin_;      // wall faces [begin[c], begin[c + 1]) of case c
+  std::vector<FarFieldParams> case_far_;  // set_case_freestreams (empty: opt_.bc.far)
+  void upload_case_far();
+  Coefficients to_coefficients(const WallForces& wf, const FreeStream& fs) const;
 
   SolverOptions opt_;
   std::vector<std::unique_ptr<Level>> levels_;

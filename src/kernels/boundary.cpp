@@ -77,10 +77,13 @@ void outflow_state(const Geometry& g, const FaceList& f, const Field4& w,
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
-  const Real pb = bp.far.fs.p;
+  const Real pb0 = bp.far.fs.p;
+  const auto far_block = bp.far_block;
+  const bool per_block = far_block.extent(0) > 0;
   for_each_face_layer(
       "bc_outflow", f.n, KOKKOS_LAMBDA(int k, int l) {
         const int b = fb(k);
+        const Real pb = per_block ? far_block(b).fs.p : pb0;
         int gj, gi, cj, ci;
         ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
         interior_cell(fs(k), ft(k), 0, ni(b), nj(b), cj, ci);
@@ -131,10 +134,13 @@ void farfield_state(const Geometry& g, const FaceList& f, const FlowFields& ff,
   const FaceGeometry geo = g.faces();
   const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
   const Gas gas = bp.gas;
-  const FarFieldParams fp = bp.far;
+  const FarFieldParams fp0 = bp.far;
+  const auto far_block = bp.far_block;
+  const bool per_block = far_block.extent(0) > 0;
   for_each_index(
       "bc_farfield", f.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k), t = ft(k);
+        const FarFieldParams fp = per_block ? far_block(b) : fp0;
         Real nx, ny, fx, fy;
         face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
         int cj, ci;

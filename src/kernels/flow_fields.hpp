@@ -110,6 +110,10 @@ struct FarFieldParams {
 struct BoundaryParams {
   Gas gas;
   FarFieldParams far;
+  // A batch whose cases differ in their free stream or far-field vortex
+  // (driver/steady_batch.hpp): the far-field parameters of every block, read
+  // by the far-field and outflow kernels instead of `far`. Empty otherwise.
+  Kokkos::View<FarFieldParams*, MemSpace> far_block;
   bool linear_wall_pressure =
       true;  // wall pressure by linear extrapolation (else the first cell's)
   // Viscous flow: walls are no-slip and adiabatic (ghost velocity 2 u_wall - u,

@@ -168,4 +168,11 @@ void set_uniform(const Geometry& g, const Field4& w, const Cons& c) {
       KOKKOS_LAMBDA(int b, int j, int i) { store(w, b, j, i, c); });
 }
 
+void set_uniform(const Geometry& g, const Field4& w, const Cons& c, int b0, int b1) {
+  for_each_cell(
+      "set_uniform_state_blocks", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
+        if (b >= b0 && b < b1) store(w, b, j, i, c);
+      });
+}
+
 }  // namespace osprey

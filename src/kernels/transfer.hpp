@@ -49,5 +49,7 @@ void add_correction(const Geometry& g, const Field4& d, const Field4& w, const G
 
 // w = c in every cell, ghosts included.
 void set_uniform(const Geometry& g, const Field4& w, const Cons& c);
+// The same on the blocks [b0, b1) only (one case of a batch).
+void set_uniform(const Geometry& g, const Field4& w, const Cons& c, int b0, int b1);
 
 }  // namespace osprey

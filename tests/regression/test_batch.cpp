@@ -6,8 +6,15 @@
 // starts at the third step.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +22,8 @@
 #include "driver/batch_run.hpp"
 #include "driver/case_options.hpp"
 #include "driver/case_schema.hpp"
+#include "driver/commands.hpp"
+#include "driver/steady_batch.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
 #include "support/case_runner.hpp"
@@ -99,3 +108,71 @@ TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
 }
 
 }  // namespace
+
+// `osprey sweep --batch` (driver/steady_batch.hpp): steady quickstart cases at
+// three Mach numbers and two angles of attack, with the far-field point vortex
+// of each case following its own lift, as one batch equal their own runs bit
+// for bit: summary.json (forces, residual drop, iterations, work units), every
+// history row but its wall-clock column, and surface.csv. The cases converge
+// after different numbers of cycles (asserted), so the masking is exercised.
+TEST(Batch, SteadyCasesOfDifferentFreeStreamsEqualTheirOwnRunsBitForBit) {
+  namespace fs = std::filesystem;
+  const std::string base = std::string(OSPREY_SOURCE_DIR) + "/inputs/quickstart.toml";
+  const fs::path dir =
+      fs::temp_directory_path() / ("osprey_steady_batch_" + std::to_string(::getpid()));
+  const std::vector<std::pair<double, double>> flows = {
+      {0.5, 1.25}, {0.7, 1.25}, {0.8, 1.25}, {0.8, 0.0}};
+  std::vector<driver::SweepCaseRun> batch, alone;
+  for (size_t k = 0; k < flows.size(); ++k) {
+    std::vector<std::string> sets = {"run.max_iterations=200",
+                                     "run.residual_drop=7.0",
+                                     "output.plots=false",
+                                     "output.flow_file=false",
+                                     "flow.mach=" + std::to_string(flows[k].first),
+                                     "flow.alpha_deg=" + std::to_string(flows[k].second)};
+    batch.push_back({base, (dir / ("batch_" + std::to_string(k))).string(), sets});
+    alone.push_back({base, (dir / ("alone_" + std::to_string(k))).string(), sets});
+  }
+  ASSERT_FALSE(driver::steady_batch_key(batch[0]).empty());
+  for (const auto& c : batch)
+    ASSERT_EQ(driver::steady_batch_key(c), driver::steady_batch_key(batch[0]));
+  const std::vector<std::string> err = driver::run_steady_batch(batch, true);
+  for (const auto& e : err) ASSERT_TRUE(e.empty()) << e;
+  for (const auto& c : alone) ASSERT_EQ(driver::run_case_file(c.case_file, c.out, c.sets, true), 0);
+
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  // history.csv without its third column (wall_s).
+  auto history = [&](const fs::path& p) {
+    std::istringstream in(slurp(p));
+    std::string line, out;
+    while (std::getline(in, line)) {
+      const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+      out += line.substr(0, b) + line.substr(c) + "\n";
+    }
+    return out;
+  };
+  std::vector<long> iterations;
+  for (size_t k = 0; k < flows.size(); ++k) {
+    const fs::path a = alone[k].out, b = batch[k].out;
+    const auto ja = nlohmann::json::parse(slurp(a / "summary.json"));
+    const auto jb = nlohmann::json::parse(slurp(b / "summary.json"));
+    for (const char* key : {"cl", "cd", "cm", "residual_drop", "work_units", "rate_per_cycle"})
+      EXPECT_TRUE(same_bits(ja[key].get<double>(), jb[key].get<double>()))
+          << "case " << k << " " << key << ": " << ja[key] << " vs " << jb[key];
+    EXPECT_EQ(ja["iterations"], jb["iterations"]) << "case " << k;
+    EXPECT_EQ(jb["status"], "completed");
+    iterations.push_back(ja["iterations"].get<long>());
+    EXPECT_EQ(history(a / "history.csv"), history(b / "history.csv")) << "case " << k;
+    EXPECT_EQ(slurp(a / "surface.csv"), slurp(b / "surface.csv")) << "case " << k;
+    EXPECT_EQ(slurp(a / "case.toml"), slurp(b / "case.toml")) << "case " << k;
+  }
+  std::sort(iterations.begin(), iterations.end());
+  EXPECT_NE(iterations.front(), iterations.back()) << "the cases should stop at different cycles";
+  EXPECT_LT(iterations.back(), 200) << "every case should converge before the limit";
+  fs::remove_all(dir);
+}
