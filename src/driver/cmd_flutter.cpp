@@ -23,6 +23,7 @@
 #include "core/error.hpp"
 #include "driver/cfd_aero_model.hpp"
 #include "driver/commands.hpp"
+#include "driver/ensemble.hpp"
 #include "driver/environment.hpp"
 #include "driver/flutter_classes.hpp"
 #include "driver/interrupt.hpp"
@@ -383,6 +384,8 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
                        {"file", p.string()},
                        {"source", "rom.models"}});
   }
+  // Writes a model's files (the root of the ranks that identified it) and
+  // returns its entry of summary.json.
   auto record_model = [&](const st::RomIdentification& r, const std::string& dir,
                           const std::string& from) {
     par::root_only([&] {
@@ -391,7 +394,12 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
       write_record_csv(dir + "/identification.csv", r.identification, r.identification_model);
       write_record_csv(dir + "/validation.csv", r.validation, r.validation_model);
     });
-    jmodels.push_back(
+    if (par::root())
+      std::cout << "ROM (" << from << ", M " << r.id.rom.mach << "): order " << r.id.rom.order()
+                << ", fit error C_l " << r.id.fit_error(0) << " C_m " << r.id.fit_error(1)
+                << ", validation C_l " << r.validation_error(0) << " C_m " << r.validation_error(1)
+                << std::endl;
+    return json(
         {{"mach", r.id.rom.mach},
          {"order", r.id.rom.order()},
          {"file", dir + "/rom.json"},
@@ -401,26 +409,30 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
           {json_number(r.validation_error(0)), json_number(r.validation_error(1))}},
          {"linearity_difference",
           {json_number(r.linearity_difference(0)), json_number(r.linearity_difference(1))}}});
-    if (root)
-      std::cout << "ROM (" << from << ", M " << r.id.rom.mach << "): order " << r.id.rom.order()
-                << ", fit error C_l " << r.id.fit_error(0) << " C_m " << r.id.fit_error(1)
-                << ", validation C_l " << r.validation_error(0) << " C_m " << r.validation_error(1)
-                << std::endl;
   };
   if (source == "analytic") {
     if (models.empty()) {
       // Incompressible: one model (Mach 0) serves every Mach number.
       const st::RomIdentification r =
           st::identify_thin_airfoil(sp.a, st::thin_airfoil_from_config(cfg), ro);
-      record_model(r, out + "/rom/analytic", "analytic");
+      jmodels.push_back(record_model(r, out + "/rom/analytic", "analytic"));
       models.push_back(r.id.rom);
     }
   } else {
     const std::vector<CaseOverride> over = case_overrides(cfg, o.case_sets);
-    for (double mach : machs) {
-      if (std::any_of(models.begin(), models.end(),
-                      [&](const st::StateSpaceRom& m) { return std::abs(m.mach - mach) <= 1e-9; }))
-        continue;
+    std::vector<double> todo;
+    for (double mach : machs)
+      if (std::none_of(models.begin(), models.end(),
+                       [&](const st::StateSpaceRom& m) { return std::abs(m.mach - mach) <= 1e-9; }))
+        todo.push_back(mach);
+    // The Mach numbers go to groups of flutter.group_size ranks, each model
+    // identified on its group's ranks; every rank then has all the models
+    // (their rom.json texts gathered), in the order of flutter.mach.
+    Ensemble ens(static_cast<int>(cfg.integer("flutter.group_size")));
+    json mine = json::array();
+    for (long k = ens.next(); k < static_cast<long>(todo.size()); k = ens.next()) {
+      const double mach = todo[k];
+      const Ensemble::OnGroup on(ens);
       std::vector<std::string> sets;
       for (const CaseOverride& c : over)
         if (c.applies_at(mach)) sets.push_back(c.set);
@@ -430,10 +442,22 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
       sets.push_back(a);
       char dir[64];
       std::snprintf(dir, sizeof dir, "/rom/m%.4f", mach);
+      const std::string from = "cfd:" + cfg.file("flutter.case");
       const st::RomIdentification r =
-          identify_cfd(cfg.file("flutter.case"), sets, mach, ro, out + dir, !root);
-      record_model(r, out + dir, "cfd:" + cfg.file("flutter.case"));
-      models.push_back(r.id.rom);
+          identify_cfd(cfg.file("flutter.case"), sets, mach, ro, out + dir, !par::root());
+      const json entry = record_model(r, out + dir, from);
+      if (ens.group_root())
+        mine.push_back({{"index", k}, {"rom", rom_json_text(r, ro, from)}, {"entry", entry}});
+    }
+    std::vector<std::pair<long, json>> got;
+    for (const std::string& part : ens.all_gather(mine.dump()))
+      for (const json& m : json::parse(part)) got.emplace_back(m.at("index").get<long>(), m);
+    std::sort(got.begin(), got.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [k, m] : got) {
+      models.push_back(parse_rom_json(m.at("rom").get<std::string>(),
+                                      "the model of M " + std::to_string(todo[k])));
+      jmodels.push_back(m.at("entry"));
     }
   }
   st::RomAeroModel model(sp, models, ro.band_factor);

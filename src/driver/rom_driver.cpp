@@ -216,6 +216,11 @@ st::RomIdentification identify_cfd(const std::string& case_file,
 
 void write_rom_json(const std::string& path, const st::RomIdentification& r,
                     const st::RomOptions& o, const std::string& source) {
+  write_file_atomic(path, rom_json_text(r, o, source));
+}
+
+std::string rom_json_text(const st::RomIdentification& r, const st::RomOptions& o,
+                          const std::string& source) {
   const st::StateSpaceRom& m = r.id.rom;
   json poles = json::array();
   for (const auto& z : m.poles()) {
@@ -268,13 +273,17 @@ void write_rom_json(const std::string& path, const st::RomIdentification& r,
                  {"h_over_b", o.h_over_b},
                  {"length", o.length},
                  {"steps_per_period", o.steps_per_period}};
-  write_file_atomic(path, j.dump(1) + "\n");
+  return j.dump(1) + "\n";
 }
 
 st::StateSpaceRom read_rom_json(const std::string& path) {
+  return parse_rom_json(read_file_bytes(path), path);
+}
+
+st::StateSpaceRom parse_rom_json(const std::string& text, const std::string& path) {
   json j;
   try {
-    j = json::parse(read_file_bytes(path));
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(path + ": not a JSON file (" + std::string(e.what()) + ")");
   }

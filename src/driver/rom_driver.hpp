@@ -54,6 +54,11 @@ structure::RomIdentification identify_cfd(const std::string& case_file,
 void write_rom_json(const std::string& path, const structure::RomIdentification& r,
                     const structure::RomOptions& o, const std::string& source);
 structure::StateSpaceRom read_rom_json(const std::string& path);
+// The same from the text of such a file (`path` names it in messages).
+structure::StateSpaceRom parse_rom_json(const std::string& text, const std::string& path);
+// The text write_rom_json writes.
+std::string rom_json_text(const structure::RomIdentification& r, const structure::RomOptions& o,
+                          const std::string& source);
 
 // CSV of a record beside the model's outputs: s, h_over_b, alpha_deg, dcl, dcm, dcl_model,
 // dcm_model.

@@ -238,6 +238,27 @@ TEST(FlutterBoundary, BatchesOnTwoRanksEqualTheSerialRuns) {
       << slurp(bad.string() + ".log");
 }
 
+// flutter.aero = "rom" with models identified from the CFD: on two ranks the
+// two Mach numbers go to two groups of one rank, each identifying its model;
+// the models (rom.json), the traced roots and the boundary equal the serial
+// search's, and every rank has every model.
+TEST(FlutterBoundary, RomIdentificationOnTwoGroupsEqualsTheSerialOne) {
+  const fs::path one = scratch("flutter_rom1"), two = scratch("flutter_rom2");
+  const std::string args = "flutter-boundary " + kDir +
+                           "small_flutter.toml --set flutter.aero=rom --set rom.source=cfd "
+                           "--set rom.length=60 --set rom.validation_length=101 --set "
+                           "rom.steps_per_period=8 --set rom.n_sweep=41 -o ";
+  ASSERT_EQ(mpirun(1, args + one.string(), one.string() + ".log"), 0)
+      << slurp(one.string() + ".log");
+  ASSERT_EQ(mpirun(2, args + two.string(), two.string() + ".log"), 0)
+      << slurp(two.string() + ".log");
+  for (const char* f :
+       {"boundary.csv", "modes.csv", "rom/m0.6000/rom.json", "rom/m0.7000/rom.json",
+        "rom/m0.6000/identification/response.csv", "rom/m0.7000/validation/response.csv"})
+    EXPECT_EQ(slurp(one / f), slurp(two / f)) << f;
+  EXPECT_FALSE(slurp(two / "boundary.csv").empty());
+}
+
 // The boundary file's case overrides: flutter.mach_case_set applies at its
 // Mach number only, after flutter.periods and before the command line's
 // --case-set; a wrong entry stops the search before any run, naming the key.
