@@ -259,6 +259,7 @@ std::string rom_json_text(const st::RomIdentification& r, const st::RomOptions& 
   j["numerical_rank"] = r.id.numerical_rank;
   j["regression_condition"] = json_number(r.id.regression_condition);
   j["regression_residual"] = json_number(r.id.regression_residual);
+  j["regularization"] = r.id.regularization;
   j["hankel_singular_values"] = r.id.hankel_singular_values;
   j["order_tolerance"] = o.order_tolerance;
   j["order_candidates"] = cand;

@@ -43,6 +43,16 @@ std::string inadmissible(const StateSpaceRom& r, double band) {
   return "";
 }
 
+// The Markov parameters of the observer gains `theta` (q x npar, from the
+// least squares of regressor phi with its SVD `ls`), the ERA and the order
+// criterion; `regularization` is recorded (0: plain least squares).
+IdentificationResult okid_era_from(const Eigen::BDCSVD<Eigen::MatrixXd>& ls,
+                                   const Eigen::MatrixXd& theta, double regularization,
+                                   const Eigen::MatrixXd& phi, const Eigen::MatrixXd& us,
+                                   const Eigen::MatrixXd& ys, const Eigen::Vector2d& su,
+                                   const Eigen::Vector2d& sy, const IdentificationRecord& rec,
+                                   int p, const OkidEraOptions& o);
+
 }  // namespace
 
 std::vector<std::complex<double>> StateSpaceRom::poles() const {
@@ -131,9 +141,55 @@ IdentificationResult identify_okid_era(const IdentificationRecord& rec, const Ok
     }
   }
   Eigen::BDCSVD<Eigen::MatrixXd> ls(phi, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::MatrixXd theta = ls.solve(ys.transpose()).transpose();  // q x npar
+  try {
+    return okid_era_from(ls, ls.solve(ys.transpose()).transpose(), 0.0, phi, us, ys, su, sy, rec, p,
+                         o);
+  } catch (const InputError& plain) {
+    // Outputs that move almost in proportion (C_m ~ -0.9 C_l when the load
+    // acts at a fixed point, as with the shocks near the trailing edge at
+    // M 0.95) make the regressor nearly singular: the minimum-norm least
+    // squares then gives large, cancelling observer gains Q_i whose recursion
+    // for the system Markov parameters grows without bound. Tikhonov
+    // regularisation, theta = V S (S^2 + lambda^2)^-1 U^T y, bounds the gains;
+    // of the lambdas (relative to the largest singular value) whose model is
+    // admissible, the one with the smallest fit error of the identification
+    // record is taken (never the validation record, which stays independent).
+    const Eigen::VectorXd sv = ls.singularValues();
+    const Eigen::MatrixXd uty = ls.matrixU().transpose() * ys.transpose();
+    IdentificationResult best;
+    bool found = false;
+    for (double rel : {1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3}) {
+      const double lam = rel * sv(0);
+      const Eigen::VectorXd f =
+          sv.array() / (sv.array().square() + lam * lam);  // filter factors / s
+      const Eigen::MatrixXd theta = (ls.matrixV() * f.asDiagonal() * uty).transpose();
+      try {
+        IdentificationResult r = okid_era_from(ls, theta, rel, phi, us, ys, su, sy, rec, p, o);
+        if (!found || r.fit_error.mean() < best.fit_error.mean()) best = std::move(r);
+        found = true;
+      } catch (const InputError&) {
+      }
+    }
+    if (!found)
+      throw InputError(std::string(plain.what()) +
+                       "; regularised least squares (lambda 1e-9 to 1e-3 of the largest singular "
+                       "value) gave no admissible model either");
+    return best;
+  }
+}
+
+namespace {
+
+IdentificationResult okid_era_from(const Eigen::BDCSVD<Eigen::MatrixXd>& ls,
+                                   const Eigen::MatrixXd& theta, double regularization,
+                                   const Eigen::MatrixXd& phi, const Eigen::MatrixXd& us,
+                                   const Eigen::MatrixXd& ys, const Eigen::Vector2d& su,
+                                   const Eigen::Vector2d& sy, const IdentificationRecord& rec,
+                                   int p, const OkidEraOptions& o) {
+  const int m = kIn, q = kOut;
   IdentificationResult res;
   res.observer_order = p;
+  res.regularization = regularization;
   const Eigen::VectorXd lsv = ls.singularValues();
   // Condition over the singular values the solve uses (the regressor is rank
   // deficient by design when p q exceeds the system's order).
@@ -214,6 +270,8 @@ IdentificationResult identify_okid_era(const IdentificationRecord& rec, const Ok
   res.fit_error = relative_error(rec.y, simulate(r, rec.u));
   return res;
 }
+
+}  // namespace
 
 // ---------------------------------------------------------------- design
 

@@ -85,6 +85,9 @@ struct IdentificationResult {
   int observer_order = 0, markov_blocks = 0, numerical_rank = 0;
   double regression_condition = 0.0;  // of the scaled OKID regressor
   double regression_residual = 0.0;   // relative residual of the OKID least squares
+  // Tikhonov lambda of the least squares relative to its largest singular
+  // value: 0 unless the plain least squares gave no admissible model.
+  double regularization = 0.0;
   std::vector<double> hankel_singular_values;
   std::vector<OrderCandidate> candidates;
   Eigen::Vector2d fit_error = Eigen::Vector2d::Zero();  // per output, identification record

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "structure/excitation.hpp"
 #include "structure/flutter.hpp"
+#include "structure/response.hpp"
 #include "structure/rom.hpp"
 #include "structure/rom_flutter.hpp"
 #include "structure/thin_airfoil.hpp"
@@ -246,4 +247,42 @@ TEST(RomFlutter, TracedModeOneCrossesWhereTheExactSystemFlutters) {
   EXPECT_LE(x[0].vf_lo, kExact);
   EXPECT_GE(x[0].vf_hi, kExact);
   EXPECT_NEAR(x[0].vf_hi - x[0].vf_lo, 0.05, 1e-12);
+}
+
+// The fully turbulent M 0.95 records (tests/structure/data/README.md): C_m
+// moves with -0.9 C_l (correlation 0.999), the regressor is nearly singular
+// and the plain least squares' observer gains give system Markov parameters
+// that grow without bound (no admissible order: the identification failed).
+// The regularised least squares gives an admissible model that reproduces the
+// identification record to the inner iterations' error (0.04 % measured; the
+// test allows 0.5 %) and predicts the independent pulse record to 0.3 %
+// (allowed: 1 %).
+TEST(OkidEra, NearlyProportionalOutputsNeedTheRegularisedLeastSquares) {
+  auto record = [](const char* name) {
+    const ResponseSeries r =
+        read_response_csv(std::string(OSPREY_SOURCE_DIR) + "/tests/structure/data/" + name);
+    IdentificationRecord rec;
+    const long n = static_cast<long>(r.size());
+    rec.ds = 2.0 * M_PI / (0.5 * 16);  // rom.kmax 0.5, rom.steps_per_period 16
+    rec.u.resize(2, n);
+    rec.y.resize(2, n);
+    for (long k = 0; k < n; ++k) {
+      rec.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
+      rec.y.col(k) << r.cl[k] - r.cl[0], r.cm[k] - r.cm[0];
+    }
+    return rec;
+  };
+  const IdentificationRecord id = record("rom_sa_m095_identification.csv");
+  const IdentificationRecord val = record("rom_sa_m095_validation.csv");
+  Eigen::Matrix2Xd y = id.y;
+  const double corr =
+      (y.row(0).array() * y.row(1).array()).sum() / y.row(0).norm() / y.row(1).norm();
+  EXPECT_LT(corr, -0.99);
+  RomOptions o;  // the design of the runs: k_max 0.5, 16 steps per period
+  const IdentificationResult r = identify_okid_era(id, o.okid_era());
+  EXPECT_GT(r.regularization, 0.0);
+  EXPECT_LT(r.fit_error.maxCoeff(), 5e-3);
+  for (const auto& z : r.rom.poles()) EXPECT_LT(std::abs(z), 1.0);
+  const Eigen::VectorXd ev = relative_error(val.y, simulate(r.rom, val.u));
+  EXPECT_LT(ev.maxCoeff(), 1e-2) << ev.transpose();
 }
