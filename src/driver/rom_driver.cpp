@@ -63,7 +63,7 @@ std::optional<CfdRecord> finished_run(const std::string& dir, const std::string&
   if (!r.has_loads) throw InputError(dir + "/response.csv: no cl/cm columns (not a ROM run's)");
   CfdRecord out;
   if (r.size() < 3) throw InputError(dir + "/response.csv: fewer than 3 samples");
-  out.record = record_from_response(r, ustar * (r.tau[1] - r.tau[0]));
+  out.record = st::record_from_response(r, ustar * (r.tau[1] - r.tau[0]));
   out.cl0 = r.cl[0];
   out.cm0 = r.cm[0];
   // steps.csv: one line per real step; its 'converged' column says whether the
@@ -89,19 +89,6 @@ std::optional<CfdRecord> finished_run(const std::string& dir, const std::string&
 }
 
 }  // namespace
-
-st::IdentificationRecord record_from_response(const st::ResponseSeries& r, double ds) {
-  st::IdentificationRecord rec;
-  const long n = static_cast<long>(r.size());
-  rec.ds = ds;
-  rec.u.resize(2, n);
-  rec.y.resize(2, n);
-  for (long k = 0; k < n; ++k) {
-    rec.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
-    rec.y.col(k) << r.cl[k] - r.cl[0], r.cm[k] - r.cm[0];
-  }
-  return rec;
-}
 
 const Schema& identify_schema() {
   // A Config refers to its schema: one that outlives every run's.
@@ -172,7 +159,7 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
   }
   const st::ResponseSeries& r = run.response();
   CfdRecord out;
-  out.record = record_from_response(r, ustar * run.dtau());
+  out.record = st::record_from_response(r, ustar * run.dtau());
   out.cl0 = r.cl[0];
   out.cm0 = r.cm[0];
   out.steps = run.steps_done();

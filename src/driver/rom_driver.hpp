@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "structure/response.hpp"
 #include "structure/rom.hpp"
 #include "structure/rom_flutter.hpp"
 
@@ -20,10 +19,6 @@ namespace osprey::driver {
 
 // The options of `osprey identify`: a case file's (those of `osprey run`) and [rom].
 const Schema& identify_schema();
-
-// The (h/b, alpha) -> (C_l, C_m) record of a response series, loads relative to
-// the first sample, at step ds in s = U t / b.
-structure::IdentificationRecord record_from_response(const structure::ResponseSeries& r, double ds);
 
 // One prescribed-excitation CFD run of `case_file` at `mach` (with `sets`, the
 // caller's overrides, applied first), its record in the ROM's units: u = (h/b,

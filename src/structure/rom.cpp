@@ -96,6 +96,19 @@ Eigen::VectorXd relative_error(const Eigen::MatrixXd& y, const Eigen::MatrixXd& 
   return e;
 }
 
+IdentificationRecord record_from_response(const ResponseSeries& r, double ds) {
+  IdentificationRecord rec;
+  const long n = static_cast<long>(r.size());
+  rec.ds = ds;
+  rec.u.resize(2, n);
+  rec.y.resize(2, n);
+  for (long k = 0; k < n; ++k) {
+    rec.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
+    rec.y.col(k) << r.cl[k] - r.cl[0], r.cm[k] - r.cm[0];
+  }
+  return rec;
+}
+
 IdentificationResult identify_okid_era(const IdentificationRecord& rec, const OkidEraOptions& o) {
   const long n_s = rec.size();
   if (rec.u.rows() != kIn || rec.y.rows() != kOut || rec.y.cols() != n_s)

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "structure/response.hpp"
 #include "structure/structural_model.hpp"
 #include "structure/thin_airfoil.hpp"
 
@@ -92,6 +93,10 @@ struct IdentificationResult {
   std::vector<OrderCandidate> candidates;
   Eigen::Vector2d fit_error = Eigen::Vector2d::Zero();  // per output, identification record
 };
+
+// The (h/b, alpha [rad]) -> (C_l, C_m) record of a response series, the loads
+// relative to its first sample, at step ds in s = U t / b.
+IdentificationRecord record_from_response(const ResponseSeries& r, double ds);
 
 // Identifies a model from one record (InputError when the record is too short
 // for the requested observer order, or no order is admissible).

@@ -27,6 +27,7 @@
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
 #include "support/case_runner.hpp"
+#include "support/run_files.hpp"
 
 namespace {
 using namespace osprey;
@@ -140,22 +141,8 @@ TEST(Batch, SteadyCasesOfDifferentFreeStreamsEqualTheirOwnRunsBitForBit) {
   for (const auto& e : err) ASSERT_TRUE(e.empty()) << e;
   for (const auto& c : alone) ASSERT_EQ(driver::run_case_file(c.case_file, c.out, c.sets, true), 0);
 
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  // history.csv without its third column (wall_s).
-  auto history = [&](const fs::path& p) {
-    std::istringstream in(slurp(p));
-    std::string line, out;
-    while (std::getline(in, line)) {
-      const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-      out += line.substr(0, b) + line.substr(c) + "\n";
-    }
-    return out;
-  };
+  using osprey::test::history_without_wall;
+  using osprey::test::slurp;
   std::vector<long> iterations;
   for (size_t k = 0; k < flows.size(); ++k) {
     const fs::path a = alone[k].out, b = batch[k].out;
@@ -167,7 +154,8 @@ TEST(Batch, SteadyCasesOfDifferentFreeStreamsEqualTheirOwnRunsBitForBit) {
     EXPECT_EQ(ja["iterations"], jb["iterations"]) << "case " << k;
     EXPECT_EQ(jb["status"], "completed");
     iterations.push_back(ja["iterations"].get<long>());
-    EXPECT_EQ(history(a / "history.csv"), history(b / "history.csv")) << "case " << k;
+    EXPECT_EQ(history_without_wall(a / "history.csv"), history_without_wall(b / "history.csv"))
+        << "case " << k;
     EXPECT_EQ(slurp(a / "surface.csv"), slurp(b / "surface.csv")) << "case " << k;
     EXPECT_EQ(slurp(a / "case.toml"), slurp(b / "case.toml")) << "case " << k;
   }

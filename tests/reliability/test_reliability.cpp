@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/run_files.hpp"
 #include "io/flow_file.hpp"
 
 namespace fs = std::filesystem;
@@ -45,12 +46,8 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using osprey::test::history_without_wall;
+using osprey::test::slurp;
 
 nlohmann::json summary(const fs::path& dir) {
   return nlohmann::json::parse(slurp(dir / "summary.json"));
@@ -116,17 +113,6 @@ int interrupt(const std::string& args, const fs::path& log, int sig, double t_re
   std::this_thread::sleep_for(std::chrono::duration<double>(delay));
   ::kill(pid, sig);
   return wait_for(pid);
-}
-
-// history.csv without its wall-clock column (the third).
-std::string history_without_wall(const fs::path& p) {
-  std::istringstream in(slurp(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    out += line.substr(0, b) + line.substr(c) + "\n";
-  }
-  return out;
 }
 
 bool has_temporaries(const fs::path& dir) {

@@ -259,18 +259,10 @@ TEST(RomFlutter, TracedModeOneCrossesWhereTheExactSystemFlutters) {
 // (allowed: 1 %).
 TEST(OkidEra, NearlyProportionalOutputsNeedTheRegularisedLeastSquares) {
   auto record = [](const char* name) {
-    const ResponseSeries r =
-        read_response_csv(std::string(OSPREY_SOURCE_DIR) + "/tests/structure/data/" + name);
-    IdentificationRecord rec;
-    const long n = static_cast<long>(r.size());
-    rec.ds = 2.0 * M_PI / (0.5 * 16);  // rom.kmax 0.5, rom.steps_per_period 16
-    rec.u.resize(2, n);
-    rec.y.resize(2, n);
-    for (long k = 0; k < n; ++k) {
-      rec.u.col(k) << r.h_over_b[k], r.alpha_deg[k] * M_PI / 180.0;
-      rec.y.col(k) << r.cl[k] - r.cl[0], r.cm[k] - r.cm[0];
-    }
-    return rec;
+    // rom.kmax 0.5, rom.steps_per_period 16: ds = 2 pi / 8
+    return record_from_response(
+        read_response_csv(std::string(OSPREY_SOURCE_DIR) + "/tests/structure/data/" + name),
+        2.0 * M_PI / (0.5 * 16));
   };
   const IdentificationRecord id = record("rom_sa_m095_identification.csv");
   const IdentificationRecord val = record("rom_sa_m095_validation.csv");
