@@ -424,6 +424,20 @@ void FlowSolver::set_active_cases(const std::vector<char>& on) {
 Coefficients FlowSolver::case_coefficients(int c, Real xref, Real yref) {
   prof::Scope t("coefficients");
   update_auxiliary();
+  return case_wall_coefficients(c, xref, yref);
+}
+
+std::vector<Coefficients> FlowSolver::case_coefficients(const std::vector<char>& which, Real xref,
+                                                        Real yref) {
+  prof::Scope t("coefficients");
+  update_auxiliary();  // one boundary fill and pressure update for all the cases
+  std::vector<Coefficients> out(cases_);
+  for (int c = 0; c < cases_; ++c)
+    if (which[c]) out[c] = case_wall_coefficients(c, xref, yref);
+  return out;
+}
+
+Coefficients FlowSolver::case_wall_coefficients(int c, Real xref, Real yref) const {
   BoundaryParams bp = opt_.bc;
   bp.far = case_far(c);  // p_inf of the wall forces
   const WallForces wf = wall_pressure_forces(levels_[0]->g, levels_[0]->f, bp, xref, yref,

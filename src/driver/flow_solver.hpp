@@ -146,6 +146,9 @@ class FlowSolver {
   // Force and moment coefficients of case c about (xref, yref), as
   // coefficients() gives them in that case's own run.
   Coefficients case_coefficients(int c, Real xref, Real yref);
+  // The same for every case c with which[c] != 0 (the others: zero), with one
+  // update of the boundaries and pressure for all.
+  std::vector<Coefficients> case_coefficients(const std::vector<char>& which, Real xref, Real yref);
   // Cases that differ in their free stream (Mach number, angle of attack; a
   // steady sweep, driver/steady_batch.hpp): the far-field parameters of each
   // case, its blocks set to its free stream. Without it every case has
@@ -298,6 +301,8 @@ class FlowSolver {
   std::vector<int> case_wall_begin_;      // wall faces [begin[c], begin[c + 1]) of case c
   std::vector<FarFieldParams> case_far_;  // set_case_freestreams (empty: opt_.bc.far)
   void upload_case_far();
+  // Case c's coefficients from the current pressure (after update_auxiliary).
+  Coefficients case_wall_coefficients(int c, Real xref, Real yref) const;
   Coefficients to_coefficients(const WallForces& wf, const FreeStream& fs) const;
 
   SolverOptions opt_;

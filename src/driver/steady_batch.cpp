@@ -57,34 +57,42 @@ void batch_iterations(std::vector<SteadyCase>& cs) {
     const StateFault bad = solver.check_state();
     if (bad.found) throw DivergenceError("iteration " + std::to_string(it) + ": " + bad.describe());
     const std::vector<ResidualNorms>& norms = solver.case_norms();
-    std::vector<char> next = on;
+    // SteadyIterator::next and the loop of `osprey run`, per running case:
+    // the drop, the stop test, and whether the coefficients are needed (the
+    // vortex every cycle, else the history rows), then those in one pass.
+    std::vector<char> done(n, 0), row(n, 0), need(n, 0);
     for (int c = 0; c < n; ++c) {
       if (!on[c]) continue;
       SteadyCase& s = cs[c];
-      const ResidualNorms& nc = norms[c];
-      if (!std::isfinite(nc.rms[0]))
+      if (!std::isfinite(norms[c].rms[0]))
         throw DivergenceError("iteration " + std::to_string(it) + ": the residual is not finite");
-      // SteadyIterator::next and the loop of `osprey run`, per case.
       s.it = it;
-      if (r0[c] <= 0) r0[c] = nc.rms[0];
-      s.drop = std::log10(r0[c] / nc.rms[0]);
-      const bool done = s.drop >= rc.target_drop || it == rc.max_iterations;
-      const bool row = it % rc.history_interval == 0 || done;
-      if (opt.bc.far.vortex || row) s.co = solver.case_coefficients(c, opt.xref, opt.yref);
-      cl[c] = s.co.cl;
-      if (row)
+      if (r0[c] <= 0) r0[c] = norms[c].rms[0];
+      s.drop = std::log10(r0[c] / norms[c].rms[0]);
+      done[c] = s.drop >= rc.target_drop || it == rc.max_iterations;
+      row[c] = it % rc.history_interval == 0 || done[c];
+      need[c] = opt.bc.far.vortex || row[c];
+    }
+    if (std::find(need.begin(), need.end(), 1) != need.end()) {
+      const std::vector<Coefficients> co = solver.case_coefficients(need, opt.xref, opt.yref);
+      for (int c = 0; c < n; ++c)
+        if (need[c]) cs[c].co = co[c];
+    }
+    for (int c = 0; c < n; ++c) {
+      if (!on[c]) continue;
+      cl[c] = cs[c].co.cl;
+      if (row[c])
         append_history_row(
-            s, solver,
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - s.t0).count(), nc);
-      if (done) {
-        next[c] = 0;
-        work[c] = solver.work_units();
-      }
+            cs[c], solver,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - cs[c].t0).count(),
+            norms[c]);
+      if (done[c]) work[c] = solver.work_units();
     }
     // The circulation follows the lift after every cycle of a running case
     // (also its last, as in its own run).
     if (opt.bc.far.vortex) solver.set_case_circulations_from_lift(cl, on);
-    on = next;
+    for (int c = 0; c < n; ++c)
+      if (done[c]) on[c] = 0;
     solver.set_active_cases(on);
     if (const int sig = stop_signal(false))
       throw Interrupted(sig, signal_name(sig) + " in a batch of " + std::to_string(n) +
