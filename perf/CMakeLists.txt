@@ -9,3 +9,6 @@ endif()
 # Batched ensembles against one run after another (perf/batch_bench.sh).
 add_executable(bench_batch bench_batch.cpp)
 target_link_libraries(bench_batch PRIVATE osprey_driver osprey_build_flags)
+# Cost of one launch (the serial-launch thresholds of kernels/kokkos_types.hpp).
+add_executable(bench_launch bench_launch.cpp)
+target_link_libraries(bench_launch PRIVATE osprey_kernels osprey_build_flags)

@@ -7,6 +7,7 @@
 // free-stream back pressure where the outflow is subsonic); connections copy
 // the donor's interior cells; corners are extrapolated.
 #include <algorithm>
+#include <type_traits>
 
 #include "kernels/flow_fields.hpp"
 #include "kernels/halo.hpp"
@@ -14,86 +15,97 @@
 namespace osprey {
 namespace {
 
+// Each boundary type is a point functor over its faces: (k, l) fills ghost
+// layer l of face k of the type's face list (the far field all layers of face
+// k at once: one characteristic state per face). The types write disjoint
+// ghost cells and read interior cells only, so one launch fills them all
+// (fill_faces): a fork-join per type would cost more than its work on the
+// coarse levels and in batches (perf/README.md, "Launch thresholds").
+struct FaceIndex {
+  IntView1 fb, fs, ft, ni, nj;
+  FaceIndex() = default;
+  FaceIndex(const Geometry& g, const FaceList& f)
+      : fb(f.block), fs(f.side), ft(f.t), ni(g.ext.ni), nj(g.ext.nj) {}
+};
+
 // Mirror images across slip walls and symmetry planes: density, pressure and
 // tangential relative velocity kept, normal relative velocity reversed.
-void mirror_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
-  if (f.n == 0) return;
-  const FaceGeometry geo = g.faces();
-  const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  for_each_face_layer(
-      "bc_wall_mirror", f.n, KOKKOS_LAMBDA(int k, int l) {
-        const int b = fb(k), sd = fs(k), t = ft(k);
-        int gj, gi, cj, ci;
-        ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
-        interior_cell(sd, t, l, ni(b), nj(b), cj, ci);
-        Real nx, ny, fx, fy;
-        face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
-        const Real r = w(b, 0, cj, ci);
-        const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
-        // Wall velocity: the grid velocity of the first interior cell (rigid motion).
-        const Real uw = ug(b, 0, cj, ci), vw = ug(b, 1, cj, ci);
-        const Real vn = (u - uw) * nx + (v - vw) * ny;
-        const Real ug_ = u - 2.0 * vn * nx, vg_ = v - 2.0 * vn * ny;
-        w(b, 0, gj, gi) = r;
-        w(b, 1, gj, gi) = r * ug_;
-        w(b, 2, gj, gi) = r * vg_;
-        // Same pressure and density: kinetic energy changes with the velocity.
-        w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ug_ * ug_ + vg_ * vg_) - (u * u + v * v));
-      });
-}
+struct MirrorBc {
+  FaceIndex x;
+  FaceGeometry geo;
+  Field4 w, ug;
+  KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
+    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
+    const int ni = x.ni(b), nj = x.nj(b);
+    int gj, gi, cj, ci;
+    ghost_cell(sd, t, l, ni, nj, gj, gi);
+    interior_cell(sd, t, l, ni, nj, cj, ci);
+    Real nx, ny, fx, fy;
+    face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+    const Real r = w(b, 0, cj, ci);
+    const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
+    // Wall velocity: the grid velocity of the first interior cell (rigid motion).
+    const Real uw = ug(b, 0, cj, ci), vw = ug(b, 1, cj, ci);
+    const Real vn = (u - uw) * nx + (v - vw) * ny;
+    const Real ug_ = u - 2.0 * vn * nx, vg_ = v - 2.0 * vn * ny;
+    w(b, 0, gj, gi) = r;
+    w(b, 1, gj, gi) = r * ug_;
+    w(b, 2, gj, gi) = r * vg_;
+    // Same pressure and density: kinetic energy changes with the velocity.
+    w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ug_ * ug_ + vg_ * vg_) - (u * u + v * v));
+  }
+};
 
 // Adiabatic no-slip walls (viscous flow): the ghost velocity mirrors the
 // interior velocity about the wall velocity, u_g = 2 u_w - u, so the face
 // value is u_w; density and pressure are kept, so the temperature is too
 // (zero normal temperature gradient).
-void no_slip_state(const Geometry& g, const FaceList& f, const Field4& w, const Field4& ug) {
-  if (f.n == 0) return;
-  const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  for_each_face_layer(
-      "bc_wall_no_slip", f.n, KOKKOS_LAMBDA(int k, int l) {
-        const int b = fb(k), sd = fs(k), t = ft(k);
-        int gj, gi, cj, ci, c0j, c0i;
-        ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
-        interior_cell(sd, t, l, ni(b), nj(b), cj, ci);
-        interior_cell(sd, t, 0, ni(b), nj(b), c0j, c0i);
-        const Real r = w(b, 0, cj, ci);
-        const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
-        // Wall velocity: the grid velocity of the first interior cell (rigid motion).
-        const Real ugx = 2.0 * ug(b, 0, c0j, c0i) - u, ugy = 2.0 * ug(b, 1, c0j, c0i) - v;
-        w(b, 0, gj, gi) = r;
-        w(b, 1, gj, gi) = r * ugx;
-        w(b, 2, gj, gi) = r * ugy;
-        w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ugx * ugx + ugy * ugy) - (u * u + v * v));
-      });
-}
+struct NoSlipBc {
+  FaceIndex x;
+  Field4 w, ug;
+  KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
+    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
+    const int ni = x.ni(b), nj = x.nj(b);
+    int gj, gi, cj, ci, c0j, c0i;
+    ghost_cell(sd, t, l, ni, nj, gj, gi);
+    interior_cell(sd, t, l, ni, nj, cj, ci);
+    interior_cell(sd, t, 0, ni, nj, c0j, c0i);
+    const Real r = w(b, 0, cj, ci);
+    const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
+    // Wall velocity: the grid velocity of the first interior cell (rigid motion).
+    const Real ugx = 2.0 * ug(b, 0, c0j, c0i) - u, ugy = 2.0 * ug(b, 1, c0j, c0i) - v;
+    w(b, 0, gj, gi) = r;
+    w(b, 1, gj, gi) = r * ugx;
+    w(b, 2, gj, gi) = r * ugy;
+    w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ugx * ugx + ugy * ugy) - (u * u + v * v));
+  }
+};
 
 // Outflow: zero-gradient extrapolation, except that where the outflow is
 // subsonic the pressure is the free-stream (back) pressure, so that a
 // boundary layer may leave the domain without setting the pressure level
 // itself (the TMR flat plate's back-pressure outflow).
-void outflow_state(const Geometry& g, const FaceList& f, const Field4& w,
-                   const BoundaryParams& bp) {
-  if (f.n == 0) return;
-  const FaceGeometry geo = g.faces();
-  const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  const Gas gas = bp.gas;
-  const Real pb0 = bp.far.fs.p;
-  const auto far_block = bp.far_block;
-  const bool per_block = far_block.extent(0) > 0;
-  for_each_face_layer(
-      "bc_outflow", f.n, KOKKOS_LAMBDA(int k, int l) {
-        const int b = fb(k);
-        const Real pb = per_block ? far_block(b).fs.p : pb0;
-        int gj, gi, cj, ci;
-        ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
-        interior_cell(fs(k), ft(k), 0, ni(b), nj(b), cj, ci);
-        Real nx, ny, fx, fy;
-        face_frame(geo, b, fs(k), ft(k), ni(b), nj(b), nx, ny, fx, fy);
-        Prim q = gas.prim(load(w, b, cj, ci));
-        if (q.u * nx + q.v * ny < gas.sound_speed(q)) q.p = pb;
-        store(w, b, gj, gi, gas.cons(q));
-      });
-}
+struct OutflowBc {
+  FaceIndex x;
+  FaceGeometry geo;
+  Field4 w;
+  Gas gas;
+  Real pb0 = 0.0;
+  Kokkos::View<FarFieldParams*, Layout, MemSpace> far_block;
+  KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
+    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
+    const int ni = x.ni(b), nj = x.nj(b);
+    const Real pb = far_block.extent(0) > 0 ? far_block(b).fs.p : pb0;
+    int gj, gi, cj, ci;
+    ghost_cell(sd, t, l, ni, nj, gj, gi);
+    interior_cell(sd, t, 0, ni, nj, cj, ci);
+    Real nx, ny, fx, fy;
+    face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+    Prim q = gas.prim(load(w, b, cj, ci));
+    if (q.u * nx + q.v * ny < gas.sound_speed(q)) q.p = pb;
+    store(w, b, gj, gi, gas.cons(q));
+  }
+};
 
 // Free-stream velocity at a far-field point, with the compressible point-vortex
 // correction of Usab & Murman (AIAA 83-1946) / Thomas & Salas (AIAA J. 24, 1986)
@@ -126,84 +138,144 @@ KOKKOS_INLINE_FUNCTION void far_velocity(const FarFieldParams& fp, Real gamma, R
 // state stays absolute). Galilean invariance: a uniform grid velocity U with
 // the free stream and the interior shifted by U gives the ghosts shifted by U.
 // A static grid has u_g . n = 0: the absolute form, bit for bit.
-void farfield_state(const Geometry& g, const FaceList& f, const FlowFields& ff,
-                    const BoundaryParams& bp) {
-  if (f.n == 0) return;
-  const Field4 w = ff.w;
-  const Field3 vgi = ff.vgi, vgj = ff.vgj;
-  const FaceGeometry geo = g.faces();
-  const IntView1 fb = f.block, fs = f.side, ft = f.t, ni = g.ext.ni, nj = g.ext.nj;
-  const Gas gas = bp.gas;
-  const FarFieldParams fp0 = bp.far;
-  const auto far_block = bp.far_block;
-  const bool per_block = far_block.extent(0) > 0;
-  for_each_index(
-      "bc_farfield", f.n, KOKKOS_LAMBDA(int k) {
-        const int b = fb(k), sd = fs(k), t = ft(k);
-        const FarFieldParams fp = per_block ? far_block(b) : fp0;
-        Real nx, ny, fx, fy;
-        face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
-        int cj, ci;
-        interior_cell(sd, t, 0, ni(b), nj(b), cj, ci);
-        const Prim qi = gas.prim(load(w, b, cj, ci));
-        Real ue, ve, ae2;
-        far_velocity(fp, gas.gamma, fx, fy, ue, ve, ae2);
-        const Real g = gas.gamma, gm1 = gas.gm1();
-        const Real ae = kmath::sqrt(ae2);
-        // Far state: isentropic from the free stream with the local sound speed.
-        const Real se = fp.fs.p / kmath::pow(fp.fs.rho, g);
-        const Real rhoe = kmath::pow(ae2 / (g * se), 1.0 / gm1);
-        const Real ai = gas.sound_speed(qi);
-        const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, t, ni(b), nj(b));
-        const Real uni = qi.u * nx + qi.v * ny, une = ue * nx + ve * ny;  // absolute
-        const Real vni = uni - vg, vne = une - vg;                        // relative
-        Prim qb;
-        if (vni <= -ai) {  // supersonic inflow: everything from outside
-          qb = {rhoe, ue, ve, rhoe * ae2 / g};
-        } else if (vni >= ai) {  // supersonic outflow: everything from inside
-          qb = qi;
-        } else {
-          const Real rp = vni + 2.0 * ai / gm1;  // leaves the domain
-          const Real rm = vne - 2.0 * ae / gm1;  // enters the domain
-          const Real vnb = 0.5 * (rp + rm);      // relative to the face
-          const Real ab = 0.25 * gm1 * (rp - rm);
-          Real sb, ut, vt;
-          if (vnb > 0.0) {  // outflow: entropy and tangential velocity from inside
-            sb = qi.p / kmath::pow(qi.rho, g);
-            ut = qi.u - uni * nx;
-            vt = qi.v - uni * ny;
-          } else {
-            sb = se;
-            ut = ue - une * nx;
-            vt = ve - une * ny;
-          }
-          const Real rb = kmath::pow(ab * ab / (g * sb), 1.0 / gm1);
-          qb = {rb, ut + (vnb + vg) * nx, vt + (vnb + vg) * ny, rb * ab * ab / g};
+struct FarfieldBc {
+  FaceIndex x;
+  FaceGeometry geo;
+  Field4 w;
+  Field3 vgi, vgj;
+  Gas gas;
+  FarFieldParams fp0;
+  Kokkos::View<FarFieldParams*, Layout, MemSpace> far_block;
+  KOKKOS_INLINE_FUNCTION void operator()(int k) const {
+    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
+    const int ni = x.ni(b), nj = x.nj(b);
+    const FarFieldParams fp = far_block.extent(0) > 0 ? far_block(b) : fp0;
+    Real nx, ny, fx, fy;
+    face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+    int cj, ci;
+    interior_cell(sd, t, 0, ni, nj, cj, ci);
+    const Prim qi = gas.prim(load(w, b, cj, ci));
+    Real ue, ve, ae2;
+    far_velocity(fp, gas.gamma, fx, fy, ue, ve, ae2);
+    const Real g = gas.gamma, gm1 = gas.gm1();
+    const Real ae = kmath::sqrt(ae2);
+    // Far state: isentropic from the free stream with the local sound speed.
+    const Real se = fp.fs.p / kmath::pow(fp.fs.rho, g);
+    const Real rhoe = kmath::pow(ae2 / (g * se), 1.0 / gm1);
+    const Real ai = gas.sound_speed(qi);
+    const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, t, ni, nj);
+    const Real uni = qi.u * nx + qi.v * ny, une = ue * nx + ve * ny;  // absolute
+    const Real vni = uni - vg, vne = une - vg;                        // relative
+    Prim qb;
+    if (vni <= -ai) {  // supersonic inflow: everything from outside
+      qb = {rhoe, ue, ve, rhoe * ae2 / g};
+    } else if (vni >= ai) {  // supersonic outflow: everything from inside
+      qb = qi;
+    } else {
+      const Real rp = vni + 2.0 * ai / gm1;  // leaves the domain
+      const Real rm = vne - 2.0 * ae / gm1;  // enters the domain
+      const Real vnb = 0.5 * (rp + rm);      // relative to the face
+      const Real ab = 0.25 * gm1 * (rp - rm);
+      Real sb, ut, vt;
+      if (vnb > 0.0) {  // outflow: entropy and tangential velocity from inside
+        sb = qi.p / kmath::pow(qi.rho, g);
+        ut = qi.u - uni * nx;
+        vt = qi.v - uni * ny;
+      } else {
+        sb = se;
+        ut = ue - une * nx;
+        vt = ve - une * ny;
+      }
+      const Real rb = kmath::pow(ab * ab / (g * sb), 1.0 / gm1);
+      qb = {rb, ut + (vnb + vg) * nx, vt + (vnb + vg) * ny, rb * ab * ab / g};
+    }
+    const Cons wb = gas.cons(qb);
+    for (int l = 0; l < NG; ++l) {
+      int gj, gi;
+      ghost_cell(sd, t, l, ni, nj, gj, gi);
+      store(w, b, gj, gi, wb);
+    }
+  }
+};
+
+// Connections: ghost layer l of face k is the donor's interior cell l.
+struct ConnectionBc {
+  FaceIndex x;
+  IntView1 db, ds, dt;
+  Field4 w;
+  int nvar = NVAR;
+  ConnectionBc() = default;
+  ConnectionBc(const Geometry& g, const Field4& w_, int nvar_)
+      : x(g, g.bc.connection),
+        db(g.bc.connection.dblock),
+        ds(g.bc.connection.dside),
+        dt(g.bc.connection.dt),
+        w(w_),
+        nvar(nvar_) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
+    const int b = x.fb(k), d = db(k);
+    int gj, gi, cj, ci;
+    ghost_cell(x.fs(k), x.ft(k), l, x.ni(b), x.nj(b), gj, gi);
+    interior_cell(ds(k), dt(k), l, x.ni(d), x.nj(d), cj, ci);
+    for (int v = 0; v < nvar; ++v) w(b, v, gj, gi) = w(d, v, cj, ci);
+  }
+};
+
+// Face k of one list, every ghost layer: f(k, l) for l in [0, NG), or f(k)
+// where the functor fills all layers itself (the far field).
+template <class F>
+KOKKOS_INLINE_FUNCTION void fill_face(const F& f, int k) {
+  if constexpr (std::is_invocable_v<const F&, int, int>) {
+    for (int l = 0; l < NG; ++l) f(k, l);
+  } else {
+    f(k);
+  }
+}
+
+// The ghosts of the five face lists in one launch over Boundaries' by-block
+// face table (list order: wall, far field, symmetry, outflow, connection).
+// The lists write disjoint ghosts and read interior cells only; ordered by
+// block, a thread fills the ghosts of the blocks whose cells it updates (on
+// two threads a batch lost 4 % when the lists were concatenated instead).
+template <class Wall, class Far, class Sym, class Out, class Conn>
+void fill_faces(const std::string& name, const Geometry& g, const Wall& wall, const Far& far,
+                const Sym& sym, const Out& out, const Conn& conn) {
+  const int n = g.bc.n_all;
+  if (n == 0) return;
+  const IntView1 list = g.bc.all_list, face = g.bc.all_face;
+  launch(
+      name, static_cast<long>(n) * NG,
+      [&](auto space) { return IndexPolicy<decltype(space)>(0, n); },
+      KOKKOS_LAMBDA(int q) {
+        const int k = face(q);
+        switch (list(q)) {
+          case 0:
+            fill_face(wall, k);
+            break;
+          case 1:
+            fill_face(far, k);
+            break;
+          case 2:
+            fill_face(sym, k);
+            break;
+          case 3:
+            fill_face(out, k);
+            break;
+          default:
+            fill_face(conn, k);
+            break;
         }
-        const Cons wb = gas.cons(qb);
-        for (int l = 0; l < NG; ++l) {
-          int gj, gi;
-          ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
-          store(w, b, gj, gi, wb);
-        }
-      });
+      },
+      LaunchKind::Faces);
 }
 
 }  // namespace
 
 void apply_connections(const Geometry& g, const Field4& w, int nvar) {
-  const FaceList& f = g.bc.connection;
-  if (f.n == 0) return;
-  const IntView1 fb = f.block, fs = f.side, ft = f.t, db = f.dblock, ds = f.dside, dt = f.dt;
-  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
+  if (g.bc.connection.n == 0) return;
+  const ConnectionBc conn(g, w, nvar);
   for_each_face_layer(
-      "bc_connection", f.n, KOKKOS_LAMBDA(int k, int l) {
-        const int b = fb(k), d = db(k);
-        int gj, gi, cj, ci;
-        ghost_cell(fs(k), ft(k), l, ni(b), nj(b), gj, gi);
-        interior_cell(ds(k), dt(k), l, ni(d), nj(d), cj, ci);
-        for (int v = 0; v < nvar; ++v) w(b, v, gj, gi) = w(d, v, cj, ci);
-      });
+      "bc_connection", g.bc.connection.n, KOKKOS_LAMBDA(int k, int l) { conn(k, l); });
 }
 
 void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
@@ -231,55 +303,68 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
 }
 
 void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {
+  const FaceGeometry geo = g.faces();
+  const Gas gas = bp.gas;
+  const Boundaries& bc = g.bc;
+  const ConnectionBc conn(g, f.w, NVAR);
+  const MirrorBc sym{FaceIndex(g, bc.symmetry), geo, f.w, f.ug};
+  const FarfieldBc far{
+      FaceIndex(g, bc.farfield), geo, f.w, f.vgi, f.vgj, gas, bp.far, bp.far_block};
+  const OutflowBc out{FaceIndex(g, bc.outflow), geo, f.w, gas, bp.far.fs.p, bp.far_block};
   if (bp.no_slip_walls)
-    no_slip_state(g, g.bc.wall, f.w, f.ug);
+    fill_faces("bc_faces", g, NoSlipBc{FaceIndex(g, bc.wall), f.w, f.ug}, far, sym, out, conn);
   else
-    mirror_state(g, g.bc.wall, f.w, f.ug);
-  mirror_state(g, g.bc.symmetry, f.w, f.ug);
-  farfield_state(g, g.bc.farfield, f, bp);
-  outflow_state(g, g.bc.outflow, f.w, bp);
-  apply_connections(g, f.w, NVAR);
-  fill_corner_ghosts(g, f.w, NVAR);
-  halo_exchange(g, f.w, NVAR);  // decomposed levels: cuts and connections across pieces
+    fill_faces("bc_faces", g, MirrorBc{FaceIndex(g, bc.wall), geo, f.w, f.ug}, far, sym, out, conn);
+  fill_corner_ghosts(g, f.w, NVAR);  // reads the side ghosts just filled
+  halo_exchange(g, f.w, NVAR);       // decomposed levels: cuts and connections across pieces
 }
 
+namespace {
+
+// The multigrid correction's physical boundaries: the correction of the
+// ghost equals that of its mirror cell (normal momentum reversed at slip walls
+// and symmetry planes, the whole momentum at no-slip walls, unchanged
+// elsewhere), so the prolonged correction is smooth up to the boundary.
+struct CorrectionMirror {
+  FaceIndex x;
+  FaceGeometry geo;
+  Field4 dw;
+  bool reflect = false, reverse = false;
+  KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
+    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
+    const int ni = x.ni(b), nj = x.nj(b);
+    int gj, gi, cj, ci;
+    ghost_cell(sd, t, l, ni, nj, gj, gi);
+    interior_cell(sd, t, l, ni, nj, cj, ci);
+    Real mx = dw(b, 1, cj, ci), my = dw(b, 2, cj, ci);
+    if (reverse) {
+      mx = -mx;
+      my = -my;
+    } else if (reflect) {
+      Real nx, ny, fx, fy;
+      face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+      const Real mn = mx * nx + my * ny;
+      mx -= 2.0 * mn * nx;
+      my -= 2.0 * mn * ny;
+    }
+    dw(b, 0, gj, gi) = dw(b, 0, cj, ci);
+    dw(b, 1, gj, gi) = mx;
+    dw(b, 2, gj, gi) = my;
+    dw(b, 3, gj, gi) = dw(b, 3, cj, ci);
+  }
+};
+
+}  // namespace
+
 void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip) {
-  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const FaceGeometry geo = g.faces();
-  // Physical boundaries: the correction of the ghost equals that of its mirror cell
-  // (normal momentum reversed at walls and symmetry planes, unchanged elsewhere),
-  // so the prolonged correction is smooth up to the boundary.
-  auto mirror = [&](const FaceList& f, bool reflect, bool reverse = false) {
-    if (f.n == 0) return;
-    const IntView1 fb = f.block, fs = f.side, ft = f.t;
-    for_each_face_layer(
-        "mg_correction_bc", f.n, KOKKOS_LAMBDA(int k, int l) {
-          const int b = fb(k), sd = fs(k), t = ft(k);
-          int gj, gi, cj, ci;
-          ghost_cell(sd, t, l, ni(b), nj(b), gj, gi);
-          interior_cell(sd, t, l, ni(b), nj(b), cj, ci);
-          Real mx = dw(b, 1, cj, ci), my = dw(b, 2, cj, ci);
-          if (reverse) {
-            mx = -mx;
-            my = -my;
-          } else if (reflect) {
-            Real nx, ny, fx, fy;
-            face_frame(geo, b, sd, t, ni(b), nj(b), nx, ny, fx, fy);
-            const Real mn = mx * nx + my * ny;
-            mx -= 2.0 * mn * nx;
-            my -= 2.0 * mn * ny;
-          }
-          dw(b, 0, gj, gi) = dw(b, 0, cj, ci);
-          dw(b, 1, gj, gi) = mx;
-          dw(b, 2, gj, gi) = my;
-          dw(b, 3, gj, gi) = dw(b, 3, cj, ci);
-        });
+  const Boundaries& bc = g.bc;
+  auto mirror = [&](const FaceList& f, bool reflect, bool reverse) {
+    return CorrectionMirror{FaceIndex(g, f), geo, dw, reflect, reverse};
   };
-  mirror(g.bc.wall, true, no_slip);
-  mirror(g.bc.symmetry, true);
-  mirror(g.bc.farfield, false);
-  mirror(g.bc.outflow, false);
-  apply_connections(g, dw, NVAR);
+  fill_faces("mg_correction_bc", g, mirror(bc.wall, true, no_slip),
+             mirror(bc.farfield, false, false), mirror(bc.symmetry, true, false),
+             mirror(bc.outflow, false, false), ConnectionBc(g, dw, NVAR));
   fill_corner_ghosts(g, dw, NVAR);
   halo_exchange(g, dw, NVAR);
 }

@@ -99,6 +99,17 @@ Boundaries make_boundaries(const std::vector<std::vector<mesh::BoundarySegment>>
     f.dside = to_device("bc_dside", h[k].dside);
     f.dt = to_device("bc_dt", h[k].dt);
   }
+  std::vector<int> all_list, all_face;
+  for (size_t b = 0; b < segs.size(); ++b)
+    for (int k = 0; k < 5; ++k)
+      for (size_t q = 0; q < h[k].block.size(); ++q)
+        if (h[k].block[q] == static_cast<int>(b)) {
+          all_list.push_back(k);
+          all_face.push_back(static_cast<int>(q));
+        }
+  bc.n_all = static_cast<int>(all_list.size());
+  bc.all_list = to_device("bc_all_list", all_list);
+  bc.all_face = to_device("bc_all_face", all_face);
   return bc;
 }
 

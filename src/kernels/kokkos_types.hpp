@@ -131,30 +131,42 @@ inline IndexPolicy<> index_policy(int n) {
   return IndexPolicy<>(0, n);
 }
 
-// Where a launch runs. A multigrid cycle launches some 2500 kernels (each
-// level's boundary conditions, stages, smoothing; the coarse levels of a few
-// hundred cells visited most often), and every OpenMP parallel region costs
-// a futex wake-up of the team (a system call even with one thread) and with
-// several threads their wake-up from sleep: seconds of system time per run.
-// On the OpenMP back-end a launch with less work than kSerialWork items (or
-// any launch when the pool has one thread) therefore runs on the calling
-// thread (Kokkos::Serial, the same host memory). GPUs launch on the device.
+// Where a launch runs. A multigrid cycle launches some 2000 kernels (each
+// level's boundary conditions, stages, smoothing; the coarse levels visited
+// most often), and every OpenMP parallel region costs a fork-join of the
+// team: 3-3.5 us on two threads of the 2-core CI machine, 1.2 us even on one,
+// 0.02 us on Kokkos::Serial (perf/bench_launch), against some 20-50 ns of
+// work per cell. On the OpenMP back-end a launch with less work than its kind's
+// threshold (or any launch when the pool has one thread) therefore runs on
+// the calling thread (Kokkos::Serial, the same host memory). The thresholds
+// were measured on two threads (perf/README.md, "Launch thresholds"): a
+// batch's coarsest level (2304 cells) gains on both, a single coarse run's
+// 1152-cell level does not; face lists pay from about 1000 items, fewer than
+// their cost alone suggests, because a serial face kernel reads the cells
+// next to the boundaries of the other thread's blocks out of its cache.
+// GPUs launch on the device. OSPREY_SERIAL_WORK="CELLS,FACES,LINES" overrides them (for
+// measuring them on another machine).
 #if defined(OSPREY_EXEC_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)
 #define OSPREY_SERIAL_SMALL_LAUNCHES 1
 #endif
-constexpr long kSerialWork = 4096;
+enum class LaunchKind { Cells, Faces, Lines };
+constexpr long kSerialCells = 2048, kSerialFaces = 1024, kSerialLines = 2048;
+
+long serial_work_threshold(LaunchKind kind);  // kokkos_types.cpp
 
 // Kokkos::parallel_for of f over make(space), the policy of the execution
-// space that runs `work` items.
+// space that runs `work` items of the given kind.
 template <class Make, class F>
-void launch(const std::string& name, long work, const Make& make, const F& f) {
+void launch(const std::string& name, long work, const Make& make, const F& f,
+            LaunchKind kind = LaunchKind::Cells) {
 #if defined(OSPREY_SERIAL_SMALL_LAUNCHES)
-  if (work < kSerialWork || compat::concurrency<ExecSpace>() == 1) {
+  if (work < serial_work_threshold(kind) || compat::concurrency<ExecSpace>() == 1) {
     Kokkos::parallel_for(name, make(Kokkos::Serial()), f);
     return;
   }
 #else
   (void)work;
+  (void)kind;
 #endif
   Kokkos::parallel_for(name, make(ExecSpace()), f);
 }
@@ -163,7 +175,8 @@ void launch(const std::string& name, long work, const Make& make, const F& f) {
 template <class F>
 void for_each_index(const std::string& name, int n, const F& f) {
   launch(
-      name, n, [&](auto space) { return IndexPolicy<decltype(space)>(0, n); }, f);
+      name, n, [&](auto space) { return IndexPolicy<decltype(space)>(0, n); }, f,
+      LaunchKind::Faces);
 }
 
 // Runs f(k, l) for the faces k in [0, n) of a face list and the ghost layers
@@ -175,7 +188,7 @@ void for_each_face_layer(const std::string& name, int n, const F& f) {
       [&](auto space) {
         return Policy2D<decltype(space)>({0, 0}, {n, NG});
       },
-      f);
+      f, LaunchKind::Faces);
 }
 
 // Runs f(b, j, i) over `region` of every block of the pack, in one launch.
@@ -324,7 +337,7 @@ void for_each_line(const std::string& name, int nb, int n_max, const F& f, long 
   launch(
       name, work < 0 ? static_cast<long>(nb) * n_max * 64 : work,
       [&](auto space) { return IndexPolicy<decltype(space)>(0, nb * n_max); },
-      KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); });
+      KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); }, LaunchKind::Lines);
 }
 
 // Allocation helpers: fields sized for a pack, ghosts and one extra face row

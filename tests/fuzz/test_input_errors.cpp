@@ -43,16 +43,18 @@ struct Result {
   std::string log;
 };
 
-// `osprey ARGS` in `dir` (the scratch folder by default), optionally through mpiexec -n 2.
-Result run_osprey(const std::string& args, bool mpi = false, const fs::path& dir = scratch()) {
+// `osprey ARGS` in `dir` (the scratch folder by default), optionally through
+// mpiexec -n 2, with the environment assignments `env` ("NAME=value ...").
+Result run_osprey(const std::string& args, bool mpi = false, const fs::path& dir = scratch(),
+                  const std::string& env = "") {
   const fs::path log = scratch() / "log.txt";
   std::string launcher;
 #ifdef OSPREY_MPIEXEC
   if (mpi) launcher = std::string(OSPREY_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 ";
 #endif
   const std::string cmd = "cd '" + dir.string() +
-                          "' && OMP_NUM_THREADS=1 OSPREY_PYTHON=/bin/false " + launcher +
-                          OSPREY_BIN + " " + args + " >'" + log.string() + "' 2>&1";
+                          "' && OMP_NUM_THREADS=1 OSPREY_PYTHON=/bin/false " + env + " " +
+                          launcher + OSPREY_BIN + " " + args + " >'" + log.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
 }
@@ -145,4 +147,14 @@ TEST(CliErrors, AConflictOfOverridesNamesThem) {
       "run " + kCase + " -o out_conflict --set run.max_iterations=5 --set run.max_iterations=x");
   EXPECT_EQ(s.code, 2) << s.log;
   EXPECT_TRUE(has(s.log, "--set 'run.max_iterations=x': key 'run.max_iterations'")) << s.log;
+}
+
+// The launch thresholds' override (kernels/kokkos_types.hpp) is input too.
+TEST(CliErrors, ABadLaunchThresholdOverrideIsNamed) {
+  for (const char* v : {"12,x,3", "1,2", "1,2,3,4", "-1,2,3"}) {
+    const Result r = run_osprey("run " + kCase + " -o out_thresholds", false, scratch(),
+                                std::string("OSPREY_SERIAL_WORK=") + v);
+    EXPECT_EQ(r.code, 2) << v << "\n" << r.log;
+    EXPECT_TRUE(has(r.log, std::string("OSPREY_SERIAL_WORK='") + v + "'")) << r.log;
+  }
 }
