@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 
 #include "core/error.hpp"
@@ -12,6 +13,12 @@
 #include "kernels/phase_timer.hpp"
 #include "kernels/turbulence.hpp"
 #include "kernels/viscous.hpp"
+
+#if defined(OSPREY_HAVE_MPI) && defined(__has_include)
+#if __has_include(<mpi-ext.h>)
+#include <mpi-ext.h>  // Open MPI's extensions: the GPU-awareness query
+#endif
+#endif
 
 namespace osprey {
 
@@ -290,11 +297,32 @@ Lines make_lines(const std::vector<std::vector<Seg>>& lines, const mesh::Partiti
 
 #ifdef OSPREY_HAVE_MPI
 constexpr bool kHostAccessible = Kokkos::SpaceAccessibility<HostSpace, MemSpace>::accessible;
-// GPU-aware MPI (OSPREY_GPU_AWARE_MPI=1): device buffers go to MPI directly.
+// Whether the MPI library moves device memory itself: Open MPI's extension
+// says so at compile time (MPIX_CUDA_AWARE_SUPPORT, MPIX_ROCM_AWARE_SUPPORT)
+// and at run time (the library found at start may differ from the headers'
+// build: MPIX_Query_*_support).
+bool library_gpu_aware() {
+#if defined(KOKKOS_ENABLE_CUDA) && defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
+  return MPIX_Query_cuda_support() == 1;
+#elif defined(KOKKOS_ENABLE_HIP) && defined(MPIX_ROCM_AWARE_SUPPORT) && MPIX_ROCM_AWARE_SUPPORT
+  return MPIX_Query_rocm_support() == 1;
+#else
+  return false;
+#endif
+}
+
+// GPU-aware MPI: device buffers go to MPI directly. The library's own answer
+// unless OSPREY_GPU_AWARE_MPI says otherwise (1: on, 0: off; for libraries
+// without the query, e.g. MPICH or Cray MPICH built for GPUs).
 bool gpu_aware() {
   static const bool on = [] {
     const char* e = std::getenv("OSPREY_GPU_AWARE_MPI");
-    return e && e[0] == '1';
+    if (e && *e) {
+      if ((e[0] != '0' && e[0] != '1') || e[1] != '\0')
+        throw InputError("OSPREY_GPU_AWARE_MPI='" + std::string(e) + "': expected 0 or 1");
+      return e[0] == '1';
+    }
+    return library_gpu_aware();
   }();
   return on;
 }
