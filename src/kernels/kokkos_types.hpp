@@ -321,10 +321,15 @@ void for_each_cell_vec(const std::string& name, const PackExtents& e, Region reg
 // are neighbours (the residual smoothing's j-lines): on host back-ends a
 // batch the compiler vectorises across (unit stride along i); on GPUs one
 // line per thread, consecutive threads on consecutive lines (coalesced).
+// The i-lines (a row stride apart, each a chain of dependent divisions) go
+// in batches of kLineBatchI rows on host back-ends: the vector width of
+// doubles, so that the rows' divisions share one vector instruction.
 #if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
 constexpr int kLineBatch = 8;
+constexpr int kLineBatchI = 4;
 #else
 constexpr int kLineBatch = 1;
+constexpr int kLineBatchI = 1;
 #endif
 
 // Runs f(b, l) for the lines l in [0, n_max) of every block of a pack (line

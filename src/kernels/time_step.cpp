@@ -162,6 +162,51 @@ KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_j(
   }
 }
 
+// solve_line_constant for the i-lines of the rows [j0, j0 + kLineBatchI)
+// of block b at once (n cells each): the same arithmetic, the rows innermost.
+// One i-line is a chain of dependent divisions (each cell waits for its
+// predecessor's); the rows' chains are independent, so taken together they
+// fill the vector lanes and overlap instead of waiting on each other. The
+// loads and stores stay scalar (the rows are a row stride apart).
+template <int L>
+KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_i(
+    Real e, const Field4& res, const Kokkos::View<Real**, Layout, MemSpace>& coef, int b, int j0,
+    int n) {
+  Real x[NVAR][L];
+  for (int v = 0; v < NVAR; ++v)
+    for (int l = 0; l < L; ++l) x[v][l] = 0.0;
+  for (int k = 0; k < n; ++k) {
+    Real lo, m, c;
+    if (k < n - 1) {
+      lo = (k > 0) ? -e : 0.0;
+      m = coef(0, k);
+    } else {
+      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
+    }
+    for (int v = 0; v < NVAR; ++v) {
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+      for (int l = 0; l < L; ++l) {
+        x[v][l] = (res(b, v, j0 + l, k) - lo * x[v][l]) / m;
+        res(b, v, j0 + l, k) = x[v][l];
+      }
+    }
+  }
+  for (int k = n - 2; k >= 0; --k) {
+    const Real c = coef(1, k);
+    for (int v = 0; v < NVAR; ++v) {
+#if defined(_OPENMP)
+#pragma omp simd
+#endif
+      for (int l = 0; l < L; ++l) {
+        x[v][l] = res(b, v, j0 + l, k) - c * x[v][l];
+        res(b, v, j0 + l, k) = x[v][l];
+      }
+    }
+  }
+}
+
 struct LineI {
   int b, j;
   KOKKOS_INLINE_FUNCTION void operator()(int k, int& bb, int& jj, int& ii) const {
@@ -249,16 +294,31 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
   const long cells = static_cast<long>(nb) * nimax * njmax;
   if (constant) constant_coefficients(f, e);
   prof::Scope ti("lines_i", g.level);
-  for_each_line(
-      "residual_smoothing_i", nb, njmax,
-      KOKKOS_LAMBDA(int b, int j) {
-        if (j >= nj(b)) return;
-        if (constant)
-          solve_line_constant(e, res, coef, ni(b), LineI{b, j});
-        else
+  if (constant) {
+    // Batches of neighbouring rows (solve_lines_constant_i); a block's last
+    // rows that do not fill a batch, one by one.
+    constexpr int nbi = kLineBatchI;
+    const int nbatch_i = (njmax + nbi - 1) / nbi;
+    for_each_line(
+        "residual_smoothing_i", nb, nbatch_i,
+        KOKKOS_LAMBDA(int b, int kb) {
+          const int j0 = kb * nbi, n_j = nj(b);
+          if (j0 >= n_j) return;
+          if (nbi > 1 && j0 + nbi <= n_j)
+            return solve_lines_constant_i<nbi>(e, res, coef, b, j0, ni(b));
+          for (int j = j0; j < n_j && j < j0 + nbi; ++j)
+            solve_line_constant(e, res, coef, ni(b), LineI{b, j});
+        },
+        cells);
+  } else {
+    for_each_line(
+        "residual_smoothing_i", nb, njmax,
+        KOKKOS_LAMBDA(int b, int j) {
+          if (j >= nj(b)) return;
           solve_line(s, res, dp, cp, li, lj, ni(b), LineI{b, j});
-      },
-      cells);
+        },
+        cells);
+  }
   ti.stop();
   prof::Scope tj("lines_j", g.level);
   // Constant coefficients: a batch of neighbouring columns per work item,
