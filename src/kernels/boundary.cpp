@@ -21,12 +21,36 @@ namespace {
 // ghost cells and read interior cells only, so one launch fills them all
 // (fill_faces): a fork-join per type would cost more than its work on the
 // coarse levels and in batches (perf/README.md, "Launch thresholds").
+// Ghost layer l of face k and the interior cell `in` layers inside it.
+struct FaceCell {
+  int b, sd, t, ni, nj, gj, gi, cj, ci;
+};
+
 struct FaceIndex {
   IntView1 fb, fs, ft, ni, nj;
   FaceIndex() = default;
   FaceIndex(const Geometry& g, const FaceList& f)
       : fb(f.block), fs(f.side), ft(f.t), ni(g.ext.ni), nj(g.ext.nj) {}
+  KOKKOS_INLINE_FUNCTION FaceCell cell(int k, int l, int in) const {
+    FaceCell c;
+    c.b = fb(k), c.sd = fs(k), c.t = ft(k), c.ni = ni(c.b), c.nj = nj(c.b);
+    ghost_cell(c.sd, c.t, l, c.ni, c.nj, c.gj, c.gi);
+    interior_cell(c.sd, c.t, in, c.ni, c.nj, c.cj, c.ci);
+    return c;
+  }
 };
+
+// The ghost state of density r and velocity (ux, uy) with the pressure of
+// the interior cell (density r, velocity (u, v)): the kinetic energy changes
+// with the velocity.
+KOKKOS_INLINE_FUNCTION void store_same_pressure(const Field4& w, const FaceCell& c, Real r, Real u,
+                                                Real v, Real ux, Real uy) {
+  const int b = c.b;
+  w(b, 0, c.gj, c.gi) = r;
+  w(b, 1, c.gj, c.gi) = r * ux;
+  w(b, 2, c.gj, c.gi) = r * uy;
+  w(b, 3, c.gj, c.gi) = w(b, 3, c.cj, c.ci) + 0.5 * r * ((ux * ux + uy * uy) - (u * u + v * v));
+}
 
 // Mirror images across slip walls and symmetry planes: density, pressure and
 // tangential relative velocity kept, normal relative velocity reversed.
@@ -35,24 +59,16 @@ struct MirrorBc {
   FaceGeometry geo;
   Field4 w, ug;
   KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
-    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
-    const int ni = x.ni(b), nj = x.nj(b);
-    int gj, gi, cj, ci;
-    ghost_cell(sd, t, l, ni, nj, gj, gi);
-    interior_cell(sd, t, l, ni, nj, cj, ci);
+    const FaceCell c = x.cell(k, l, l);
+    const int b = c.b, cj = c.cj, ci = c.ci;
     Real nx, ny, fx, fy;
-    face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+    face_frame(geo, b, c.sd, c.t, c.ni, c.nj, nx, ny, fx, fy);
     const Real r = w(b, 0, cj, ci);
     const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
     // Wall velocity: the grid velocity of the first interior cell (rigid motion).
     const Real uw = ug(b, 0, cj, ci), vw = ug(b, 1, cj, ci);
     const Real vn = (u - uw) * nx + (v - vw) * ny;
-    const Real ug_ = u - 2.0 * vn * nx, vg_ = v - 2.0 * vn * ny;
-    w(b, 0, gj, gi) = r;
-    w(b, 1, gj, gi) = r * ug_;
-    w(b, 2, gj, gi) = r * vg_;
-    // Same pressure and density: kinetic energy changes with the velocity.
-    w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ug_ * ug_ + vg_ * vg_) - (u * u + v * v));
+    store_same_pressure(w, c, r, u, v, u - 2.0 * vn * nx, v - 2.0 * vn * ny);
   }
 };
 
@@ -64,20 +80,14 @@ struct NoSlipBc {
   FaceIndex x;
   Field4 w, ug;
   KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
-    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
-    const int ni = x.ni(b), nj = x.nj(b);
-    int gj, gi, cj, ci, c0j, c0i;
-    ghost_cell(sd, t, l, ni, nj, gj, gi);
-    interior_cell(sd, t, l, ni, nj, cj, ci);
-    interior_cell(sd, t, 0, ni, nj, c0j, c0i);
-    const Real r = w(b, 0, cj, ci);
-    const Real u = w(b, 1, cj, ci) / r, v = w(b, 2, cj, ci) / r;
+    const FaceCell c = x.cell(k, l, l);
+    const int b = c.b;
+    int c0j, c0i;
+    interior_cell(c.sd, c.t, 0, c.ni, c.nj, c0j, c0i);
+    const Real r = w(b, 0, c.cj, c.ci);
+    const Real u = w(b, 1, c.cj, c.ci) / r, v = w(b, 2, c.cj, c.ci) / r;
     // Wall velocity: the grid velocity of the first interior cell (rigid motion).
-    const Real ugx = 2.0 * ug(b, 0, c0j, c0i) - u, ugy = 2.0 * ug(b, 1, c0j, c0i) - v;
-    w(b, 0, gj, gi) = r;
-    w(b, 1, gj, gi) = r * ugx;
-    w(b, 2, gj, gi) = r * ugy;
-    w(b, 3, gj, gi) = w(b, 3, cj, ci) + 0.5 * r * ((ugx * ugx + ugy * ugy) - (u * u + v * v));
+    store_same_pressure(w, c, r, u, v, 2.0 * ug(b, 0, c0j, c0i) - u, 2.0 * ug(b, 1, c0j, c0i) - v);
   }
 };
 
@@ -93,17 +103,14 @@ struct OutflowBc {
   Real pb0 = 0.0;
   Kokkos::View<FarFieldParams*, Layout, MemSpace> far_block;
   KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
-    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
-    const int ni = x.ni(b), nj = x.nj(b);
+    const FaceCell c = x.cell(k, l, 0);
+    const int b = c.b;
     const Real pb = far_block.extent(0) > 0 ? far_block(b).fs.p : pb0;
-    int gj, gi, cj, ci;
-    ghost_cell(sd, t, l, ni, nj, gj, gi);
-    interior_cell(sd, t, 0, ni, nj, cj, ci);
     Real nx, ny, fx, fy;
-    face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
-    Prim q = gas.prim(load(w, b, cj, ci));
+    face_frame(geo, b, c.sd, c.t, c.ni, c.nj, nx, ny, fx, fy);
+    Prim q = gas.prim(load(w, b, c.cj, c.ci));
     if (q.u * nx + q.v * ny < gas.sound_speed(q)) q.p = pb;
-    store(w, b, gj, gi, gas.cons(q));
+    store(w, b, c.gj, c.gi, gas.cons(q));
   }
 };
 
@@ -331,18 +338,15 @@ struct CorrectionMirror {
   Field4 dw;
   bool reflect = false, reverse = false;
   KOKKOS_INLINE_FUNCTION void operator()(int k, int l) const {
-    const int b = x.fb(k), sd = x.fs(k), t = x.ft(k);
-    const int ni = x.ni(b), nj = x.nj(b);
-    int gj, gi, cj, ci;
-    ghost_cell(sd, t, l, ni, nj, gj, gi);
-    interior_cell(sd, t, l, ni, nj, cj, ci);
+    const FaceCell c = x.cell(k, l, l);
+    const int b = c.b, gj = c.gj, gi = c.gi, cj = c.cj, ci = c.ci;
     Real mx = dw(b, 1, cj, ci), my = dw(b, 2, cj, ci);
     if (reverse) {
       mx = -mx;
       my = -my;
     } else if (reflect) {
       Real nx, ny, fx, fy;
-      face_frame(geo, b, sd, t, ni, nj, nx, ny, fx, fy);
+      face_frame(geo, b, c.sd, c.t, c.ni, c.nj, nx, ny, fx, fy);
       const Real mn = mx * nx + my * ny;
       mx -= 2.0 * mn * nx;
       my -= 2.0 * mn * ny;

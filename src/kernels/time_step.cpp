@@ -82,6 +82,20 @@ KOKKOS_INLINE_FUNCTION void solve_line(const SmoothingParams& sp, const Field4& 
   }
 }
 
+// Row k of the constant-coefficient elimination of a line of n cells: the
+// sub-diagonal lo and the pivot m (from the table `coef` except at the line's
+// end, whose pivot depends on n).
+KOKKOS_INLINE_FUNCTION void constant_row(Real e, const Kokkos::View<Real**, Layout, MemSpace>& coef,
+                                         int k, int n, Real& lo, Real& m) {
+  if (k < n - 1) {
+    lo = (k > 0) ? -e : 0.0;
+    m = coef(0, k);
+  } else {
+    Real c;
+    thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
+  }
+}
+
 // The same solve with one constant coefficient e (constant smoothing): the
 // pivots m_k and ratios c_k do not depend on the line, only on k (and on the
 // line's end, k = n - 1), so they come from the table `coef` (row 0: m, row 1:
@@ -95,13 +109,8 @@ KOKKOS_INLINE_FUNCTION void solve_line_constant(Real e, const Field4& res,
   int b, j, i, bp = 0, jp = 0, ip = 0;
   for (int k = 0; k < n; ++k) {
     at(k, b, j, i);
-    Real lo, m, c;
-    if (k < n - 1) {
-      lo = (k > 0) ? -e : 0.0;
-      m = coef(0, k);
-    } else {
-      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
-    }
+    Real lo, m;
+    constant_row(e, coef, k, n, lo, m);
     for (int v = 0; v < NVAR; ++v) {
       const Real dprev = (k > 0) ? res(bp, v, jp, ip) : 0.0;
       res(b, v, j, i) = (res(b, v, j, i) - lo * dprev) / m;
@@ -124,13 +133,8 @@ KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_j(
     Real e, const Field4& res, const Kokkos::View<Real**, Layout, MemSpace>& coef, int b, int i0,
     int i1, int n) {
   for (int k = 0; k < n; ++k) {
-    Real lo, m, c;
-    if (k < n - 1) {
-      lo = (k > 0) ? -e : 0.0;
-      m = coef(0, k);
-    } else {
-      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
-    }
+    Real lo, m;
+    constant_row(e, coef, k, n, lo, m);
     if (k == 0) {
 #if defined(_OPENMP)
 #pragma omp simd
@@ -176,13 +180,8 @@ KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_i(
   for (int v = 0; v < NVAR; ++v)
     for (int l = 0; l < L; ++l) x[v][l] = 0.0;
   for (int k = 0; k < n; ++k) {
-    Real lo, m, c;
-    if (k < n - 1) {
-      lo = (k > 0) ? -e : 0.0;
-      m = coef(0, k);
-    } else {
-      thomas_row(e, k, n, k > 0 ? coef(1, k - 1) : 0.0, lo, m, c);
-    }
+    Real lo, m;
+    constant_row(e, coef, k, n, lo, m);
     for (int v = 0; v < NVAR; ++v) {
 #if defined(_OPENMP)
 #pragma omp simd
