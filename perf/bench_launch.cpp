@@ -19,7 +19,7 @@ double us_per_launch(int n, int reps, const Kokkos::View<double*, Layout, MemSpa
   const auto t0 = std::chrono::steady_clock::now();
   for (int r = 0; r < reps; ++r)
     Kokkos::parallel_for(
-        "bench_launch", Kokkos::RangePolicy<Space>(0, n), KOKKOS_LAMBDA(int i) { a(i) += 1.0; });
+        "bench_launch", IndexPolicy<Space>(0, n), KOKKOS_LAMBDA(int i) { a(i) += 1.0; });
   Kokkos::fence();
   const auto t1 = std::chrono::steady_clock::now();
   return std::chrono::duration<double>(t1 - t0).count() / reps * 1e6;
