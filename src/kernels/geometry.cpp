@@ -1,6 +1,7 @@
 #include "kernels/geometry.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -99,14 +100,30 @@ Boundaries make_boundaries(const std::vector<std::vector<mesh::BoundarySegment>>
     f.dside = to_device("bc_dside", h[k].dside);
     f.dt = to_device("bc_dt", h[k].dt);
   }
+  // The by-block face table, within a block ordered by the row of the face's
+  // cells (JMin faces row 0, IMin/IMax faces their j, JMax faces last): the
+  // host threads share the table in contiguous parts as they share a block's
+  // rows, so that each fills the ghosts next to the rows it updates.
+  struct Entry {
+    int b, row, list, face;
+  };
+  std::vector<Entry> all;
+  for (int k = 0; k < 5; ++k)
+    for (size_t q = 0; q < h[k].block.size(); ++q) {
+      const auto side = static_cast<mesh::Side>(h[k].side[q]);
+      const int row = side == mesh::Side::JMin   ? 0
+                      : side == mesh::Side::JMax ? std::numeric_limits<int>::max()
+                                                 : h[k].t[q];
+      all.push_back({h[k].block[q], row, k, static_cast<int>(q)});
+    }
+  std::stable_sort(all.begin(), all.end(), [](const Entry& a, const Entry& c) {
+    return a.b != c.b ? a.b < c.b : a.row < c.row;
+  });
   std::vector<int> all_list, all_face;
-  for (size_t b = 0; b < segs.size(); ++b)
-    for (int k = 0; k < 5; ++k)
-      for (size_t q = 0; q < h[k].block.size(); ++q)
-        if (h[k].block[q] == static_cast<int>(b)) {
-          all_list.push_back(k);
-          all_face.push_back(static_cast<int>(q));
-        }
+  for (const Entry& e : all) {
+    all_list.push_back(e.list);
+    all_face.push_back(e.face);
+  }
   bc.n_all = static_cast<int>(all_list.size());
   bc.all_list = to_device("bc_all_list", all_list);
   bc.all_face = to_device("bc_all_face", all_face);

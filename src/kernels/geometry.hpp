@@ -30,10 +30,11 @@ struct FaceList {
 
 struct Boundaries {
   FaceList wall, farfield, symmetry, outflow, connection;
-  // The faces of all five lists ordered by block (within a block by list, in
-  // the order above: 0 wall ... 4 connection): list and index in it. One
-  // launch over them (the boundary conditions) leaves each block's faces to
-  // the thread that works on its cells (fill_faces in boundary.cpp).
+  // The faces of all five lists ordered by block and within a block by the
+  // row of their cells: the list (in the order above: 0 wall ... 4
+  // connection) and the index in it. One launch over them (the boundary
+  // conditions) leaves the faces to the thread that works on their cells
+  // (fill_faces in boundary.cpp).
   int n_all = 0;
   IntView1 all_list, all_face;
   // j-lines continued across JMin-to-JMin connections (the C-grid wake cut):
