@@ -242,7 +242,7 @@ KOKKOS_INLINE_FUNCTION void fill_face(const F& f, int k) {
 // The ghosts of the five face lists in one launch over Boundaries' by-block
 // face table (list order: wall, far field, symmetry, outflow, connection).
 // The lists write disjoint ghosts and read interior cells only; ordered by
-// block, a thread fills the ghosts of the blocks whose cells it updates (on
+// block and row, a thread fills the ghosts next to the cells it updates (on
 // two threads a batch lost 4 % when the lists were concatenated instead).
 template <class Wall, class Far, class Sym, class Out, class Conn>
 void fill_faces(const std::string& name, const Geometry& g, const Wall& wall, const Far& far,
