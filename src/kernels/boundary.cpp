@@ -28,7 +28,6 @@ struct FaceCell {
 
 struct FaceIndex {
   IntView1 fb, fs, ft, ni, nj;
-  FaceIndex() = default;
   FaceIndex(const Geometry& g, const FaceList& f)
       : fb(f.block), fs(f.side), ft(f.t), ni(g.ext.ni), nj(g.ext.nj) {}
   KOKKOS_INLINE_FUNCTION FaceCell cell(int k, int l, int in) const {
@@ -211,7 +210,6 @@ struct ConnectionBc {
   IntView1 db, ds, dt;
   Field4 w;
   int nvar = NVAR;
-  ConnectionBc() = default;
   ConnectionBc(const Geometry& g, const Field4& w_, int nvar_)
       : x(g, g.bc.connection),
         db(g.bc.connection.dblock),

@@ -17,20 +17,18 @@ Thresholds read_thresholds() {
   Thresholds th;
   const char* e = std::getenv("OSPREY_SERIAL_WORK");
   if (!e || !*e) return th;
+  const InputError bad("OSPREY_SERIAL_WORK='" + std::string(e) +
+                       "': expected three non-negative integers CELLS,FACES,LINES");
   std::istringstream in(e);
   std::string item;
   int k = 0;
   while (std::getline(in, item, ',')) {
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
-    if (k >= 3 || item.empty() || *end != '\0' || v < 0)
-      throw InputError("OSPREY_SERIAL_WORK='" + std::string(e) +
-                       "': expected three non-negative integers CELLS,FACES,LINES");
+    if (k >= 3 || item.empty() || *end != '\0' || v < 0) throw bad;
     th.t[k++] = v;
   }
-  if (k != 3)
-    throw InputError("OSPREY_SERIAL_WORK='" + std::string(e) +
-                     "': expected three non-negative integers CELLS,FACES,LINES");
+  if (k != 3) throw bad;
   return th;
 }
 
