@@ -391,6 +391,7 @@ FlowFields make_flow_fields(const Geometry& g) {
   f.lam_j = make_field3("lam_j", e);
   f.dt = make_field3("dt", e);
   f.scratch = make_field3("scratch", e);
+  f.lu = make_field4("lu", e, 11);
   f.ug = make_field4("ug", e, 2);
   f.vgi = make_field3("vgi", e);
   f.vgj = make_field3("vgj", e);

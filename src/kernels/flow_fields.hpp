@@ -21,6 +21,7 @@ struct FlowFields {
   Field3 lam_i, lam_j;  // convective spectral radii of the cells in i and j
   Field3 dt;            // local pseudo-time step
   Field3 scratch;       // scratch (tridiagonal coefficients)
+  Field4 lu;            // LU-SGS: 1 / D, split_i, split_j and a row's products (lusgs.cpp)
   Field4 ug;            // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
   Field3 vgi, vgj;      // grid speed through the faces, u_g . S; zero on static grids
   // Dual time stepping (SPEC §7): R* = R + time_coef vol W + tsrc, with

@@ -232,6 +232,14 @@ void for_each_cell(const std::string& name, const PackExtents& e, Region region,
 #else
 #define OSPREY_UNROLL_VARS
 #endif
+// Marks a loop of independent iterations for the host vectoriser (OpenMP
+// builds; nothing on GPUs, where a thread runs the loop alone).
+#if (defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)) && defined(_OPENMP)
+#define OSPREY_SIMD _Pragma("omp simd")
+#else
+#define OSPREY_SIMD
+#endif
+
 // Inlines every call of a host row loop into it (the cell lambda and its
 // point functions), which the vectoriser needs; GCC's size heuristics left
 // large cell bodies as calls.
@@ -343,6 +351,57 @@ void for_each_line(const std::string& name, int nb, int n_max, const F& f, long 
       name, work < 0 ? static_cast<long>(nb) * n_max * 64 : work,
       [&](auto space) { return IndexPolicy<decltype(space)>(0, nb * n_max); },
       KOKKOS_LAMBDA(int k) { f(k / n_max, k % n_max); }, LaunchKind::Lines);
+}
+
+// Wavefront sweeps (the LU-SGS factors): cell (i, j) needs its lower
+// neighbours (i-1, j) and (i, j-1) first (the backward sweep the upper ones).
+// The cells are grouped into tiles of ti x tj cells; the tiles of a plane
+// tile_i + tile_j = s depend only on those of plane s - 1, and a tile's cells
+// run in row order (backward: reversed), which meets the dependencies, so any
+// tiling gives the same result bit for bit. GPUs take single-cell tiles: one
+// launch per hyperplane i + j = s, consecutive threads along i. Host
+// back-ends take tiles of 32 x 8 cells (a plane of 2-8 tiles: fewer
+// launches, and rows of unit stride in cache), and the whole block as one
+// tile when the pool has one thread (one launch per sweep).
+struct WavefrontTiles {
+  int ti = 1, tj = 1;    // tile size in cells
+  int nti = 0, ntj = 0;  // tiles along i and j of the largest block of the pack
+  int planes() const { return nti + ntj - 1; }
+};
+inline WavefrontTiles wavefront_tiles(const PackExtents& e) {
+  WavefrontTiles t;
+#if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
+  if (compat::concurrency<ExecSpace>() == 1) {
+    t.ti = e.ni_max > 0 ? e.ni_max : 1;
+    t.tj = e.nj_max > 0 ? e.nj_max : 1;
+  } else {
+    t.ti = 32;
+    t.tj = 8;
+  }
+#endif
+  t.nti = (e.ni_max + t.ti - 1) / t.ti;
+  t.ntj = (e.nj_max + t.tj - 1) / t.tj;
+  return t;
+}
+// Runs f(b, i0, i1, j0, j1) for the tiles of plane s of every block, clipped
+// to the block: cells [i0, i1) x [j0, j1), none empty.
+template <class F>
+void for_each_wavefront_tile(const std::string& name, const PackExtents& e, const WavefrontTiles& t,
+                             int s, const F& f) {
+  const IntView1 ni = e.ni, nj = e.nj;
+  const int nti = t.nti, ntj = t.ntj, ti = t.ti, tj = t.tj;
+  launch(
+      name, static_cast<long>(e.nb) * nti * ti * tj,
+      [&](auto space) { return IndexPolicy<decltype(space)>(0, e.nb * nti); },
+      KOKKOS_LAMBDA(int k) OSPREY_FLATTEN {
+        const int b = k / nti, ci = k % nti, cj = s - ci;
+        if (cj < 0 || cj >= ntj) return;
+        const int i0 = ci * ti, j0 = cj * tj;
+        const int i1 = i0 + ti < ni(b) ? i0 + ti : ni(b);
+        const int j1 = j0 + tj < nj(b) ? j0 + tj : nj(b);
+        if (i0 < i1 && j0 < j1) f(b, i0, i1, j0, j1);
+      },
+      LaunchKind::Lines);
 }
 
 // Allocation helpers: fields sized for a pack, ghosts and one extra face row

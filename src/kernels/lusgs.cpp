@@ -8,11 +8,12 @@ namespace {
 
 // 0.5 (F(W_nb + dW_nb) . S - F(W_nb) . S - omega lam_nb dW_nb): the
 // off-diagonal term dR_c/dW_nb dW_nb of the Rusanov linearisation, matrix-free.
-KOKKOS_INLINE_FUNCTION Cons off_diagonal(const Gas& gas, const Cons& wnb, const Cons& dwnb, Real sx,
-                                         Real sy, Real vg, Real omega_lam) {
+// f0 = F(W_nb) . S, which does not depend on the sweep's unknowns.
+KOKKOS_INLINE_FUNCTION Cons off_diagonal(const Gas& gas, const Cons& f0, const Cons& wnb,
+                                         const Cons& dwnb, Real sx, Real sy, Real vg,
+                                         Real omega_lam) {
   const Cons w1{wnb.r + dwnb.r, wnb.ru + dwnb.ru, wnb.rv + dwnb.rv, wnb.rE + dwnb.rE};
   const Cons f1 = convective_flux(gas, w1, sx, sy, vg);
-  const Cons f0 = convective_flux(gas, wnb, sx, sy, vg);
   return {0.5 * (f1.r - f0.r - omega_lam * dwnb.r), 0.5 * (f1.ru - f0.ru - omega_lam * dwnb.ru),
           0.5 * (f1.rv - f0.rv - omega_lam * dwnb.rv), 0.5 * (f1.rE - f0.rE - omega_lam * dwnb.rE)};
 }
@@ -32,6 +33,9 @@ struct Sweep {
   Real c_visc;
   Field3 mu;
   Field4 mt, sic, sjc;
+  // (b, 0..2, j, i): 1 / D, split_i, split_j (coefficients()); (3..10): the
+  // row being swept (lower_row, upper_row).
+  Field4 lu;
 
   KOKKOS_INLINE_FUNCTION Real nu(int b, int j, int i) const {
     return viscous_diffusivity(tr, w(b, 0, j, i), mu(b, j, i), mt(b, 0, j, i));
@@ -78,40 +82,92 @@ struct Sweep {
     return omega * coef_j(b, j, i) + 2.0 * lv_j(b, j, i);
   }
 
+  // The cell's 1 / D and split scalars into lu (0, 1, 2): computed once per
+  // step instead of in both sweeps and for both neighbours.
+  KOKKOS_INLINE_FUNCTION void coefficients(int b, int j, int i) const {
+    lu(b, 0, j, i) = 1.0 / diagonal(b, j, i);
+    lu(b, 1, j, i) = split_i(b, j, i);
+    lu(b, 2, j, i) = split_j(b, j, i);
+  }
+
+  // What a row's recursion needs that reads only finished rows or the state,
+  // evaluated for the whole row first in a loop the compiler vectorises: the
+  // off-diagonal product of the neighbour across the cell's j-face (j-1
+  // forward, j+1 backward) into lu (3..6), and F(W_nb) . S of the i-neighbour
+  // (i-1 forward, i+1 backward) into lu (7..10). The recursion then combines
+  // them in the order of the plain cell update (the same result bit for bit).
+  KOKKOS_INLINE_FUNCTION void lower_row(int b, int j, int i) const {
+    Cons o{0, 0, 0, 0}, f0{0, 0, 0, 0};
+    if (j > 0) {
+      const Cons wn = load(w, b, j - 1, i);
+      const Real sx = -sj(b, 0, j, i), sy = -sj(b, 1, j, i), vg = -vgj(b, j, i);
+      o = off_diagonal(gas, convective_flux(gas, wn, sx, sy, vg), wn, load(dw, b, j - 1, i), sx, sy,
+                       vg, lu(b, 2, j - 1, i));
+    }
+    if (i > 0)
+      f0 = convective_flux(gas, load(w, b, j, i - 1), -si(b, 0, j, i), -si(b, 1, j, i),
+                           -vgi(b, j, i));
+    store_row(b, j, i, o, f0);
+  }
+  KOKKOS_INLINE_FUNCTION void upper_row(int b, int j, int i) const {
+    Cons o{0, 0, 0, 0}, f0{0, 0, 0, 0};
+    if (j + 1 < nj(b)) {
+      const Cons wn = load(w, b, j + 1, i);
+      const Real sx = sj(b, 0, j + 1, i), sy = sj(b, 1, j + 1, i), vg = vgj(b, j + 1, i);
+      o = off_diagonal(gas, convective_flux(gas, wn, sx, sy, vg), wn, load(dw, b, j + 1, i), sx, sy,
+                       vg, lu(b, 2, j + 1, i));
+    }
+    if (i + 1 < ni(b))
+      f0 = convective_flux(gas, load(w, b, j, i + 1), si(b, 0, j, i + 1), si(b, 1, j, i + 1),
+                           vgi(b, j, i + 1));
+    store_row(b, j, i, o, f0);
+  }
+  KOKKOS_INLINE_FUNCTION void store_row(int b, int j, int i, const Cons& o, const Cons& f0) const {
+    lu(b, 3, j, i) = o.r;
+    lu(b, 4, j, i) = o.ru;
+    lu(b, 5, j, i) = o.rv;
+    lu(b, 6, j, i) = o.rE;
+    lu(b, 7, j, i) = f0.r;
+    lu(b, 8, j, i) = f0.ru;
+    lu(b, 9, j, i) = f0.rv;
+    lu(b, 10, j, i) = f0.rE;
+  }
+  KOKKOS_INLINE_FUNCTION Cons row_f0(int b, int j, int i) const {
+    return {lu(b, 7, j, i), lu(b, 8, j, i), lu(b, 9, j, i), lu(b, 10, j, i)};
+  }
+
   // Lower neighbours (i-1, j), (i, j-1): the faces of the cell at (j, i), whose
-  // vectors point from the neighbour to the cell, so S_c->nb = -S.
+  // vectors point from the neighbour to the cell, so S_c->nb = -S. The
+  // (j-1) product and F(W_{i-1}) . S come from lower_row.
   KOKKOS_INLINE_FUNCTION void forward(int b, int j, int i) const {
     Cons acc{-res(b, 0, j, i), -res(b, 1, j, i), -res(b, 2, j, i), -res(b, 3, j, i)};
     if (i > 0) {
-      const Cons o = off_diagonal(gas, load(w, b, j, i - 1), load(dw, b, j, i - 1), -si(b, 0, j, i),
-                                  -si(b, 1, j, i), -vgi(b, j, i), split_i(b, j, i - 1));
+      const Cons o =
+          off_diagonal(gas, row_f0(b, j, i), load(w, b, j, i - 1), load(dw, b, j, i - 1),
+                       -si(b, 0, j, i), -si(b, 1, j, i), -vgi(b, j, i), lu(b, 1, j, i - 1));
       acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
     }
-    if (j > 0) {
-      const Cons o = off_diagonal(gas, load(w, b, j - 1, i), load(dw, b, j - 1, i), -sj(b, 0, j, i),
-                                  -sj(b, 1, j, i), -vgj(b, j, i), split_j(b, j - 1, i));
-      acc = {acc.r - o.r, acc.ru - o.ru, acc.rv - o.rv, acc.rE - o.rE};
-    }
-    const Real d = 1.0 / diagonal(b, j, i);
+    if (j > 0)
+      acc = {acc.r - lu(b, 3, j, i), acc.ru - lu(b, 4, j, i), acc.rv - lu(b, 5, j, i),
+             acc.rE - lu(b, 6, j, i)};
+    const Real d = lu(b, 0, j, i);
     store(dw, b, j, i, Cons{acc.r * d, acc.ru * d, acc.rv * d, acc.rE * d});
   }
 
-  // Upper neighbours (i+1, j), (i, j+1): faces i+1 and j+1, S_c->nb = +S.
+  // Upper neighbours (i+1, j), (i, j+1): faces i+1 and j+1, S_c->nb = +S; the
+  // (j+1) product and F(W_{i+1}) . S from upper_row.
   KOKKOS_INLINE_FUNCTION void backward(int b, int j, int i) const {
     Cons acc{0, 0, 0, 0};
     if (i + 1 < ni(b)) {
-      const Cons o =
-          off_diagonal(gas, load(w, b, j, i + 1), load(dw, b, j, i + 1), si(b, 0, j, i + 1),
-                       si(b, 1, j, i + 1), vgi(b, j, i + 1), split_i(b, j, i + 1));
+      const Cons o = off_diagonal(gas, row_f0(b, j, i), load(w, b, j, i + 1), load(dw, b, j, i + 1),
+                                  si(b, 0, j, i + 1), si(b, 1, j, i + 1), vgi(b, j, i + 1),
+                                  lu(b, 1, j, i + 1));
       acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
     }
-    if (j + 1 < nj(b)) {
-      const Cons o =
-          off_diagonal(gas, load(w, b, j + 1, i), load(dw, b, j + 1, i), sj(b, 0, j + 1, i),
-                       sj(b, 1, j + 1, i), vgj(b, j + 1, i), split_j(b, j + 1, i));
-      acc = {acc.r + o.r, acc.ru + o.ru, acc.rv + o.rv, acc.rE + o.rE};
-    }
-    const Real d = 1.0 / diagonal(b, j, i);
+    if (j + 1 < nj(b))
+      acc = {acc.r + lu(b, 3, j, i), acc.ru + lu(b, 4, j, i), acc.rv + lu(b, 5, j, i),
+             acc.rE + lu(b, 6, j, i)};
+    const Real d = lu(b, 0, j, i);
     const Cons x = load(dw, b, j, i);
     store(dw, b, j, i,
           Cons{x.r - acc.r * d, x.ru - acc.ru * d, x.rv - acc.rv * d, x.rE - acc.rE * d});
@@ -127,29 +183,35 @@ void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const Lu
   const Sweep sw{gas,         lp.omega,  cfl,       f.time_coef, matrix, dp.martinelli, dp.sigma,
                  e.ni,        e.nj,      f.w,       f.tmp,       f.res,  g.si,          g.sj,
                  g.vol,       f.lam_i,   f.lam_j,   f.vgi,       f.vgj,  visc.on,       visc.tr,
-                 visc.c_visc, visc.mu_l, visc.mu_t, g.sic,       g.sjc};
-  const IntView1 ni = e.ni, nj = e.nj;
-  const int planes = e.ni_max + e.nj_max - 1;
-  // Hyperplane s = i + j: the cells of a plane depend only on the previous
-  // plane (forward) or the next one (backward), so each plane is one launch.
-  for (int s = 0; s < planes; ++s)
-    for_each_line(
-        "lusgs_forward", e.nb, e.ni_max, KOKKOS_LAMBDA(int b, int i) {
-          const int j = s - i;
-          if (i < ni(b) && j >= 0 && j < nj(b)) sw.forward(b, j, i);
+                 visc.c_visc, visc.mu_l, visc.mu_t, g.sic,       g.sjc,  f.lu};
+  for_each_cell_vec(
+      "lusgs_coefficients", e, Region::Cells,
+      KOKKOS_LAMBDA(int b, int j, int i) { sw.coefficients(b, j, i); });
+  const WavefrontTiles t = wavefront_tiles(e);
+  for (int s = 0; s < t.planes(); ++s)
+    for_each_wavefront_tile(
+        "lusgs_forward", e, t, s, KOKKOS_LAMBDA(int b, int i0, int i1, int j0, int j1) {
+          for (int j = j0; j < j1; ++j) {
+            OSPREY_SIMD
+            for (int i = i0; i < i1; ++i) sw.lower_row(b, j, i);
+            for (int i = i0; i < i1; ++i) sw.forward(b, j, i);
+          }
         });
-  for (int s = planes - 1; s >= 0; --s)
-    for_each_line(
-        "lusgs_backward", e.nb, e.ni_max, KOKKOS_LAMBDA(int b, int i) {
-          const int j = s - i;
-          if (i < ni(b) && j >= 0 && j < nj(b)) sw.backward(b, j, i);
+  for (int s = t.planes() - 1; s >= 0; --s)
+    for_each_wavefront_tile(
+        "lusgs_backward", e, t, s, KOKKOS_LAMBDA(int b, int i0, int i1, int j0, int j1) {
+          for (int j = j1 - 1; j >= j0; --j) {
+            OSPREY_SIMD
+            for (int i = i0; i < i1; ++i) sw.upper_row(b, j, i);
+            for (int i = i1 - 1; i >= i0; --i) sw.backward(b, j, i);
+          }
         });
   // Under-relaxation where the linearisation is far from valid (start-up,
   // shocks forming): the cell's dW is scaled so that density and pressure
   // change by at most max_change, and halved until the pressure stays positive.
   const Field4 w = f.w, dw = f.tmp;
   const Real cap = lp.max_change;
-  for_each_cell(
+  for_each_cell_vec(
       "lusgs_update", e, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const Cons w0 = load(w, b, j, i);
         const Cons d = load(dw, b, j, i);

@@ -21,6 +21,9 @@
 namespace osprey {
 namespace {
 
+// IDir: i-faces (the face normal index is i), else j-faces; a template
+// parameter so that the neighbour offsets are constants (unit-stride rows).
+template <bool IDir>
 struct MatrixDissipation {
   Field4 w, s, d;
   Field3 p, vg, lam, other;  // spectral radii along and across the face normal index
@@ -29,25 +32,24 @@ struct MatrixDissipation {
   Real vn, vl;
   bool martinelli;
   Real sigma;
-  bool idir;
+  static constexpr bool idir = IDir;
   bool coarse;  // coarse multigrid level: constant eps2, no 4th differences (SPEC §6)
   Real coarse_eps2;
   MatrixDissipation(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
-                    const Gas& ga, bool i_faces)
+                    const Gas& ga)
       : w(f.w),
-        s(i_faces ? g.si : g.sj),
-        d(i_faces ? f.di : f.dj),
+        s(IDir ? g.si : g.sj),
+        d(IDir ? f.di : f.dj),
         p(f.p),
-        vg(i_faces ? f.vgi : f.vgj),
-        lam(i_faces ? f.lam_i : f.lam_j),
-        other(i_faces ? f.lam_j : f.lam_i),
+        vg(IDir ? f.vgi : f.vgj),
+        lam(IDir ? f.lam_i : f.lam_j),
+        other(IDir ? f.lam_j : f.lam_i),
         jst(dp.jst),
         gas(ga),
         vn(dp.vn),
         vl(dp.vl),
         martinelli(dp.martinelli),
         sigma(dp.sigma),
-        idir(i_faces),
         coarse(dp.coarse),
         coarse_eps2(dp.coarse_eps2) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
@@ -74,10 +76,10 @@ struct MatrixDissipation {
 
 void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                                const Gas& gas) {
-  for_each_cell("matrix_dissipation_flux_i", g.ext, Region::IFaces,
-                MatrixDissipation(g, f, dp, gas, true));
-  for_each_cell("matrix_dissipation_flux_j", g.ext, Region::JFaces,
-                MatrixDissipation(g, f, dp, gas, false));
+  for_each_cell_vec("matrix_dissipation_flux_i", g.ext, Region::IFaces,
+                    MatrixDissipation<true>(g, f, dp, gas));
+  for_each_cell_vec("matrix_dissipation_flux_j", g.ext, Region::JFaces,
+                    MatrixDissipation<false>(g, f, dp, gas));
 }
 
 }  // namespace osprey

@@ -42,13 +42,13 @@ void compute_cell_aux(const Geometry& g, const FlowFields& f, const Gas& gas, Re
 void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas) {
   const Field4 w = f.w, si = g.si, sj = g.sj, fi = f.fi, fj = f.fj;
   const Field3 vgi = f.vgi, vgj = f.vgj;
-  for_each_cell(
+  for_each_cell_vec(
       "convective_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
         const Cons F = central_flux(gas, load(w, b, j, i - 1), load(w, b, j, i), si(b, 0, j, i),
                                     si(b, 1, j, i), vgi(b, j, i));
         store(fi, b, j, i, F);
       });
-  for_each_cell(
+  for_each_cell_vec(
       "convective_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
         const Cons F = central_flux(gas, load(w, b, j - 1, i), load(w, b, j, i), sj(b, 0, j, i),
                                     sj(b, 1, j, i), vgj(b, j, i));
@@ -64,7 +64,7 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
   const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
   const DissipationParams d = dp;
   // Face i of a row: cells m2 = i-2, m1 = i-1 | c0 = i, p1 = i+1 (likewise j).
-  for_each_cell(
+  for_each_cell_vec(
       "dissipation_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
         const Real lam =
             0.5 * (diss_scale(d.martinelli, d.sigma, li(b, j, i - 1), lj(b, j, i - 1)) +
@@ -81,7 +81,7 @@ void dissipation_fluxes(const Geometry& g, const FlowFields& f, const Dissipatio
         store(di, b, j, i,
               scalar_dissipation(lam, e2, e4, dv(j, i - 2), dv(j, i - 1), dv(j, i), dv(j, i + 1)));
       });
-  for_each_cell(
+  for_each_cell_vec(
       "dissipation_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
         const Real lam =
             0.5 * (diss_scale(d.martinelli, d.sigma, lj(b, j - 1, i), li(b, j - 1, i)) +
@@ -132,7 +132,7 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
 
 void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta) {
   const Field4 fi = f.fi, fj = f.fj, di = f.di, dj = f.dj, rc = f.rc, rd = f.rd;
-  for_each_cell(
+  for_each_cell_vec(
       "assemble_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         for (int v = 0; v < NVAR; ++v) {
           rc(b, v, j, i) =

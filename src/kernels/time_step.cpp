@@ -9,7 +9,7 @@ namespace osprey {
 
 void local_time_step(const Geometry& g, const FlowFields& f, Real cfl) {
   const Field3 vol = g.vol, li = f.lam_i, lj = f.lam_j, dt = f.dt;
-  for_each_cell(
+  for_each_cell_vec(
       "local_time_step", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         dt(b, j, i) = cfl * vol(b, j, i) / (li(b, j, i) + lj(b, j, i));
       });
@@ -21,7 +21,7 @@ void stage_residual(const Geometry& g, const FlowFields& f) {
   const Real tc0 = f.time_coef;
   const RealView1 tcb = f.time_coef_b;
   const bool per_block = tcb.extent(0) > 0;
-  for_each_cell(
+  for_each_cell_vec(
       "stage_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const Real tc = per_block ? tcb(b) : tc0;
         for (int v = 0; v < NVAR; ++v) {

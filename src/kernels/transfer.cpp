@@ -18,7 +18,7 @@ KOKKOS_INLINE_FUNCTION void stencil(int j, int i, int& J, int& I, int& dj, int& 
 void restrict_volume_weighted(const Geometry& fine, const Field4& wf, const Geometry& coarse,
                               const Field4& wc, int nvar) {
   const Field3 vf = fine.vol, vc = coarse.vol;
-  for_each_cell(
+  for_each_cell_vec(
       "mg_restrict_state", coarse.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const int fj = 2 * j, fi = 2 * i;
         for (int v = 0; v < nvar; ++v) {
@@ -32,7 +32,7 @@ void restrict_volume_weighted(const Geometry& fine, const Field4& wf, const Geom
 }
 
 void restrict_sum(const Geometry& coarse, const Field4& rf, const Field4& rc, int nvar) {
-  for_each_cell(
+  for_each_cell_vec(
       "mg_restrict_residual", coarse.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const int fj = 2 * j, fi = 2 * i;
         for (int v = 0; v < nvar; ++v)
@@ -43,7 +43,7 @@ void restrict_sum(const Geometry& coarse, const Field4& rf, const Field4& rc, in
 
 void forcing_function(const Geometry& coarse, const Field4& rsum, const Field4& res_coarse,
                       const Field4& forcing) {
-  for_each_cell(
+  for_each_cell_vec(
       "mg_forcing_function", coarse.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         for (int v = 0; v < NVAR; ++v)
           forcing(b, v, j, i) = rsum(b, v, j, i) - res_coarse(b, v, j, i);
@@ -53,7 +53,7 @@ void forcing_function(const Geometry& coarse, const Field4& rsum, const Field4& 
 Field4 prolongation_weights(const Geometry& fine, const Geometry& coarse, Real max_ar) {
   Field4 wts = make_field4("mg_prolongation_weights", fine.ext, 4);
   const Field4 xf = fine.xc, xc = coarse.xc;
-  for_each_cell(
+  for_each_cell_vec(
       "mg_prolongation_weights", fine.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         int J, I, dj, di;
         stencil(j, i, J, I, dj, di);
@@ -109,7 +109,7 @@ Field4 prolongation_weights(const Geometry& fine, const Geometry& coarse, Real m
 
 void prolong_add(const Geometry& fine, const Field4& wts, const Field4& dwc, const Field4& wf,
                  int nvar) {
-  for_each_cell(
+  for_each_cell_vec(
       "mg_prolong_correction", fine.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         int J, I, dj, di;
         stencil(j, i, J, I, dj, di);
@@ -122,7 +122,7 @@ void prolong_add(const Geometry& fine, const Field4& wts, const Field4& dwc, con
 
 void prolong_copy(const Geometry& fine, const Field4& wts, const Field4& wc, const Field4& wf,
                   int nvar) {
-  for_each_cell(
+  for_each_cell_vec(
       "mg_prolong_solution", fine.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         int J, I, dj, di;
         stencil(j, i, J, I, dj, di);
@@ -134,7 +134,7 @@ void prolong_copy(const Geometry& fine, const Field4& wts, const Field4& wc, con
 }
 
 void difference(const Geometry& g, const Field4& a, const Field4& b, const Field4& d, int nvar) {
-  for_each_cell(
+  for_each_cell_vec(
       "mg_correction", g.ext, Region::Cells, KOKKOS_LAMBDA(int k, int j, int i) {
         for (int v = 0; v < nvar; ++v) d(k, v, j, i) = a(k, v, j, i) - b(k, v, j, i);
       });
@@ -144,7 +144,7 @@ void add_correction(const Geometry& g, const Field4& d, const Field4& w, const G
                     const IntView1& active) {
   const IntView1 act = active;
   const bool masked = act.extent(0) > 0;
-  for_each_cell(
+  for_each_cell_vec(
       "mg_apply_correction", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         if (masked && act(b) == 0) return;  // a case of a batch that stopped its cycles
         const Cons c = load(w, b, j, i), dc = load(d, b, j, i);
@@ -163,13 +163,13 @@ void add_correction(const Geometry& g, const Field4& d, const Field4& w, const G
 }
 
 void set_uniform(const Geometry& g, const Field4& w, const Cons& c) {
-  for_each_cell(
+  for_each_cell_vec(
       "set_uniform_state", g.ext, Region::CellsGhosts,
       KOKKOS_LAMBDA(int b, int j, int i) { store(w, b, j, i, c); });
 }
 
 void set_uniform(const Geometry& g, const Field4& w, const Cons& c, int b0, int b1) {
-  for_each_cell(
+  for_each_cell_vec(
       "set_uniform_state_blocks", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         if (b >= b0 && b < b1) store(w, b, j, i, c);
       });

@@ -38,25 +38,25 @@ struct CellGradients {
 
 // Flux of rho nu~ through a face (upwind convection with the continuity mass
 // flux, auxiliary-cell diffusion) and its derivatives by the two cells' rho nu~.
+template <bool IDir>  // i-faces, else j-faces (constant neighbour offsets)
 struct FaceFlux {
   Field4 q, qn, xv, s, fc, fd, w, nt, out;
   Field3 mu_l;
   SaConstants c;
-  bool idir;
+  static constexpr bool idir = IDir;
   FaceFlux(const Geometry& g, const FlowFields& f, const ViscousFields& v,
-           const TurbulenceFields& t, const SaParams& sp, bool i_faces)
+           const TurbulenceFields& t, const SaParams& sp)
       : q(v.q),
         qn(v.qn),
         xv(v.xv),
-        s(i_faces ? g.si : g.sj),
-        fc(i_faces ? f.fi : f.fj),
-        fd(i_faces ? f.di : f.dj),
+        s(IDir ? g.si : g.sj),
+        fc(IDir ? f.fi : f.fj),
+        fd(IDir ? f.di : f.dj),
         w(f.w),
         nt(t.nt),
-        out(i_faces ? t.fi : t.fj),
+        out(IDir ? t.fi : t.fj),
         mu_l(v.mu_l),
-        c(sp.c),
-        idir(i_faces) {}
+        c(sp.c) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     const AuxCell a = aux_cell(xv, s, idir, b, j, i);
     const Real m = fc(b, 0, j, i) - fd(b, 0, j, i);
@@ -200,7 +200,7 @@ void sa_eddy_viscosity(const Geometry& g, const ViscousFields& v, const Turbulen
   const Field4 nt = t.nt, gam = t.gamma, mt = v.mu_t;
   const Field3 mu = v.mu_l;
   const SaConstants c = sp.c;
-  for_each_cell(
+  for_each_cell_vec(
       "sa_eddy_viscosity", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         mt(b, 0, j, i) = gam(b, 0, j, i) * sa_eddy_viscosity(c, nt(b, 0, j, i), mu(b, j, i));
       });
@@ -208,10 +208,10 @@ void sa_eddy_viscosity(const Geometry& g, const ViscousFields& v, const Turbulen
 
 void sa_residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                  const TurbulenceFields& t, const SaParams& sp) {
-  for_each_cell("sa_cell_gradients", g.ext, Region::Cells, CellGradients(g, f, v, t));
-  for_each_cell("sa_flux_i", g.ext, Region::IFaces, FaceFlux(g, f, v, t, sp, true));
-  for_each_cell("sa_flux_j", g.ext, Region::JFaces, FaceFlux(g, f, v, t, sp, false));
-  for_each_cell("sa_residual", g.ext, Region::Cells, Residual(g, f, v, t, sp));
+  for_each_cell_vec("sa_cell_gradients", g.ext, Region::Cells, CellGradients(g, f, v, t));
+  for_each_cell_vec("sa_flux_i", g.ext, Region::IFaces, FaceFlux<true>(g, f, v, t, sp));
+  for_each_cell_vec("sa_flux_j", g.ext, Region::JFaces, FaceFlux<false>(g, f, v, t, sp));
+  for_each_cell_vec("sa_residual", g.ext, Region::Cells, Residual(g, f, v, t, sp));
 }
 
 void sa_implicit_update(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,

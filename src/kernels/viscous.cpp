@@ -17,23 +17,23 @@ KOKKOS_INLINE_FUNCTION FaceGradient face_gradient(const AuxCell& a, const Field4
 }
 
 // Viscous flux of one face: `wall` drops the eddy viscosity (zero at the wall)
-// and the heat flux (adiabatic wall).
+// and the heat flux (adiabatic wall). IDir: i-faces, else j-faces (a template
+// parameter: constant neighbour offsets, unit-stride rows).
+template <bool IDir>
 struct FaceFlux {
   Field4 q, qn, xv, s, mu_t, d;
   Field3 mu_l;
   Transport tr;
-  bool idir;
-  FaceFlux(const Geometry& g, const FlowFields& f, const ViscousFields& v, const Transport& t,
-           bool i_faces)
+  static constexpr bool idir = IDir;
+  FaceFlux(const Geometry& g, const FlowFields& f, const ViscousFields& v, const Transport& t)
       : q(v.q),
         qn(v.qn),
         xv(v.xv),
-        s(i_faces ? g.si : g.sj),
+        s(IDir ? g.si : g.sj),
         mu_t(v.mu_t),
-        d(i_faces ? f.di : f.dj),
+        d(IDir ? f.di : f.dj),
         mu_l(v.mu_l),
-        tr(t),
-        idir(i_faces) {}
+        tr(t) {}
   KOKKOS_INLINE_FUNCTION Cons flux(int b, int j, int i, bool wall) const {
     const AuxCell a = aux_cell(xv, s, idir, b, j, i);
     const FaceGradient gr = face_gradient(a, q, qn, b);
@@ -92,7 +92,7 @@ void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFie
   const Field3 mu = v.mu_l;
   const bool turb = v.nq > 3;
   const Gas gas{tr.gamma};
-  for_each_cell(
+  for_each_cell_vec(
       "visc_cell_state", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         const Prim p = gas.prim(load(w, b, j, i));
         const Real t = tr.temperature(p);
@@ -109,7 +109,7 @@ void viscous_node_values(const Geometry& g, const ViscousFields& v) {
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   const int nq = v.nq;
   // Nodes (j, i) in [0, nj] x [0, ni]: cells (j-1 | j, i-1 | i), ghosts included.
-  for_each_cell(
+  for_each_cell_vec(
       "visc_node_values", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         if (i < 0 || j < 0 || i > ni(b) || j > nj(b)) return;
         for (int k = 0; k < nq; ++k)
@@ -120,27 +120,29 @@ void viscous_node_values(const Geometry& g, const ViscousFields& v) {
 
 void add_viscous_fluxes(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                         const Transport& tr) {
-  for_each_cell("viscous_flux_i", g.ext, Region::IFaces, FaceFlux(g, f, v, tr, true));
-  for_each_cell("viscous_flux_j", g.ext, Region::JFaces, FaceFlux(g, f, v, tr, false));
+  for_each_cell_vec("viscous_flux_i", g.ext, Region::IFaces, FaceFlux<true>(g, f, v, tr));
+  for_each_cell_vec("viscous_flux_j", g.ext, Region::JFaces, FaceFlux<false>(g, f, v, tr));
 }
 
 void viscous_wall_fluxes(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                          const Transport& tr) {
   const FaceList& fl = g.bc.wall;
   if (fl.n == 0) return;
-  const FaceFlux fi(g, f, v, tr, true), fj(g, f, v, tr, false);
+  const FaceFlux<true> fi(g, f, v, tr);
+  const FaceFlux<false> fj(g, f, v, tr);
   const IntView1 fb = fl.block, fs = fl.side, ft = fl.t, ni = g.ext.ni, nj = g.ext.nj;
   for_each_index(
       "viscous_wall_flux", fl.n, KOKKOS_LAMBDA(int k) {
         const int b = fb(k), sd = fs(k);
         int j, i;
         boundary_face(sd, ft(k), ni(b), nj(b), j, i);
-        const FaceFlux& ff = is_i_side(sd) ? fi : fj;
-        const Cons F = ff.flux(b, j, i, true);
-        ff.d(b, 0, j, i) = 0.0;
-        ff.d(b, 1, j, i) = F.ru;
-        ff.d(b, 2, j, i) = F.rv;
-        ff.d(b, 3, j, i) = F.rE;
+        const bool is = is_i_side(sd);
+        const Cons F = is ? fi.flux(b, j, i, true) : fj.flux(b, j, i, true);
+        const Field4& d = is ? fi.d : fj.d;
+        d(b, 0, j, i) = 0.0;
+        d(b, 1, j, i) = F.ru;
+        d(b, 2, j, i) = F.rv;
+        d(b, 3, j, i) = F.rE;
       });
 }
 
@@ -148,7 +150,7 @@ void viscous_local_time_step(const Geometry& g, const FlowFields& f, const Visco
                              const Transport& tr, Real cfl, Real c_visc) {
   const Field3 vol = g.vol, li = f.lam_i, lj = f.lam_j, dt = f.dt, mu = v.mu_l;
   const Field4 w = f.w, sic = g.sic, sjc = g.sjc, mt = v.mu_t;
-  for_each_cell(
+  for_each_cell_vec(
       "viscous_local_time_step", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
         const Real vo = vol(b, j, i);
         const Real nu = viscous_diffusivity(tr, w(b, 0, j, i), mu(b, j, i), mt(b, 0, j, i));
@@ -194,7 +196,8 @@ WallShear wall_shear(const Geometry& g, const ViscousFields& v, const FlowFields
   WallShear out;
   if (fl.n == 0) return out;
   Kokkos::View<Real**, Layout, MemSpace> d("wall_shear", fl.n, 7);
-  const FaceFlux fi(g, f, v, tr, true), fj(g, f, v, tr, false);
+  const FaceFlux<true> fi(g, f, v, tr);
+  const FaceFlux<false> fj(g, f, v, tr);
   const FaceGeometry geo = g.faces();
   const Field4 w = f.w;
   const Field3 mu = v.mu_l;
@@ -206,7 +209,7 @@ WallShear wall_shear(const Geometry& g, const ViscousFields& v, const FlowFields
         boundary_face(sd, t, ni(b), nj(b), j, i);
         interior_cell(sd, t, 0, ni(b), nj(b), cj, ci);
         const bool is = is_i_side(sd);
-        const Cons F = (is ? fi : fj).flux(b, j, i, true);
+        const Cons F = is ? fi.flux(b, j, i, true) : fj.flux(b, j, i, true);
         // F . S is the stress on the fluid side with the stored face vector;
         // the force on the body is minus the stress times the outward vector.
         const Real sg = outward_sign(sd);

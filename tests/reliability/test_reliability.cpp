@@ -102,17 +102,30 @@ double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
-// Runs `args` and sends `sig` after a random delay within [lo, hi] of the
-// reference run's duration `t_ref`; returns the exit code.
-int interrupt(const std::string& args, const fs::path& log, int sig, double t_ref, double lo,
-              double hi) {
-  const double delay = uniform(lo, hi) * t_ref;
-  std::cout << "  signal " << sig << " after " << delay << " s (reference run " << t_ref << " s)"
-            << std::endl;
-  const pid_t pid = spawn(args, log);
-  std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-  ::kill(pid, sig);
-  return wait_for(pid);
+// Runs `args` (writing into `out`) and sends `sig` after a random delay
+// within [lo, hi] of the reference run's duration `t_ref`; returns the exit
+// code. A run that finishes before the signal (the machine was less loaded
+// than during the reference run) injected nothing: it is timed, its outputs
+// removed, and the run repeated with the delay drawn from its own duration
+// (up to three times, then its exit code 0 is returned and fails the test).
+int interrupt(const std::string& args, const fs::path& out, const fs::path& log, int sig,
+              double t_ref, double lo, double hi) {
+  int rc = 0;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const double delay = uniform(lo, hi) * t_ref;
+    std::cout << "  signal " << sig << " after " << delay << " s (reference run " << t_ref << " s)"
+              << std::endl;
+    const auto t0 = clock_type::now();
+    const pid_t pid = spawn(args, log);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    ::kill(pid, sig);
+    rc = wait_for(pid);
+    if (rc != 0) return rc;
+    t_ref = seconds_since(t0);
+    std::cout << "  finished before the signal; again" << std::endl;
+    fs::remove_all(out);
+  }
+  return rc;
 }
 
 bool has_temporaries(const fs::path& dir) {
@@ -149,7 +162,7 @@ TEST(FaultInjection, SteadySignalsThenRestartEqualsTheUninterruptedRun) {
   for (const auto& [sig, code] : {std::pair{SIGTERM, 143}, std::pair{SIGINT, 130}}) {
     const fs::path cut = scratch("steady_sig" + std::to_string(sig));
     const fs::path log = cut.string() + ".log";
-    ASSERT_EQ(interrupt(kSteady + " -o " + cut.string(), log, sig, t_ref, 0.3, 0.7), code)
+    ASSERT_EQ(interrupt(kSteady + " -o " + cut.string(), cut, log, sig, t_ref, 0.3, 0.7), code)
         << slurp(log);
     const auto s = summary(cut);
     EXPECT_EQ(s["status"], "interrupted");
@@ -189,9 +202,9 @@ TEST(FaultInjection, SteadyKilledRestartsFromItsLastCheckpoint) {
   const double t_ref = seconds_since(t0);
   for (int trial = 0; trial < 2; ++trial) {
     const fs::path cut = scratch("steady_kill" + std::to_string(trial));
-    ASSERT_EQ(
-        interrupt(args + " -o " + cut.string(), cut.string() + ".log", SIGKILL, t_ref, 0.4, 0.9),
-        128 + SIGKILL);
+    ASSERT_EQ(interrupt(args + " -o " + cut.string(), cut, cut.string() + ".log", SIGKILL, t_ref,
+                        0.4, 0.9),
+              128 + SIGKILL);
     ASSERT_TRUE(fs::exists(cut / "checkpoint.h5")) << "killed before the first checkpoint";
     const long at = static_cast<long>(
         osprey::io::read_file((cut / "checkpoint.h5").string()).attributes.at("iteration"));
@@ -225,7 +238,7 @@ TEST(FaultInjection, AeroelasticSignalsThenRestartEqualsTheUninterruptedRun) {
   for (const int sig : {SIGTERM, SIGKILL}) {
     const fs::path cut = scratch("aero_sig" + std::to_string(sig));
     const int rc =
-        interrupt(args + " -o " + cut.string(), cut.string() + ".log", sig, t_ref, 0.5, 0.85);
+        interrupt(args + " -o " + cut.string(), cut, cut.string() + ".log", sig, t_ref, 0.5, 0.85);
     ASSERT_EQ(rc, 128 + sig) << slurp(cut.string() + ".log");
     ASSERT_TRUE(fs::exists(cut / "checkpoint.bin")) << "stopped before the first checkpoint";
     if (sig == SIGTERM) {
@@ -258,7 +271,7 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
     const int rc = interrupt(kFlutter + " -o " + cut.string() +
                                  " --case-set "
                                  "unsteady.checkpoint_interval=8",
-                             cut.string() + ".log", sig, t_ref, 0.3, 0.8);
+                             cut, cut.string() + ".log", sig, t_ref, 0.3, 0.8);
     ASSERT_EQ(rc, 128 + sig) << slurp(cut.string() + ".log");
     if (sig == SIGTERM) {
       EXPECT_EQ(summary(cut)["status"], "interrupted");
