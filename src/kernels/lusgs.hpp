@@ -13,9 +13,10 @@
 // direction's radius, so the split is upwind),
 // split into lower (i-1, j-1), diagonal D and upper (i+1, j+1) parts and
 // factored as (D + L) D^-1 (D + U): a forward and a backward sweep over the
-// hyperplanes i + j = const (each one kernel launch over the cells of the
-// plane, every block of the pack at once). The off-diagonal products A dW are
-// taken matrix-free as F(W + dW) - F(W), so D is scalar and nothing is
+// tiles of a wavefront (for_each_wavefront_tile: hyperplanes i + j = const on
+// GPUs, larger tiles on host back-ends, the same result for any tiling),
+// every block of the pack at once. The off-diagonal products A dW are
+// taken matrix-free as F(W + dW) - F(W), so D is scalar and no matrix is
 // stored. Ghost cells (physical boundaries, connections, halo pieces) keep
 // dW = 0: the boundary conditions and the neighbours across connections enter
 // explicitly through R (block-Jacobi across cuts).

@@ -225,3 +225,58 @@ TEST(Lusgs, ZeroResidualLeavesTheStateUnchanged) {
     for (int j = 0; j < 6; ++j)
       for (int i = 0; i < 9; ++i) EXPECT_EQ(w1(0, v, j, i), w0(0, v, j, i));
 }
+
+// The wavefront tiles of the sweeps (kokkos_types.hpp): for any tile size,
+// every cell of every block of a pack (blocks of different sizes) is visited
+// exactly once and after its lower neighbours. The recurrence
+// x(i, j) = x(i-1, j) + 2 x(i, j-1) + 1 (x = 0 outside the block) holds exact
+// integers, so a cell run before a neighbour or twice shows as a wrong value.
+TEST(Lusgs, WavefrontTilesMeetTheSweepDependencies) {
+  PackExtents e;
+  e.nb = 2;
+  e.ni_max = 37;
+  e.nj_max = 11;
+  e.ni_h = Kokkos::View<int*, Layout, HostSpace>("ni_h", 2);
+  e.nj_h = Kokkos::View<int*, Layout, HostSpace>("nj_h", 2);
+  e.ni_h(0) = 37, e.nj_h(0) = 9, e.ni_h(1) = 20, e.nj_h(1) = 11;
+  e.ni = IntView1("ni", 2);
+  e.nj = IntView1("nj", 2);
+  Kokkos::deep_copy(e.ni, e.ni_h);
+  Kokkos::deep_copy(e.nj, e.nj_h);
+  std::vector<double> want(2 * 11 * 37, 0.0);
+  const auto at = [](int b, int j, int i) { return (b * 11 + j) * 37 + i; };
+  for (int b = 0; b < 2; ++b)
+    for (int j = 0; j < e.nj_h(b); ++j)
+      for (int i = 0; i < e.ni_h(b); ++i)
+        want[at(b, j, i)] = (i > 0 ? want[at(b, j, i - 1)] : 0.0) +
+                            2.0 * (j > 0 ? want[at(b, j - 1, i)] : 0.0) + 1.0;
+  const WavefrontTiles chosen = wavefront_tiles(e);
+  for (const auto& [ti, tj] : {std::pair{1, 1}, std::pair{32, 8}, std::pair{5, 3},
+                               std::pair{37, 11}, std::pair{chosen.ti, chosen.tj}}) {
+    WavefrontTiles t;
+    t.ti = ti, t.tj = tj;
+    t.nti = (e.ni_max + ti - 1) / ti;
+    t.ntj = (e.nj_max + tj - 1) / tj;
+    const Field3 x = make_field3("x", e);
+    const Field3 visits = make_field3("visits", e);
+    for (int s = 0; s < t.planes(); ++s)
+      for_each_wavefront_tile(
+          "test_wavefront", e, t, s, KOKKOS_LAMBDA(int b, int i0, int i1, int j0, int j1) {
+            for (int j = j0; j < j1; ++j)
+              for (int i = i0; i < i1; ++i) {
+                x(b, j, i) = x(b, j, i - 1) + 2.0 * x(b, j - 1, i) + 1.0;
+                visits(b, j, i) += 1.0;
+              }
+          });
+    Kokkos::fence();
+    const HostField3 xh(x), vh(visits);
+    for (int b = 0; b < 2; ++b)
+      for (int j = 0; j < e.nj_h(b); ++j)
+        for (int i = 0; i < e.ni_h(b); ++i) {
+          ASSERT_EQ(vh(b, j, i), 1.0)
+              << "tile " << ti << " x " << tj << " cell " << b << ' ' << j << ' ' << i;
+          ASSERT_EQ(xh(b, j, i), want[at(b, j, i)])
+              << "tile " << ti << " x " << tj << " cell " << b << ' ' << j << ' ' << i;
+        }
+  }
+}
