@@ -180,7 +180,8 @@ void FlowSolver::residual(int l, const StageSpec& st, bool ghosts_current) {
     convective_fluxes(L.g, L.f, opt_.gas);
     wall_fluxes(L.g, L.f, opt_.bc);
     // Viscous fluxes are physical dissipation: evaluated with it (SPEC §6).
-    if (st.dissipation) viscous_fluxes(l);
+    // The cell states are those viscous_step_start just set (same W).
+    if (st.dissipation) viscous_fluxes(l, st.time_step);
     assemble_residual(L.g, L.f, st.dissipation, st.beta);
     stage_residual(L.g, L.f);
     if (st.scale) scale_residual(L.g, L.f, true);
@@ -722,8 +723,9 @@ void FlowSolver::viscous_step_start(int l) {
   viscous_time_step(L.g, L.f, L.visc, opt_.viscous, opt_.lusgs.enabled ? L.cfl_step : L.cfl);
 }
 
-void FlowSolver::viscous_fluxes(int l) {
-  add_physical_dissipation(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous);
+void FlowSolver::viscous_fluxes(int l, bool state_current) {
+  add_physical_dissipation(levels_[l]->g, levels_[l]->f, levels_[l]->visc, opt_.viscous,
+                           state_current);
 }
 
 void FlowSolver::update_viscous_auxiliary() {

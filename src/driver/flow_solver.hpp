@@ -265,7 +265,7 @@ class FlowSolver {
   // Viscous hooks (no-ops for Euler).
   void setup_viscous();
   void viscous_step_start(int l);
-  void viscous_fluxes(int l);
+  void viscous_fluxes(int l, bool state_current);
 
   // Fault location (diagnose_cycle): the state at the start of the latest
   // cycle, and during the rerun the probe that checks every update.

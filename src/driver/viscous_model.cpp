@@ -49,8 +49,8 @@ void update_eddy_viscosity(const Geometry& g, const ViscousLevel& L, const Visco
 }
 
 void add_physical_dissipation(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                              const ViscousOptions& o) {
-  viscous_cell_state(g, f, L.v, o.transport, L.t.nt);
+                              const ViscousOptions& o, bool state_current) {
+  if (!state_current) viscous_cell_state(g, f, L.v, o.transport, L.t.nt);
   viscous_node_values(g, L.v);
   add_viscous_fluxes(g, f, L.v, o.transport);
   viscous_wall_fluxes(g, f, L.v, o.transport);

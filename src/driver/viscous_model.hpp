@@ -95,9 +95,10 @@ void viscous_state(const Geometry& g, const FlowFields& f, const ViscousLevel& L
 void update_eddy_viscosity(const Geometry& g, const ViscousLevel& L, const ViscousOptions& o);
 
 // Viscous face and wall fluxes added to di, dj (after dissipation_fluxes and
-// wall_fluxes); computes the cell and node states itself.
+// wall_fluxes); computes the node states, and the cell states unless
+// `state_current` (viscous_state already ran on the same W).
 void add_physical_dissipation(const Geometry& g, const FlowFields& f, const ViscousLevel& L,
-                              const ViscousOptions& o);
+                              const ViscousOptions& o, bool state_current = false);
 
 // Local time step with the viscous spectral radius (after compute_cell_aux and viscous_state).
 void viscous_time_step(const Geometry& g, const FlowFields& f, const ViscousLevel& L,

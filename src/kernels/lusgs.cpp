@@ -33,22 +33,15 @@ struct Sweep {
   Real c_visc;
   Field3 mu;
   Field4 mt, sic, sjc;
-  // (b, 0..2, j, i): 1 / D, split_i, split_j (coefficients()); (3..10): the
+  // (b, 0..2, j, i): 1 / D and the i and j split scalars (coefficients()); (3..10): the
   // row being swept (lower_row, upper_row).
   Field4 lu;
 
-  KOKKOS_INLINE_FUNCTION Real nu(int b, int j, int i) const {
-    return viscous_diffusivity(tr, w(b, 0, j, i), mu(b, j, i), mt(b, 0, j, i));
-  }
-  KOKKOS_INLINE_FUNCTION Real lv_i(int b, int j, int i) const {
-    if (!visc) return 0.0;
-    const Real sx = sic(b, 0, j, i), sy = sic(b, 1, j, i);
-    return nu(b, j, i) * (sx * sx + sy * sy) / vol(b, j, i);
-  }
-  KOKKOS_INLINE_FUNCTION Real lv_j(int b, int j, int i) const {
-    if (!visc) return 0.0;
-    const Real sx = sjc(b, 0, j, i), sy = sjc(b, 1, j, i);
-    return nu(b, j, i) * (sx * sx + sy * sy) / vol(b, j, i);
+  // Viscous radius nu |S|^2 / V of the cell's direction vector S (Geometry::sic
+  // or sjc), nu_c the cell's diffusivity.
+  KOKKOS_INLINE_FUNCTION Real lv(Real nu_c, const Field4& sc, int b, int j, int i) const {
+    const Real sx = sc(b, 0, j, i), sy = sc(b, 1, j, i);
+    return nu_c * (sx * sx + sy * sy) / vol(b, j, i);
   }
 
   // Coefficient of the split Jacobians in i (j): the dissipation's own
@@ -62,32 +55,30 @@ struct Sweep {
   KOKKOS_INLINE_FUNCTION Real coef_j(int b, int j, int i) const {
     return matrix ? lj(b, j, i) : diss_scale(martinelli, sigma, lj(b, j, i), li(b, j, i));
   }
-  KOKKOS_INLINE_FUNCTION Real diagonal(int b, int j, int i) const {
-    // V/dt with dt = cfl V / (lam_i + lam_j [+ c_visc lv]), the BDF
-    // coefficient, the Jacobian's diagonal 0.5 omega sum_faces c and the
-    // viscous diagonal sum_faces lv = 2 (lv_i + lv_j).
-    if (!visc)
-      return (li(b, j, i) + lj(b, j, i)) / cfl + tc * vol(b, j, i) +
-             omega * (coef_i(b, j, i) + coef_j(b, j, i));
-    const Real lv = lv_i(b, j, i) + lv_j(b, j, i);
-    return (li(b, j, i) + lj(b, j, i) + c_visc * lv) / cfl + tc * vol(b, j, i) +
-           omega * (coef_i(b, j, i) + coef_j(b, j, i)) + 2.0 * lv;
-  }
-  // Off-diagonal scalar of a neighbour in i (j): 0.5 (omega c + 2 lv) dW, the
-  // Rusanov part and the viscous -lv_nb dW_nb in the form of off_diagonal.
-  KOKKOS_INLINE_FUNCTION Real split_i(int b, int j, int i) const {
-    return omega * coef_i(b, j, i) + 2.0 * lv_i(b, j, i);
-  }
-  KOKKOS_INLINE_FUNCTION Real split_j(int b, int j, int i) const {
-    return omega * coef_j(b, j, i) + 2.0 * lv_j(b, j, i);
-  }
 
-  // The cell's 1 / D and split scalars into lu (0, 1, 2): computed once per
-  // step instead of in both sweeps and for both neighbours.
+  // The cell's 1 / D and split scalars into lu (0, 1, 2), once per step
+  // (both sweeps and both neighbours read them):
+  // D = V/dt with dt = cfl V / (lam_i + lam_j [+ c_visc lv]), plus the BDF
+  // coefficient, the Jacobian's diagonal 0.5 omega sum_faces c and the
+  // viscous diagonal sum_faces lv = 2 (lv_i + lv_j); the off-diagonal scalar
+  // of a neighbour in i (j) is 0.5 (omega c + 2 lv) dW, the Rusanov part and
+  // the viscous -lv_nb dW_nb in the form of off_diagonal.
   KOKKOS_INLINE_FUNCTION void coefficients(int b, int j, int i) const {
-    lu(b, 0, j, i) = 1.0 / diagonal(b, j, i);
-    lu(b, 1, j, i) = split_i(b, j, i);
-    lu(b, 2, j, i) = split_j(b, j, i);
+    const Real ci = coef_i(b, j, i), cj = coef_j(b, j, i);
+    const Real lam = li(b, j, i) + lj(b, j, i);
+    if (!visc) {
+      lu(b, 0, j, i) = 1.0 / (lam / cfl + tc * vol(b, j, i) + omega * (ci + cj));
+      lu(b, 1, j, i) = omega * ci;
+      lu(b, 2, j, i) = omega * cj;
+      return;
+    }
+    const Real nu_c = viscous_diffusivity(tr, w(b, 0, j, i), mu(b, j, i), mt(b, 0, j, i));
+    const Real lvi = lv(nu_c, sic, b, j, i), lvj = lv(nu_c, sjc, b, j, i);
+    const Real lvs = lvi + lvj;
+    lu(b, 0, j, i) =
+        1.0 / ((lam + c_visc * lvs) / cfl + tc * vol(b, j, i) + omega * (ci + cj) + 2.0 * lvs);
+    lu(b, 1, j, i) = omega * ci + 2.0 * lvi;
+    lu(b, 2, j, i) = omega * cj + 2.0 * lvj;
   }
 
   // What a row's recursion needs that reads only finished rows or the state,

@@ -104,18 +104,30 @@ void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFie
       });
 }
 
-void viscous_node_values(const Geometry& g, const ViscousFields& v) {
+namespace {
+// NQ (3, or 4 with the SA variable) a template parameter: the unrolled loop
+// over the variables leaves one loop per row.
+template <int NQ>
+void node_values(const Geometry& g, const ViscousFields& v) {
   const Field4 q = v.q, qn = v.qn;
   const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  const int nq = v.nq;
   // Nodes (j, i) in [0, nj] x [0, ni]: cells (j-1 | j, i-1 | i), ghosts included.
   for_each_cell_vec(
       "visc_node_values", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
         if (i < 0 || j < 0 || i > ni(b) || j > nj(b)) return;
-        for (int k = 0; k < nq; ++k)
+        OSPREY_UNROLL_VARS
+        for (int k = 0; k < NQ; ++k)
           qn(b, k, j, i) = 0.25 * (q(b, k, j - 1, i - 1) + q(b, k, j - 1, i) + q(b, k, j, i - 1) +
                                    q(b, k, j, i));
       });
+}
+}  // namespace
+
+void viscous_node_values(const Geometry& g, const ViscousFields& v) {
+  if (v.nq > 3)
+    node_values<4>(g, v);
+  else
+    node_values<3>(g, v);
 }
 
 void add_viscous_fluxes(const Geometry& g, const FlowFields& f, const ViscousFields& v,
