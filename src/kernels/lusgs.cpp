@@ -82,7 +82,9 @@ struct Sweep {
   }
 
   // What a row's recursion needs that reads only finished rows or the state,
-  // evaluated for the whole row first in a loop the compiler vectorises: the
+  // evaluated for the whole row first in a loop without dependencies (the
+  // recursion's chain of divisions no longer waits on it; marked for the
+  // vectoriser, which GCC 12 does not yet take up here): the
   // off-diagonal product of the neighbour across the cell's j-face (j-1
   // forward, j+1 backward) into lu (3..6), and F(W_nb) . S of the i-neighbour
   // (i-1 forward, i+1 backward) into lu (7..10). The recursion then combines
