@@ -21,19 +21,20 @@
 namespace osprey {
 namespace {
 
-// IDir: i-faces (the face normal index is i), else j-faces; a template
-// parameter so that the neighbour offsets are constants (unit-stride rows).
-template <bool IDir>
+// IDir: i-faces (the face normal index is i), else j-faces; Coarse: a coarse
+// multigrid level (constant eps2, no 4th differences, SPEC §6); Martinelli:
+// the anisotropy factor. Template parameters, so that the neighbour offsets
+// are constants and no load sits under a member's condition (either keeps
+// GCC from vectorising the row loop).
+template <bool IDir, bool Coarse, bool Martinelli>
 struct MatrixDissipation {
   Field4 w, s, d;
   Field3 p, vg, lam, other;  // spectral radii along and across the face normal index
   JstCoefficients jst;
   Gas gas;
   Real vn, vl;
-  bool martinelli;
   Real sigma;
   static constexpr bool idir = IDir;
-  bool coarse;  // coarse multigrid level: constant eps2, no 4th differences (SPEC §6)
   Real coarse_eps2;
   MatrixDissipation(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                     const Gas& ga)
@@ -48,23 +49,21 @@ struct MatrixDissipation {
         gas(ga),
         vn(dp.vn),
         vl(dp.vl),
-        martinelli(dp.martinelli),
         sigma(dp.sigma),
-        coarse(dp.coarse),
         coarse_eps2(dp.coarse_eps2) {}
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     // Cells m2 | m1 || c0 | p1 along the face normal index.
     const int di = idir ? 1 : 0, dj = idir ? 0 : 1;
     const int j0 = j - dj, i0 = i - di;  // left cell
     Real e2 = coarse_eps2, e4 = 0.0;
-    if (!coarse) {
+    if (!Coarse) {
       const Real g0 = pressure_switch(p(b, j0 - dj, i0 - di), p(b, j0, i0), p(b, j, i));
       const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
       jst.eps(g0, g1, e2, e4);
     }
     const Real sx = s(b, 0, j, i), sy = s(b, 1, j, i);
-    const Real af0 = anisotropy_factor(martinelli, sigma, lam(b, j0, i0), other(b, j0, i0));
-    const Real af1 = anisotropy_factor(martinelli, sigma, lam(b, j, i), other(b, j, i));
+    const Real af0 = anisotropy_factor(Martinelli, sigma, lam(b, j0, i0), other(b, j0, i0));
+    const Real af1 = anisotropy_factor(Martinelli, sigma, lam(b, j, i), other(b, j, i));
     store(d, b, j, i,
           matrix_dissipation(gas, e2, e4, vn, vl, load(w, b, j0 - dj, i0 - di), load(w, b, j0, i0),
                              load(w, b, j, i), load(w, b, j + dj, i + di), sx, sy, vg(b, j, i), af0,
@@ -74,12 +73,25 @@ struct MatrixDissipation {
 
 }  // namespace
 
+namespace {
+template <bool Coarse, bool Martinelli>
+void matrix_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                   const Gas& gas) {
+  for_each_cell_vec("matrix_dissipation_flux_i", g.ext, Region::IFaces,
+                    MatrixDissipation<true, Coarse, Martinelli>(g, f, dp, gas));
+  for_each_cell_vec("matrix_dissipation_flux_j", g.ext, Region::JFaces,
+                    MatrixDissipation<false, Coarse, Martinelli>(g, f, dp, gas));
+}
+}  // namespace
+
 void matrix_dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                                const Gas& gas) {
-  for_each_cell_vec("matrix_dissipation_flux_i", g.ext, Region::IFaces,
-                    MatrixDissipation<true>(g, f, dp, gas));
-  for_each_cell_vec("matrix_dissipation_flux_j", g.ext, Region::JFaces,
-                    MatrixDissipation<false>(g, f, dp, gas));
+  if (dp.coarse)
+    dp.martinelli ? matrix_fluxes<true, true>(g, f, dp, gas)
+                  : matrix_fluxes<true, false>(g, f, dp, gas);
+  else
+    dp.martinelli ? matrix_fluxes<false, true>(g, f, dp, gas)
+                  : matrix_fluxes<false, false>(g, f, dp, gas);
 }
 
 }  // namespace osprey
