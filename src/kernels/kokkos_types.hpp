@@ -69,6 +69,7 @@ enum class Region {
   CellsGhosts,  // interior + all ghost cells (corners included)
   IFaces,       // i-faces of interior rows: i in [0, ni], j in [0, nj)
   JFaces,       // j-faces of interior columns: i in [0, ni), j in [0, nj]
+  Nodes,        // grid nodes: i in [0, ni], j in [0, nj]
 };
 
 struct RegionBounds {
@@ -85,6 +86,8 @@ KOKKOS_INLINE_FUNCTION constexpr RegionBounds bounds(Region r) {
       return {0, 1, 0, 0};
     case Region::JFaces:
       return {0, 0, 0, 1};
+    case Region::Nodes:
+      return {0, 1, 0, 1};
   }
   return {0, 0, 0, 0};
 }

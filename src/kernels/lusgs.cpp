@@ -49,11 +49,13 @@ struct Sweep {
   // residual's dissipation at every frequency (with the sum scaling the i
   // dissipation of a thin cell carries lam_j); matrix dissipation is bounded
   // by the direction's spectral radius.
+  template <bool Matrix>
   KOKKOS_INLINE_FUNCTION Real coef_i(int b, int j, int i) const {
-    return matrix ? li(b, j, i) : diss_scale(martinelli, sigma, li(b, j, i), lj(b, j, i));
+    return Matrix ? li(b, j, i) : diss_scale(martinelli, sigma, li(b, j, i), lj(b, j, i));
   }
+  template <bool Matrix>
   KOKKOS_INLINE_FUNCTION Real coef_j(int b, int j, int i) const {
-    return matrix ? lj(b, j, i) : diss_scale(martinelli, sigma, lj(b, j, i), li(b, j, i));
+    return Matrix ? lj(b, j, i) : diss_scale(martinelli, sigma, lj(b, j, i), li(b, j, i));
   }
 
   // The cell's 1 / D and split scalars into lu (0, 1, 2), once per step
@@ -62,11 +64,14 @@ struct Sweep {
   // coefficient, the Jacobian's diagonal 0.5 omega sum_faces c and the
   // viscous diagonal sum_faces lv = 2 (lv_i + lv_j); the off-diagonal scalar
   // of a neighbour in i (j) is 0.5 (omega c + 2 lv) dW, the Rusanov part and
-  // the viscous -lv_nb dW_nb in the form of off_diagonal.
+  // the viscous -lv_nb dW_nb in the form of off_diagonal. Visc and Matrix
+  // (the flags visc and matrix) as template parameters: no load under a
+  // runtime condition in the row loop.
+  template <bool Visc, bool Matrix>
   KOKKOS_INLINE_FUNCTION void coefficients(int b, int j, int i) const {
-    const Real ci = coef_i(b, j, i), cj = coef_j(b, j, i);
+    const Real ci = coef_i<Matrix>(b, j, i), cj = coef_j<Matrix>(b, j, i);
     const Real lam = li(b, j, i) + lj(b, j, i);
-    if (!visc) {
+    if (!Visc) {
       lu(b, 0, j, i) = 1.0 / (lam / cfl + tc * vol(b, j, i) + omega * (ci + cj));
       lu(b, 1, j, i) = omega * ci;
       lu(b, 2, j, i) = omega * cj;
@@ -167,6 +172,13 @@ struct Sweep {
   }
 };
 
+template <bool Visc, bool Matrix>
+void coefficients(const PackExtents& e, const Sweep& sw) {
+  for_each_cell_vec(
+      "lusgs_coefficients", e, Region::Cells,
+      KOKKOS_LAMBDA(int b, int j, int i) { sw.coefficients<Visc, Matrix>(b, j, i); });
+}
+
 }  // namespace
 
 void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const LusgsParams& lp,
@@ -177,9 +189,10 @@ void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const Lu
                  e.ni,        e.nj,      f.w,       f.tmp,       f.res,  g.si,          g.sj,
                  g.vol,       f.lam_i,   f.lam_j,   f.vgi,       f.vgj,  visc.on,       visc.tr,
                  visc.c_visc, visc.mu_l, visc.mu_t, g.sic,       g.sjc,  f.lu};
-  for_each_cell_vec(
-      "lusgs_coefficients", e, Region::Cells,
-      KOKKOS_LAMBDA(int b, int j, int i) { sw.coefficients(b, j, i); });
+  if (sw.visc)
+    sw.matrix ? coefficients<true, true>(e, sw) : coefficients<true, false>(e, sw);
+  else
+    sw.matrix ? coefficients<false, true>(e, sw) : coefficients<false, false>(e, sw);
   const WavefrontTiles t = wavefront_tiles(e);
   for (int s = 0; s < t.planes(); ++s)
     for_each_wavefront_tile(

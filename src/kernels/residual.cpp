@@ -130,20 +130,33 @@ void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& b
   }
 }
 
-void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta) {
+namespace {
+// WithDiss a template parameter: no load under a runtime condition, so that
+// the row loop vectorises.
+template <bool WithDiss>
+void assemble(const Geometry& g, const FlowFields& f, Real beta) {
   const Field4 fi = f.fi, fj = f.fj, di = f.di, dj = f.dj, rc = f.rc, rd = f.rd;
   for_each_cell_vec(
       "assemble_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
+        OSPREY_UNROLL_VARS
         for (int v = 0; v < NVAR; ++v) {
           rc(b, v, j, i) =
               fi(b, v, j, i + 1) - fi(b, v, j, i) + fj(b, v, j + 1, i) - fj(b, v, j, i);
-          if (with_dissipation) {
+          if (WithDiss) {
             const Real d =
                 di(b, v, j, i + 1) - di(b, v, j, i) + dj(b, v, j + 1, i) - dj(b, v, j, i);
             rd(b, v, j, i) = beta * d + (1.0 - beta) * rd(b, v, j, i);
           }
         }
       });
+}
+}  // namespace
+
+void assemble_residual(const Geometry& g, const FlowFields& f, bool with_dissipation, Real beta) {
+  if (with_dissipation)
+    assemble<true>(g, f, beta);
+  else
+    assemble<false>(g, f, beta);
 }
 
 }  // namespace osprey

@@ -15,21 +15,35 @@ void local_time_step(const Geometry& g, const FlowFields& f, Real cfl) {
       });
 }
 
-void stage_residual(const Geometry& g, const FlowFields& f) {
+namespace {
+// Unsteady (a BDF source) and PerBlock (a batch's time coefficients) as
+// template parameters: no load under a runtime condition in the row loop.
+template <bool Unsteady, bool PerBlock>
+void stage(const Geometry& g, const FlowFields& f) {
   const Field4 rc = f.rc, rd = f.rd, P = f.forcing, res = f.res, w = f.w, ts = f.tsrc;
   const Field3 vol = g.vol;
   const Real tc0 = f.time_coef;
   const RealView1 tcb = f.time_coef_b;
-  const bool per_block = tcb.extent(0) > 0;
   for_each_cell_vec(
       "stage_residual", g.ext, Region::Cells, KOKKOS_LAMBDA(int b, int j, int i) {
-        const Real tc = per_block ? tcb(b) : tc0;
+        const Real tc = PerBlock ? tcb(b) : tc0;
+        OSPREY_UNROLL_VARS
         for (int v = 0; v < NVAR; ++v) {
           Real r = rc(b, v, j, i) - rd(b, v, j, i) + P(b, v, j, i);
-          if (tc > 0.0) r += tc * vol(b, j, i) * w(b, v, j, i) + ts(b, v, j, i);
+          if (Unsteady && tc > 0.0) r += tc * vol(b, j, i) * w(b, v, j, i) + ts(b, v, j, i);
           res(b, v, j, i) = r;
         }
       });
+}
+}  // namespace
+
+void stage_residual(const Geometry& g, const FlowFields& f) {
+  // time_coef is the largest of a batch's coefficients (flow_fields.hpp).
+  const bool per_block = f.time_coef_b.extent(0) > 0;
+  if (f.time_coef > 0.0)
+    per_block ? stage<true, true>(g, f) : stage<true, false>(g, f);
+  else
+    per_block ? stage<false, true>(g, f) : stage<false, false>(g, f);
 }
 
 namespace {

@@ -86,11 +86,14 @@ ViscousFields make_viscous_fields(const Geometry& g, bool turbulence) {
   return v;
 }
 
-void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v,
-                        const Transport& tr, const Field4& rho_nut) {
+namespace {
+// Turb (a turbulence model's nu~ among the states) a template parameter: no
+// load under a runtime condition, so that the row loop vectorises.
+template <bool Turb>
+void cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v, const Transport& tr,
+                const Field4& rho_nut) {
   const Field4 w = f.w, q = v.q, nt = rho_nut;
   const Field3 mu = v.mu_l;
-  const bool turb = v.nq > 3;
   const Gas gas{tr.gamma};
   for_each_cell_vec(
       "visc_cell_state", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
@@ -99,9 +102,18 @@ void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFie
         q(b, 0, j, i) = p.u;
         q(b, 1, j, i) = p.v;
         q(b, 2, j, i) = t;
-        q(b, 3, j, i) = turb ? nt(b, 0, j, i) / p.rho : 0.0;
+        q(b, 3, j, i) = Turb ? nt(b, 0, j, i) / p.rho : 0.0;
         mu(b, j, i) = tr.mu(t);
       });
+}
+}  // namespace
+
+void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v,
+                        const Transport& tr, const Field4& rho_nut) {
+  if (v.nq > 3)
+    cell_state<true>(g, f, v, tr, rho_nut);
+  else
+    cell_state<false>(g, f, v, tr, rho_nut);
 }
 
 namespace {
@@ -110,11 +122,9 @@ namespace {
 template <int NQ>
 void node_values(const Geometry& g, const ViscousFields& v) {
   const Field4 q = v.q, qn = v.qn;
-  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
   // Nodes (j, i) in [0, nj] x [0, ni]: cells (j-1 | j, i-1 | i), ghosts included.
   for_each_cell_vec(
-      "visc_node_values", g.ext, Region::CellsGhosts, KOKKOS_LAMBDA(int b, int j, int i) {
-        if (i < 0 || j < 0 || i > ni(b) || j > nj(b)) return;
+      "visc_node_values", g.ext, Region::Nodes, KOKKOS_LAMBDA(int b, int j, int i) {
         OSPREY_UNROLL_VARS
         for (int k = 0; k < NQ; ++k)
           qn(b, k, j, i) = 0.25 * (q(b, k, j - 1, i - 1) + q(b, k, j - 1, i) + q(b, k, j, i - 1) +
