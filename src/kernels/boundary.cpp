@@ -165,15 +165,17 @@ struct FarfieldBc {
     far_velocity(fp, gas.gamma, fx, fy, ue, ve, ae2);
     const Real g = gas.gamma, gm1 = gas.gm1();
     const Real ae = kmath::sqrt(ae2);
-    // Far state: isentropic from the free stream with the local sound speed.
-    const Real se = fp.fs.p / kmath::pow(fp.fs.rho, g);
-    const Real rhoe = kmath::pow(ae2 / (g * se), 1.0 / gm1);
     const Real ai = gas.sound_speed(qi);
     const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, t, ni, nj);
     const Real uni = qi.u * nx + qi.v * ny, une = ue * nx + ve * ny;  // absolute
     const Real vni = uni - vg, vne = une - vg;                        // relative
+    // Far state: isentropic from the free stream (entropy se) with the local
+    // sound speed; se and the far density only in the branches that use
+    // them (the pows are most of a face's cost).
     Prim qb;
     if (vni <= -ai) {  // supersonic inflow: everything from outside
+      const Real se = fp.fs.p / kmath::pow(fp.fs.rho, g);
+      const Real rhoe = kmath::pow(ae2 / (g * se), 1.0 / gm1);
       qb = {rhoe, ue, ve, rhoe * ae2 / g};
     } else if (vni >= ai) {  // supersonic outflow: everything from inside
       qb = qi;
@@ -188,7 +190,7 @@ struct FarfieldBc {
         ut = qi.u - uni * nx;
         vt = qi.v - uni * ny;
       } else {
-        sb = se;
+        sb = fp.fs.p / kmath::pow(fp.fs.rho, g);  // se
         ut = ue - une * nx;
         vt = ve - une * ny;
       }

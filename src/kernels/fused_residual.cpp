@@ -27,11 +27,17 @@ namespace {
 // the dissipation is evaluated; Matrix, matrix (else scalar) dissipation;
 // Coarse, a coarse multigrid level (constant eps2 without fourth
 // differences, and the FAS forcing, which the finest level does not have);
-// Unsteady, a moving grid or dual time stepping (reads the grid speeds and
-// the BDF source, which are zero or unused in steady runs on fixed grids);
-// Aniso, Martinelli's anisotropic scaling (a pow per face cell).
-template <bool Diss, bool Matrix, bool Coarse, bool Unsteady, bool Aniso>
+// Time, kSteady, or a moving grid or dual time stepping (reads the grid
+// speeds and the BDF source, which are zero or unused in steady runs on fixed
+// grids) with one dual-time coefficient (kUniform) or one per block of a batch
+// (kPerBlock: a separate variant, because a load of time_coef_b under a
+// condition kept GCC from vectorising the row); Aniso, Martinelli's
+// anisotropic scaling (a pow per face cell).
+enum TimeMode { kSteady, kUniform, kPerBlock };
+
+template <bool Diss, bool Matrix, bool Coarse, int Time, bool Aniso>
 struct FusedResidual {
+  static constexpr bool Unsteady = Time != kSteady;
   Field4 w, si, sj, rd, P, res, ts, sic, sjc;
   Field3 p, li, lj, vol, dt, vgi, vgj;
   Kokkos::View<const unsigned char***, Layout, MemSpace> slip;
@@ -45,11 +51,8 @@ struct FusedResidual {
   // factor, 1 p or 0 p, which rounds exactly; scale_on selects).
   Real enthalpy, scale_on;
   ResidualStage st;
-  Real tc;  // dual-time coefficient (0: steady)
-  // Per block in a batch (FlowFields::time_coef_b), else empty (tc); the
-  // switch is a 0/1 real like the options above.
-  RealView1 tcb;
-  Real tc_per_block;
+  Real tc;        // dual-time coefficient (0: steady)
+  RealView1 tcb;  // per block in a batch (FlowFields::time_coef_b; kPerBlock)
 
   FusedResidual(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                 const BoundaryParams& bp, const Gas& ga, const ResidualStage& s)
@@ -83,8 +86,7 @@ struct FusedResidual {
         scale_on(s.scale ? 1.0 : 0.0),
         st(s),
         tc(f.time_coef),
-        tcb(f.time_coef_b),
-        tc_per_block(f.time_coef_b.extent(0) > 0 ? 1.0 : 0.0) {}
+        tcb(f.time_coef_b) {}
 
   // Spectral-radius factor of the scalar dissipation of a cell in direction
   // I (i, else j), and the anisotropy factor of the matrix dissipation.
@@ -221,7 +223,7 @@ struct FusedResidual {
       Real r = rc[v] - d[v];
       if (Coarse) r += P(b, v, j, i);
       if (Unsteady) {
-        const Real tcv = tc_per_block > 0.0 ? tcb(b) : tc;
+        const Real tcv = Time == kPerBlock ? tcb(b) : tc;
         const Real src = tcv * vo * w(b, v, j, i) + ts(b, v, j, i);
         r = tcv > 0.0 ? r + src : r;
       }
@@ -230,44 +232,44 @@ struct FusedResidual {
   }
 };
 
-template <bool Diss, bool Matrix, bool Coarse, bool Unsteady, bool Aniso>
+template <bool Diss, bool Matrix, bool Coarse, int Time, bool Aniso>
 void launch(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
             const BoundaryParams& bp, const Gas& gas, const ResidualStage& st) {
   // A batch's masked cases are skipped: their residuals are not used (their
   // state is not updated, their norms not taken), and stale ones stay finite.
   for_each_cell_split(Diss ? "fused_residual" : "fused_residual_convective", g.ext,
-                      FusedResidual<Diss, Matrix, Coarse, Unsteady, Aniso>(g, f, dp, bp, gas, st),
+                      FusedResidual<Diss, Matrix, Coarse, Time, Aniso>(g, f, dp, bp, gas, st),
                       f.active);
 }
 
-template <bool Unsteady, bool Aniso>
+template <int Time, bool Aniso>
 void dispatch(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
               const BoundaryParams& bp, const Gas& gas, const ResidualStage& st) {
   const bool matrix = dp.matrix && (!dp.coarse || dp.matrix_coarse);
   if (matrix)
-    return dp.coarse ? launch<true, true, true, Unsteady, Aniso>(g, f, dp, bp, gas, st)
-                     : launch<true, true, false, Unsteady, Aniso>(g, f, dp, bp, gas, st);
-  return dp.coarse ? launch<true, false, true, Unsteady, Aniso>(g, f, dp, bp, gas, st)
-                   : launch<true, false, false, Unsteady, Aniso>(g, f, dp, bp, gas, st);
+    return dp.coarse ? launch<true, true, true, Time, Aniso>(g, f, dp, bp, gas, st)
+                     : launch<true, true, false, Time, Aniso>(g, f, dp, bp, gas, st);
+  return dp.coarse ? launch<true, false, true, Time, Aniso>(g, f, dp, bp, gas, st)
+                   : launch<true, false, false, Time, Aniso>(g, f, dp, bp, gas, st);
+}
+
+template <int Time>
+void dispatch_time(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
+                   const BoundaryParams& bp, const Gas& gas, const ResidualStage& st) {
+  if (!st.dissipation)  // the convective stages: no dissipation parameters
+    return dp.coarse ? launch<false, false, true, Time, false>(g, f, dp, bp, gas, st)
+                     : launch<false, false, false, Time, false>(g, f, dp, bp, gas, st);
+  return dp.martinelli ? dispatch<Time, true>(g, f, dp, bp, gas, st)
+                       : dispatch<Time, false>(g, f, dp, bp, gas, st);
 }
 
 }  // namespace
 
 void fused_residual(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                     const BoundaryParams& bp, const Gas& gas, const ResidualStage& st) {
-  const bool unsteady = f.moving || f.time_coef > 0.0;
-  if (!st.dissipation) {  // the convective stages: no dissipation parameters
-    if (unsteady)
-      return dp.coarse ? launch<false, false, true, true, false>(g, f, dp, bp, gas, st)
-                       : launch<false, false, false, true, false>(g, f, dp, bp, gas, st);
-    return dp.coarse ? launch<false, false, true, false, false>(g, f, dp, bp, gas, st)
-                     : launch<false, false, false, false, false>(g, f, dp, bp, gas, st);
-  }
-  if (unsteady)
-    return dp.martinelli ? dispatch<true, true>(g, f, dp, bp, gas, st)
-                         : dispatch<true, false>(g, f, dp, bp, gas, st);
-  return dp.martinelli ? dispatch<false, true>(g, f, dp, bp, gas, st)
-                       : dispatch<false, false>(g, f, dp, bp, gas, st);
+  if (!f.moving && f.time_coef <= 0.0) return dispatch_time<kSteady>(g, f, dp, bp, gas, st);
+  if (f.time_coef_b.extent(0) > 0) return dispatch_time<kPerBlock>(g, f, dp, bp, gas, st);
+  dispatch_time<kUniform>(g, f, dp, bp, gas, st);
 }
 
 }  // namespace osprey

@@ -3,7 +3,8 @@
 // (clusters, CUDA/HIP). Differences handled here:
 //  * math functions: Kokkos::Experimental::sqrt (3.x) vs Kokkos::sqrt (>= 3.7/4.x);
 //  * execution-space concurrency: static in 3.x, a member in 4.x;
-//  * initialisation arguments are passed through argc/argv (works in both).
+//  * initialisation arguments are passed through argc/argv (works in both);
+//  * switching off the reference counting of View copies (UntrackedViews).
 #pragma once
 // Sources marked osprey_host_only (CMake) include toml++, CLI11 and other
 // host-only libraries and are compiled as C++ on every back-end: Kokkos must
@@ -46,4 +47,25 @@ inline int concurrency() {
   return ExecSpace::concurrency();
 #endif
 }
+}  // namespace osprey::compat
+
+namespace osprey::compat {
+// A host scope in which copies of Views do not count references, as in
+// Kokkos' own copy of a functor into a launch. The host row loops
+// (kokkos_types.hpp) copy their functor once per row so that the compiler
+// sees its members as loop invariants; counted, each copy of its 10-25 Views
+// was as many atomic increments and decrements of counts that all threads
+// share. Nothing in such a scope may outlive the Views it copies.
+class UntrackedViews {
+  using Record = Kokkos::Impl::SharedAllocationRecord<void, void>;
+  bool was_ = Record::tracking_enabled();
+
+ public:
+  UntrackedViews() { Record::tracking_disable(); }
+  ~UntrackedViews() {
+    if (was_) Record::tracking_enable();
+  }
+  UntrackedViews(const UntrackedViews&) = delete;
+  UntrackedViews& operator=(const UntrackedViews&) = delete;
+};
 }  // namespace osprey::compat

@@ -281,6 +281,7 @@ void for_each_cell_split(const std::string& name, const PackExtents& e, const F&
         const int b = r / lj, j = r % lj;
         const int n_i = ni(b), n_j = nj(b);
         if (j >= n_j || (masked && act(b) == 0)) return;
+        const compat::UntrackedViews untracked;
         const F fl = f;
         if (j == 0 || j == n_j - 1 || n_i < 3) {
           for (int i = 0; i < n_i; ++i) fl(b, j, i);
@@ -317,6 +318,7 @@ void for_each_cell_vec(const std::string& name, const PackExtents& e, Region reg
         const int b = r / lj, j = rb.jlo + r % lj;
         if (j >= nj(b) + rb.jhi_off) return;
         const int i1 = ni(b) + rb.ihi_off;
+        const compat::UntrackedViews untracked;
         const F fl = f;
 #if defined(_OPENMP)
 #pragma omp simd

@@ -180,6 +180,45 @@ KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_j(
   }
 }
 
+// solve_line_constant for L j-lines joined through a cut at once (a C-grid's
+// wake): line l runs down column cd[l] of block bd (njd cells, from its far
+// end to the cut), then up column ci[l] of block b (nj cells). The same
+// arithmetic, the lines innermost, as solve_lines_constant_i: the columns of
+// the two sides run in opposite directions, so loads and stores stay scalar,
+// but the lines' chains of dependent divisions overlap.
+template <int L>
+KOKKOS_FORCEINLINE_FUNCTION void solve_lines_constant_cut(
+    Real e, const Field4& res, const Kokkos::View<Real**, Layout, MemSpace>& coef, int bd,
+    const int* cd, int njd, int b, const int* ci, int nj) {
+  const int n = njd + nj;
+  Real x[NVAR][L];
+  for (int v = 0; v < NVAR; ++v)
+    for (int l = 0; l < L; ++l) x[v][l] = 0.0;
+  // Forward elimination: x_k = (r_k - lo_k x_{k-1}) / m_k, in place.
+  const auto forward = [&](int k, int bb, int jj, const int* col) {
+    Real lo, m;
+    constant_row(e, coef, k, n, lo, m);
+    for (int v = 0; v < NVAR; ++v)
+      for (int l = 0; l < L; ++l) {
+        x[v][l] = (res(bb, v, jj, col[l]) - lo * x[v][l]) / m;
+        res(bb, v, jj, col[l]) = x[v][l];
+      }
+  };
+  for (int k = 0; k < njd; ++k) forward(k, bd, njd - 1 - k, cd);
+  for (int k = njd; k < n; ++k) forward(k, b, k - njd, ci);
+  // Back substitution: x_k = d'_k - c_k x_{k+1}.
+  const auto back = [&](int k, int bb, int jj, const int* col) {
+    const Real c = coef(1, k);
+    for (int v = 0; v < NVAR; ++v)
+      for (int l = 0; l < L; ++l) {
+        x[v][l] = res(bb, v, jj, col[l]) - c * x[v][l];
+        res(bb, v, jj, col[l]) = x[v][l];
+      }
+  };
+  for (int k = n - 2; k >= njd; --k) back(k, b, k - njd, ci);
+  for (int k = njd - 1; k >= 0; --k) back(k, bd, njd - 1 - k, cd);  // nj >= 1
+}
+
 // solve_line_constant for the i-lines of the rows [j0, j0 + kLineBatchI)
 // of block b at once (n cells each): the same arithmetic, the rows innermost.
 // One i-line is a chain of dependent divisions (each cell waits for its
@@ -347,6 +386,17 @@ void smooth_lines(const Geometry& g, const FlowFields& f, const SmoothingParams&
           bool whole = true;  // every column of the batch a line of its own
           for (int i = i0; i < i1; ++i) whole = whole && pb(b, i) < 0;
           if (whole) return solve_lines_constant_j(e, res, coef, b, i0, i1, nj(b));
+          // A full batch of columns joined to columns of one donor block,
+          // each solved from this side.
+          const int d0 = pb(b, i0);
+          bool joined = nbat > 1 && i1 - i0 == nbat && d0 >= 0;
+          int cd[nbat], ci[nbat];
+          for (int l = 0; joined && l < nbat; ++l) {
+            ci[l] = i0 + l, cd[l] = pc(b, i0 + l);
+            joined = pb(b, i0 + l) == d0 && (b < d0 || (b == d0 && ci[l] < cd[l]));
+          }
+          if (joined)
+            return solve_lines_constant_cut<nbat>(e, res, coef, d0, cd, nj(d0), b, ci, nj(b));
           for (int i = i0; i < i1; ++i) {
             const int d = pb(b, i), c = pc(b, i);
             if (d < 0)
