@@ -72,11 +72,19 @@ BatchRun::BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases) : s_(s) {
 
 BatchRun::~BatchRun() = default;
 
-st::AeroLoads BatchRun::loads_of(int k) {
-  // Moments about the case's current (translated) elastic axis.
-  const st::RigidGridMotion& g = cases_[k]->motion;
-  const Coefficients c = s_.case_coefficients(k, g.pivot_x + g.dx, g.pivot_y + g.dy);
-  return {c.cl, c.cm, c.cd};
+std::vector<st::AeroLoads> BatchRun::loads_of(const std::vector<char>& which) {
+  // Moments about each case's current (translated) elastic axis.
+  const int n = cases();
+  std::vector<Real> x(n), y(n);
+  for (int k = 0; k < n; ++k) {
+    const st::RigidGridMotion& g = cases_[k]->motion;
+    x[k] = g.pivot_x + g.dx;
+    y[k] = g.pivot_y + g.dy;
+  }
+  const std::vector<Coefficients> c = s_.case_coefficients(which, x, y);
+  std::vector<st::AeroLoads> out(n);
+  for (int k = 0; k < n; ++k) out[k] = {c[k].cl, c[k].cm, c[k].cd};
+  return out;
 }
 
 void BatchRun::start(const std::function<std::unique_ptr<FlowSolver>()>& make_single,
@@ -114,9 +122,10 @@ void BatchRun::start(const std::function<std::unique_ptr<FlowSolver>()>& make_si
   flow_->move_cases(g0);
   flow_->stop();
   flow_->reset_history();
+  const std::vector<st::AeroLoads> loads = loads_of(std::vector<char>(cases(), 1));
   for (int k = 0; k < cases(); ++k) {
     Case& c = *cases_[k];
-    c.loads = loads_of(k);
+    c.loads = loads[k];
     c.response.clear();
     c.response.append(c.model->motion(), c.loads);
     c.step = 0;
@@ -182,22 +191,34 @@ void BatchRun::step() {
       fail(k);
       stepping[k] = running[k] = 0;
     }
+    // The cases whose structure takes this cycle's loads, computed in one
+    // pass (a case's loads read only its own blocks).
+    std::vector<char> update(n, 0);
+    bool any_update = false;
+    for (int k = 0; k < n; ++k) {
+      if (!stepping[k]) continue;
+      if (!std::isfinite(s_.case_norms()[k].rms[0])) {
+        fail(k);
+        stepping[k] = running[k] = 0;
+        continue;
+      }
+      update[k] =
+          cases_[k]->model->responds_to_loads() && it % cases_[k]->in.u.structure_interval == 0;
+      any_update = any_update || update[k];
+    }
+    const std::vector<st::AeroLoads> loads =
+        any_update ? loads_of(update) : std::vector<st::AeroLoads>();
     bool moved = false;
     for (int k = 0; k < n; ++k) {
       if (!stepping[k]) continue;
       Case& c = *cases_[k];
       const ResidualNorms& nk = s_.case_norms()[k];
-      if (!std::isfinite(nk.rms[0])) {
-        fail(k);
-        stepping[k] = running[k] = 0;
-        continue;
-      }
       r[k].cycles = it;
       if (it == 1) r0[k] = nk.rms[0];
       r[k].residual = nk.rms[0];
       r[k].drop = r0[k] > 0 && nk.rms[0] > 0 ? std::log10(r0[k] / nk.rms[0]) : 0.0;
-      if (c.model->responds_to_loads() && it % c.in.u.structure_interval == 0) {
-        m[k] = c.model->update(loads_of(k));
+      if (update[k]) {
+        m[k] = c.model->update(loads[k]);
         c.motion = c.rigid(m[k]);
         motions[k] = c.motion;
         moved = true;
@@ -209,10 +230,11 @@ void BatchRun::step() {
     }
     if (moved) flow_->move_cases(motions);
   }
+  const std::vector<st::AeroLoads> loads = loads_of(running);
   for (int k = 0; k < n; ++k) {
     if (!running[k]) continue;
     Case& c = *cases_[k];
-    c.loads = loads_of(k);
+    c.loads = loads[k];
     c.model->update(c.loads);
     c.model->accept();
   }

@@ -74,7 +74,9 @@ class BatchRun {
 
  private:
   struct Case;
-  structure::AeroLoads loads_of(int c);
+  // The loads of every case c with which[c] != 0 (the others: zero), from one
+  // boundary fill and pressure update of the whole batch.
+  std::vector<structure::AeroLoads> loads_of(const std::vector<char>& which);
   void fail(int c);
   FlowSolver& s_;
   std::vector<std::unique_ptr<Case>> cases_;

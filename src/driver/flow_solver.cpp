@@ -422,19 +422,19 @@ void FlowSolver::set_active_cases(const std::vector<char>& on) {
   for (auto& L : levels_) Kokkos::deep_copy(L->f.active, h);
 }
 
-Coefficients FlowSolver::case_coefficients(int c, Real xref, Real yref) {
-  prof::Scope t("coefficients");
-  update_auxiliary();
-  return case_wall_coefficients(c, xref, yref);
-}
-
 std::vector<Coefficients> FlowSolver::case_coefficients(const std::vector<char>& which, Real xref,
                                                         Real yref) {
+  return case_coefficients(which, std::vector<Real>(cases_, xref), std::vector<Real>(cases_, yref));
+}
+
+std::vector<Coefficients> FlowSolver::case_coefficients(const std::vector<char>& which,
+                                                        const std::vector<Real>& xref,
+                                                        const std::vector<Real>& yref) {
   prof::Scope t("coefficients");
   update_auxiliary();  // one boundary fill and pressure update for all the cases
   std::vector<Coefficients> out(cases_);
   for (int c = 0; c < cases_; ++c)
-    if (which[c]) out[c] = case_wall_coefficients(c, xref, yref);
+    if (which[c]) out[c] = case_wall_coefficients(c, xref[c], yref[c]);
   return out;
 }
 

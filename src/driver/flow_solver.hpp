@@ -143,12 +143,14 @@ class FlowSolver {
   // Which cases the cycles update (the others keep their state): FlowFields::active.
   void set_active_cases(const std::vector<char>& on);
   const std::vector<char>& active_cases() const { return active_; }
-  // Force and moment coefficients of case c about (xref, yref), as
-  // coefficients() gives them in that case's own run.
-  Coefficients case_coefficients(int c, Real xref, Real yref);
-  // The same for every case c with which[c] != 0 (the others: zero), with one
-  // update of the boundaries and pressure for all.
+  // Force and moment coefficients about (xref, yref) of every case c with
+  // which[c] != 0 (the others: zero), as coefficients() gives them in that
+  // case's own run, with one update of the boundaries and pressure for all.
   std::vector<Coefficients> case_coefficients(const std::vector<char>& which, Real xref, Real yref);
+  // The same about a reference point of each case's own, (xref[c], yref[c]).
+  std::vector<Coefficients> case_coefficients(const std::vector<char>& which,
+                                              const std::vector<Real>& xref,
+                                              const std::vector<Real>& yref);
   // Cases that differ in their free stream (Mach number, angle of attack; a
   // steady sweep, driver/steady_batch.hpp): the far-field parameters of each
   // case, its blocks set to its free stream. Without it every case has
