@@ -310,20 +310,24 @@ void fill_corner_ghosts(const Geometry& g, const Field4& w, int nvar) {
 }
 
 void apply_boundary_conditions(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {
-  const FaceGeometry geo = g.faces();
-  const Gas gas = bp.gas;
-  const Boundaries& bc = g.bc;
-  const ConnectionBc conn(g, f.w, NVAR);
-  const MirrorBc sym{FaceIndex(g, bc.symmetry), geo, f.w, f.ug};
-  const FarfieldBc far{
-      FaceIndex(g, bc.farfield), geo, f.w, f.vgi, f.vgj, gas, bp.far, bp.far_block};
-  const OutflowBc out{FaceIndex(g, bc.outflow), geo, f.w, gas, bp.far.fs.p, bp.far_block};
-  if (bp.no_slip_walls)
-    fill_faces("bc_faces", g, NoSlipBc{FaceIndex(g, bc.wall), f.w, f.ug}, far, sym, out, conn);
-  else
-    fill_faces("bc_faces", g, MirrorBc{FaceIndex(g, bc.wall), geo, f.w, f.ug}, far, sym, out, conn);
-  fill_corner_ghosts(g, f.w, NVAR);  // reads the side ghosts just filled
-  halo_exchange(g, f.w, NVAR);       // decomposed levels: cuts and connections across pieces
+  {
+    const HostUntrackedViews untracked;
+    const FaceGeometry geo = g.faces();
+    const Gas gas = bp.gas;
+    const Boundaries& bc = g.bc;
+    const ConnectionBc conn(g, f.w, NVAR);
+    const MirrorBc sym{FaceIndex(g, bc.symmetry), geo, f.w, f.ug};
+    const FarfieldBc far{
+        FaceIndex(g, bc.farfield), geo, f.w, f.vgi, f.vgj, gas, bp.far, bp.far_block};
+    const OutflowBc out{FaceIndex(g, bc.outflow), geo, f.w, gas, bp.far.fs.p, bp.far_block};
+    if (bp.no_slip_walls)
+      fill_faces("bc_faces", g, NoSlipBc{FaceIndex(g, bc.wall), f.w, f.ug}, far, sym, out, conn);
+    else
+      fill_faces("bc_faces", g, MirrorBc{FaceIndex(g, bc.wall), geo, f.w, f.ug}, far, sym, out,
+                 conn);
+    fill_corner_ghosts(g, f.w, NVAR);  // reads the side ghosts just filled
+  }
+  halo_exchange(g, f.w, NVAR);  // decomposed levels: cuts and connections across pieces
 }
 
 namespace {
@@ -361,15 +365,18 @@ struct CorrectionMirror {
 }  // namespace
 
 void apply_correction_boundaries(const Geometry& g, const Field4& dw, bool no_slip) {
-  const FaceGeometry geo = g.faces();
-  const Boundaries& bc = g.bc;
-  auto mirror = [&](const FaceList& f, bool reflect, bool reverse) {
-    return CorrectionMirror{FaceIndex(g, f), geo, dw, reflect, reverse};
-  };
-  fill_faces("mg_correction_bc", g, mirror(bc.wall, true, no_slip),
-             mirror(bc.farfield, false, false), mirror(bc.symmetry, true, false),
-             mirror(bc.outflow, false, false), ConnectionBc(g, dw, NVAR));
-  fill_corner_ghosts(g, dw, NVAR);
+  {
+    const HostUntrackedViews untracked;
+    const FaceGeometry geo = g.faces();
+    const Boundaries& bc = g.bc;
+    auto mirror = [&](const FaceList& f, bool reflect, bool reverse) {
+      return CorrectionMirror{FaceIndex(g, f), geo, dw, reflect, reverse};
+    };
+    fill_faces("mg_correction_bc", g, mirror(bc.wall, true, no_slip),
+               mirror(bc.farfield, false, false), mirror(bc.symmetry, true, false),
+               mirror(bc.outflow, false, false), ConnectionBc(g, dw, NVAR));
+    fill_corner_ghosts(g, dw, NVAR);
+  }
   halo_exchange(g, dw, NVAR);
 }
 

@@ -152,6 +152,18 @@ inline IndexPolicy<> index_policy(int n) {
 #if defined(OSPREY_EXEC_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)
 #define OSPREY_SERIAL_SMALL_LAUNCHES 1
 #endif
+// A scope of host launches whose functors copy many Views (the boundary
+// conditions): no reference counting of those copies on host back-ends
+// (compat::UntrackedViews; each counted copy is an atomic increment and
+// decrement, several per cent of a coarse level's time); nothing on GPUs.
+// Only launches and View copies that end within the scope: no allocation,
+// no halo exchange.
+#if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
+using HostUntrackedViews = compat::UntrackedViews;
+#else
+struct HostUntrackedViews {};
+#endif
+
 enum class LaunchKind { Cells, Faces, Lines };
 constexpr long kSerialCells = 2048, kSerialFaces = 1024, kSerialLines = 2048;
 

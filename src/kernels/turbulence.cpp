@@ -152,46 +152,50 @@ TurbulenceFields make_turbulence_fields(const Geometry& g) {
 
 void sa_boundary_conditions(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
                             const SaParams& sp) {
-  const Field4 nt = t.nt, w = f.w;
-  const Field3 vgi = f.vgi, vgj = f.vgj;
-  const IntView1 ni = g.ext.ni, nj = g.ext.nj;
-  const FaceGeometry geo = g.faces();
-  const Real nut_inf = sp.nut_inf;
-  // kind: 0 wall (antisymmetric), 1 symmetry (mirror), 2 outflow, 3 far field.
-  auto fill = [&](const FaceList& fl, int kind) {
-    if (fl.n == 0) return;
-    const IntView1 fb = fl.block, fs = fl.side, ft = fl.t;
-    for_each_face_layer(
-        "sa_bc", fl.n, KOKKOS_LAMBDA(int k, int l) {
-          const int b = fb(k), sd = fs(k), tt = ft(k);
-          int gj, gi, cj, ci, c0j, c0i;
-          ghost_cell(sd, tt, l, ni(b), nj(b), gj, gi);
-          interior_cell(sd, tt, l, ni(b), nj(b), cj, ci);
-          interior_cell(sd, tt, 0, ni(b), nj(b), c0j, c0i);
-          if (kind == 0) {
-            nt(b, 0, gj, gi) = -nt(b, 0, cj, ci);
-          } else if (kind == 1) {
-            nt(b, 0, gj, gi) = nt(b, 0, cj, ci);
-          } else {
-            bool inflow = false;
-            if (kind == 3) {
-              // Inflow where the mass flux relative to the (moving) face enters.
-              Real nx, ny, fx, fy;
-              face_frame(geo, b, sd, tt, ni(b), nj(b), nx, ny, fx, fy);
-              const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, tt, ni(b), nj(b));
-              inflow = w(b, 1, gj, gi) * nx + w(b, 2, gj, gi) * ny - w(b, 0, gj, gi) * vg < 0.0;
+  const Field4 nt = t.nt;
+  {
+    const HostUntrackedViews untracked;
+    const Field4 w = f.w;
+    const Field3 vgi = f.vgi, vgj = f.vgj;
+    const IntView1 ni = g.ext.ni, nj = g.ext.nj;
+    const FaceGeometry geo = g.faces();
+    const Real nut_inf = sp.nut_inf;
+    // kind: 0 wall (antisymmetric), 1 symmetry (mirror), 2 outflow, 3 far field.
+    auto fill = [&](const FaceList& fl, int kind) {
+      if (fl.n == 0) return;
+      const IntView1 fb = fl.block, fs = fl.side, ft = fl.t;
+      for_each_face_layer(
+          "sa_bc", fl.n, KOKKOS_LAMBDA(int k, int l) {
+            const int b = fb(k), sd = fs(k), tt = ft(k);
+            int gj, gi, cj, ci, c0j, c0i;
+            ghost_cell(sd, tt, l, ni(b), nj(b), gj, gi);
+            interior_cell(sd, tt, l, ni(b), nj(b), cj, ci);
+            interior_cell(sd, tt, 0, ni(b), nj(b), c0j, c0i);
+            if (kind == 0) {
+              nt(b, 0, gj, gi) = -nt(b, 0, cj, ci);
+            } else if (kind == 1) {
+              nt(b, 0, gj, gi) = nt(b, 0, cj, ci);
+            } else {
+              bool inflow = false;
+              if (kind == 3) {
+                // Inflow where the mass flux relative to the (moving) face enters.
+                Real nx, ny, fx, fy;
+                face_frame(geo, b, sd, tt, ni(b), nj(b), nx, ny, fx, fy);
+                const Real vg = boundary_grid_speed(geo, vgi, vgj, b, sd, tt, ni(b), nj(b));
+                inflow = w(b, 1, gj, gi) * nx + w(b, 2, gj, gi) * ny - w(b, 0, gj, gi) * vg < 0.0;
+              }
+              const Real nut = inflow ? nut_inf : nt(b, 0, c0j, c0i) / w(b, 0, c0j, c0i);
+              nt(b, 0, gj, gi) = w(b, 0, gj, gi) * nut;
             }
-            const Real nut = inflow ? nut_inf : nt(b, 0, c0j, c0i) / w(b, 0, c0j, c0i);
-            nt(b, 0, gj, gi) = w(b, 0, gj, gi) * nut;
-          }
-        });
-  };
-  fill(g.bc.wall, 0);
-  fill(g.bc.symmetry, 1);
-  fill(g.bc.outflow, 2);
-  fill(g.bc.farfield, 3);
-  apply_connections(g, nt, 1);
-  fill_corner_ghosts(g, nt, 1);
+          });
+    };
+    fill(g.bc.wall, 0);
+    fill(g.bc.symmetry, 1);
+    fill(g.bc.outflow, 2);
+    fill(g.bc.farfield, 3);
+    apply_connections(g, nt, 1);
+    fill_corner_ghosts(g, nt, 1);
+  }
   halo_exchange(g, nt, 1);  // decomposed levels: cuts and connections across pieces
 }
 
