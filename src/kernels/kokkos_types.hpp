@@ -161,7 +161,9 @@ inline IndexPolicy<> index_policy(int n) {
 #if defined(OSPREY_EXEC_OPENMP) || defined(OSPREY_EXEC_SERIAL)
 using HostUntrackedViews = compat::UntrackedViews;
 #else
-struct HostUntrackedViews {};
+struct HostUntrackedViews {
+  HostUntrackedViews() {}  // user-provided: a scope guard, not an unused variable
+};
 #endif
 
 enum class LaunchKind { Cells, Faces, Lines };
