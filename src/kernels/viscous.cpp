@@ -89,7 +89,9 @@ ViscousFields make_viscous_fields(const Geometry& g, bool turbulence) {
 namespace {
 // Turb (a turbulence model's nu~ among the states) a template parameter: no
 // load under a runtime condition, so that the row loop vectorises.
-template <bool Turb>
+// Suth (Sutherland's law, else a constant viscosity) a template parameter: a
+// branch on Transport::sutherland in the row kept it from vectorising.
+template <bool Turb, bool Suth>
 void cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v, const Transport& tr,
                 const Field4& rho_nut) {
   const Field4 w = f.w, q = v.q, nt = rho_nut;
@@ -103,7 +105,7 @@ void cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v, 
         q(b, 1, j, i) = p.v;
         q(b, 2, j, i) = t;
         q(b, 3, j, i) = Turb ? nt(b, 0, j, i) / p.rho : 0.0;
-        mu(b, j, i) = tr.mu(t);
+        mu(b, j, i) = Suth ? tr.mu_sutherland(t) : tr.mu_inf;
       });
 }
 }  // namespace
@@ -111,9 +113,11 @@ void cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v, 
 void viscous_cell_state(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                         const Transport& tr, const Field4& rho_nut) {
   if (v.nq > 3)
-    cell_state<true>(g, f, v, tr, rho_nut);
+    tr.sutherland ? cell_state<true, true>(g, f, v, tr, rho_nut)
+                  : cell_state<true, false>(g, f, v, tr, rho_nut);
   else
-    cell_state<false>(g, f, v, tr, rho_nut);
+    tr.sutherland ? cell_state<false, true>(g, f, v, tr, rho_nut)
+                  : cell_state<false, false>(g, f, v, tr, rho_nut);
 }
 
 namespace {

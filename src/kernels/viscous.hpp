@@ -42,8 +42,8 @@ struct Transport {
   bool sutherland = true;              // false: constant viscosity mu_inf (analytic tests)
   Real prandtl = 0.72, prandtl_t = 0.9;
   // Sutherland's law mu/mu_inf = T^1.5 (1 + S) / (T + S) with T and S over T_inf.
-  KOKKOS_INLINE_FUNCTION Real mu(Real t) const {
-    if (!sutherland) return mu_inf;
+  KOKKOS_INLINE_FUNCTION Real mu(Real t) const { return sutherland ? mu_sutherland(t) : mu_inf; }
+  KOKKOS_INLINE_FUNCTION Real mu_sutherland(Real t) const {
     return mu_inf * t * kmath::sqrt(t) * (1.0 + sutherland_s) / (t + sutherland_s);
   }
   KOKKOS_INLINE_FUNCTION Real temperature(const Prim& q) const { return gamma * q.p / q.rho; }
