@@ -56,48 +56,65 @@ void convective_fluxes(const Geometry& g, const FlowFields& f, const Gas& gas) {
       });
 }
 
+namespace {
+// Scalar JST dissipative fluxes of the I-faces (else J-faces), with the
+// coarse-level and Martinelli options as template parameters and the
+// enthalpy option as a 0/1 factor of p (exact), so that no branch on a
+// member sits in the row loop (GCC does not vectorise it then).
+template <bool IDir, bool Coarse, bool Martinelli>
+struct ScalarDissipation {
+  Field4 w, d;
+  Field3 p, lam, other;  // spectral radii along and across the face normal index
+  JstCoefficients jst;
+  Real sigma, coarse_eps2, enthalpy;
+  ScalarDissipation(const FlowFields& f, const DissipationParams& dp)
+      : w(f.w),
+        d(IDir ? f.di : f.dj),
+        p(f.p),
+        lam(IDir ? f.lam_i : f.lam_j),
+        other(IDir ? f.lam_j : f.lam_i),
+        jst(dp.jst),
+        sigma(dp.sigma),
+        coarse_eps2(dp.coarse_eps2),
+        enthalpy(dp.enthalpy ? 1.0 : 0.0) {}
+  KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
+    // Face (j, i) between cells m1 = (j, i) - e and c0 = (j, i); m2, p1 beyond.
+    constexpr int di = IDir ? 1 : 0, dj = IDir ? 0 : 1;
+    const int j0 = j - dj, i0 = i - di;
+    const Real l = 0.5 * (diss_scale(Martinelli, sigma, lam(b, j0, i0), other(b, j0, i0)) +
+                          diss_scale(Martinelli, sigma, lam(b, j, i), other(b, j, i)));
+    Real e2 = coarse_eps2, e4 = 0.0;
+    if (!Coarse) {
+      const Real g0 = pressure_switch(p(b, j0 - dj, i0 - di), p(b, j0, i0), p(b, j, i));
+      const Real g1 = pressure_switch(p(b, j0, i0), p(b, j, i), p(b, j + dj, i + di));
+      jst.eps(g0, g1, e2, e4);
+    }
+    const auto dv = [&](int jj, int ii) {
+      return diss_state(load(w, b, jj, ii), enthalpy * p(b, jj, ii), true);
+    };
+    store(d, b, j, i,
+          scalar_dissipation(l, e2, e4, dv(j0 - dj, i0 - di), dv(j0, i0), dv(j, i),
+                             dv(j + dj, i + di)));
+  }
+};
+
+template <bool Coarse, bool Martinelli>
+void scalar_fluxes(const FlowFields& f, const Geometry& g, const DissipationParams& dp) {
+  for_each_cell_vec("dissipation_flux_i", g.ext, Region::IFaces,
+                    ScalarDissipation<true, Coarse, Martinelli>(f, dp));
+  for_each_cell_vec("dissipation_flux_j", g.ext, Region::JFaces,
+                    ScalarDissipation<false, Coarse, Martinelli>(f, dp));
+}
+}  // namespace
+
 void dissipation_fluxes(const Geometry& g, const FlowFields& f, const DissipationParams& dp,
                         const Gas& gas) {
   if (dp.matrix && (!dp.coarse || dp.matrix_coarse))
     return matrix_dissipation_fluxes(g, f, dp, gas);
-  const Field4 w = f.w, di = f.di, dj = f.dj;
-  const Field3 p = f.p, li = f.lam_i, lj = f.lam_j;
-  const DissipationParams d = dp;
-  // Face i of a row: cells m2 = i-2, m1 = i-1 | c0 = i, p1 = i+1 (likewise j).
-  for_each_cell_vec(
-      "dissipation_flux_i", g.ext, Region::IFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-        const Real lam =
-            0.5 * (diss_scale(d.martinelli, d.sigma, li(b, j, i - 1), lj(b, j, i - 1)) +
-                   diss_scale(d.martinelli, d.sigma, li(b, j, i), lj(b, j, i)));
-        Real e2 = d.coarse_eps2, e4 = 0.0;
-        if (!d.coarse) {
-          const Real g0 = pressure_switch(p(b, j, i - 2), p(b, j, i - 1), p(b, j, i));
-          const Real g1 = pressure_switch(p(b, j, i - 1), p(b, j, i), p(b, j, i + 1));
-          d.jst.eps(g0, g1, e2, e4);
-        }
-        const auto dv = [&](int jj, int ii) {
-          return diss_state(load(w, b, jj, ii), p(b, jj, ii), d.enthalpy);
-        };
-        store(di, b, j, i,
-              scalar_dissipation(lam, e2, e4, dv(j, i - 2), dv(j, i - 1), dv(j, i), dv(j, i + 1)));
-      });
-  for_each_cell_vec(
-      "dissipation_flux_j", g.ext, Region::JFaces, KOKKOS_LAMBDA(int b, int j, int i) {
-        const Real lam =
-            0.5 * (diss_scale(d.martinelli, d.sigma, lj(b, j - 1, i), li(b, j - 1, i)) +
-                   diss_scale(d.martinelli, d.sigma, lj(b, j, i), li(b, j, i)));
-        Real e2 = d.coarse_eps2, e4 = 0.0;
-        if (!d.coarse) {
-          const Real g0 = pressure_switch(p(b, j - 2, i), p(b, j - 1, i), p(b, j, i));
-          const Real g1 = pressure_switch(p(b, j - 1, i), p(b, j, i), p(b, j + 1, i));
-          d.jst.eps(g0, g1, e2, e4);
-        }
-        const auto dv = [&](int jj, int ii) {
-          return diss_state(load(w, b, jj, ii), p(b, jj, ii), d.enthalpy);
-        };
-        store(dj, b, j, i,
-              scalar_dissipation(lam, e2, e4, dv(j - 2, i), dv(j - 1, i), dv(j, i), dv(j + 1, i)));
-      });
+  if (dp.coarse)
+    dp.martinelli ? scalar_fluxes<true, true>(f, g, dp) : scalar_fluxes<true, false>(f, g, dp);
+  else
+    dp.martinelli ? scalar_fluxes<false, true>(f, g, dp) : scalar_fluxes<false, false>(f, g, dp);
 }
 
 void wall_fluxes(const Geometry& g, const FlowFields& f, const BoundaryParams& bp) {
