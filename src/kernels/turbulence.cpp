@@ -20,19 +20,24 @@ struct CellGradients {
   CellGradients(const Geometry& g, const FlowFields& f, const ViscousFields& v,
                 const TurbulenceFields& t)
       : q(v.q), w(f.w), si(g.si), sj(g.sj), grad(t.grad), vol(g.vol) {}
-  KOKKOS_INLINE_FUNCTION Real value(int k, int b, int j, int i) const {
-    return k < 3 ? q(b, k == 2 ? 3 : k, j, i) : w(b, 0, j, i);
+  // Gradient k of the cell from component v of field a.
+  KOKKOS_INLINE_FUNCTION void gradient(const Field4& a, int v, int k, Real iv, int b, int j,
+                                       int i) const {
+    const Real c = a(b, v, j, i);
+    const Real fw = 0.5 * (c + a(b, v, j, i - 1)), fe = 0.5 * (c + a(b, v, j, i + 1));
+    const Real fs = 0.5 * (c + a(b, v, j - 1, i)), fn = 0.5 * (c + a(b, v, j + 1, i));
+    for (int d = 0; d < 2; ++d)
+      grad(b, 2 * k + d, j, i) = iv * (fe * si(b, d, j, i + 1) - fw * si(b, d, j, i) +
+                                       fn * sj(b, d, j + 1, i) - fs * sj(b, d, j, i));
   }
+  // u, v, nu~ (q's components 0, 1, 3) and rho: one call each, so that no
+  // load sits under a condition (the row vectorises).
   KOKKOS_INLINE_FUNCTION void operator()(int b, int j, int i) const {
     const Real iv = 1.0 / vol(b, j, i);
-    for (int k = 0; k < 4; ++k) {
-      const Real c = value(k, b, j, i);
-      const Real fw = 0.5 * (c + value(k, b, j, i - 1)), fe = 0.5 * (c + value(k, b, j, i + 1));
-      const Real fs = 0.5 * (c + value(k, b, j - 1, i)), fn = 0.5 * (c + value(k, b, j + 1, i));
-      for (int d = 0; d < 2; ++d)
-        grad(b, 2 * k + d, j, i) = iv * (fe * si(b, d, j, i + 1) - fw * si(b, d, j, i) +
-                                         fn * sj(b, d, j + 1, i) - fs * sj(b, d, j, i));
-    }
+    gradient(q, 0, 0, iv, b, j, i);
+    gradient(q, 1, 1, iv, b, j, i);
+    gradient(q, 3, 2, iv, b, j, i);
+    gradient(w, 0, 3, iv, b, j, i);
   }
 };
 
