@@ -42,11 +42,15 @@ void declare_case_options(Schema& s) {
       .def(d.cfl)
       .min(0.0, true)
       .max(50.0);
-  s.choice("numerics.smoother", {"rk", "lusgs"},
-           "Pseudo-time smoother of every grid level: the hybrid Runge-Kutta step (SPEC §6) or "
+  s.choice("numerics.smoother", {"rk", "lusgs", "lusgs-lines"},
+           "Pseudo-time smoother of every grid level: the hybrid Runge-Kutta step (SPEC §6), "
            "LU-SGS (Yoon & Jameson 1988; Euler, laminar and RANS-SA with the viscous spectral "
-           "radii in its operator; for cells too thin for an explicit scheme, docs/lusgs.md)")
-      .def(d.lusgs.enabled ? "lusgs" : "rk");
+           "radii in its operator; for cells too thin for an explicit scheme, docs/lusgs.md) or "
+           "LU-SGS with the j-lines (wall-normal on C-grids) solved exactly as block-tridiagonal "
+           "systems (thin wall cells, dual time)")
+      .def(!d.lusgs.enabled       ? "rk"
+           : d.lusgs.params.lines ? "lusgs-lines"
+                                  : "lusgs");
   s.add("numerics.lusgs_cfl", OptType::Real, "LU-SGS: CFL number after the ramp")
       .def(d.lusgs.cfl)
       .min(0.0, true)
@@ -62,6 +66,11 @@ void declare_case_options(Schema& s) {
   s.add("numerics.lusgs_sa_cfl", OptType::Real,
         "LU-SGS, RANS-SA: largest CFL number of the SA pseudo step (times turbulence.cfl_ratio)")
       .def(d.lusgs.sa_cfl)
+      .min(0.0, true)
+      .max(1e12);
+  s.add("numerics.lusgs_sa_cfl_unsteady", OptType::Real,
+        "LU-SGS, RANS-SA: the same in the inner iterations of dual time stepping")
+      .def(d.lusgs.sa_cfl_unsteady)
       .min(0.0, true)
       .max(1e12);
   s.add("numerics.lusgs_sa_max_decrease", OptType::Real,
@@ -207,11 +216,13 @@ SolverOptions solver_options(const Config& c) {
     throw InputError(c.source() + ": key 'numerics.farfield_vortex': needs a subsonic free stream");
   o.bc.linear_wall_pressure = c.string("numerics.wall_pressure") == "linear";
   o.cfl = c.real("numerics.cfl");
-  o.lusgs.enabled = c.string("numerics.smoother") == "lusgs";
+  o.lusgs.enabled = c.string("numerics.smoother") != "rk";
+  o.lusgs.params.lines = c.string("numerics.smoother") == "lusgs-lines";
   o.lusgs.cfl = c.real("numerics.lusgs_cfl");
   o.lusgs.cfl_start = c.real("numerics.lusgs_cfl_start");
   o.lusgs.ramp = static_cast<int>(c.integer("numerics.lusgs_ramp"));
   o.lusgs.sa_cfl = c.real("numerics.lusgs_sa_cfl");
+  o.lusgs.sa_cfl_unsteady = c.real("numerics.lusgs_sa_cfl_unsteady");
   o.lusgs.sa_max_decrease = c.real("numerics.lusgs_sa_max_decrease");
   o.lusgs.params.omega = c.real("numerics.lusgs_omega");
   o.lusgs.params.max_change = c.real("numerics.lusgs_max_change");

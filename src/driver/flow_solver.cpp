@@ -86,6 +86,8 @@ FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int 
   for (int l = 0; l < levels(); ++l) {
     Level& L = *levels_[l];
     L.f = make_flow_fields(L.g);
+    if (opt_.lusgs.enabled && opt_.lusgs.params.lines)
+      L.f.lines = make_field4("lusgs_lines", L.g.ext, 48);
     L.diss = opt_.diss;
     L.diss.coarse = l > 0;
     L.cfl = (l > 0 && opt_.mg.coarse_cfl > 0) ? opt_.mg.coarse_cfl : opt_.cfl;
@@ -216,7 +218,9 @@ void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   // update scales by its cfl_ratio (the mean-flow diagonal uses cfl itself).
   StageSpec st;
   st.time_step = viscous();
-  if (viscous()) L.cfl_step = std::min(cfl, opt_.lusgs.sa_cfl);
+  if (viscous())
+    L.cfl_step = std::min(
+        cfl, levels_[0]->f.time_coef > 0.0 ? opt_.lusgs.sa_cfl_unsteady : opt_.lusgs.sa_cfl);
   residual(l, st, ghosts_current);
   if (norms) *norms = residual_norms(L.g, L.f.res);
   // SA on the finest level, once per step as in rk_step: backward Euler with
@@ -231,7 +235,9 @@ void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
     lv.mu_l = L.visc.v.mu_l;
     lv.mu_t = L.visc.v.mu_t;
   }
-  osprey::lusgs_step(L.g, L.f, opt_.gas, opt_.lusgs.params, L.diss, cfl, lv);
+  LusgsParams lp = opt_.lusgs.params;
+  lp.linear_wall_pressure = opt_.bc.linear_wall_pressure;
+  osprey::lusgs_step(L.g, L.f, opt_.gas, lp, L.diss, cfl, lv);
   if (probe_) probe(l, "LU-SGS step");
   count_work(l, 1);
 }

@@ -63,10 +63,17 @@ void declare_viscous_options(Schema& s) {
         "(larger values feed an SA / mean-flow oscillation in the wall rows, docs/viscous.md)")
       .def(6.0)
       .positive();
-  s.choice("turbulence.implicit", {"j-lines", "adi"},
+  s.choice("turbulence.implicit", {"auto", "j-lines", "adi", "sgs"},
            "Implicit SA update: tridiagonal solves along the wall-normal j lines (i neighbours "
-           "lagged), or approximately factored j lines then i lines (docs/viscous.md)")
-      .def("j-lines");
+           "lagged), approximately factored j lines then i lines (docs/viscous.md), or the j "
+           "lines as a symmetric Gauss-Seidel sweep in i (docs/lusgs.md); auto: sgs with "
+           "numerics.smoother = \"lusgs-lines\", else j-lines")
+      .def("auto");
+  s.add("turbulence.sgs_relaxation", OptType::Real,
+        "turbulence.implicit = \"sgs\": fraction of the SA increment applied per update")
+      .def(0.7)
+      .min(0.0, true)
+      .max(1.0);
 
   s.section("transition",
             "Laminar-turbulent transition of `rans-sa` by Cebeci's intermittency on the eddy "
@@ -177,6 +184,10 @@ ViscousOptions viscous_options(const Config& c, double mach, double gamma) {
   o.sa.nut_inf = c.real("turbulence.farfield_ratio") * t.mu_inf;  // nu_inf = mu_inf / rho_inf
   o.sa.cfl_ratio = c.real("turbulence.cfl_ratio");
   o.sa.adi = c.string("turbulence.implicit") == "adi";
+  o.sa.sgs_relaxation = c.real("turbulence.sgs_relaxation");
+  o.sa.sgs =
+      c.string("turbulence.implicit") == "sgs" ||
+      (c.string("turbulence.implicit") == "auto" && c.string("numerics.smoother") == "lusgs-lines");
   transition_options(c, o);
   return o;
 }

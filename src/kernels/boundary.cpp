@@ -410,11 +410,14 @@ FlowFields make_flow_fields(const Geometry& g) {
   f.smooth_coef = Kokkos::View<Real**, Layout, MemSpace>("smooth_coef", 2,
                                                          std::max(e.ni_max, 2 * e.nj_max) + 1);
   const auto slip = f.slip_face;
+  // 2 on walls, 1 on symmetry planes (the implicit wall terms of the
+  // line-implicit smoother tell them apart; the residual reads any non-zero).
   for (const FaceList* fl : {&g.bc.wall, &g.bc.symmetry}) {
     if (fl->n == 0) continue;
     const IntView1 fb = fl->block, fs = fl->side, ft = fl->t;
+    const unsigned char flag = fl == &g.bc.wall ? 2 : 1;
     for_each_index(
-        "slip_face_flags", fl->n, KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = 1; });
+        "slip_face_flags", fl->n, KOKKOS_LAMBDA(int k) { slip(fb(k), fs(k), ft(k)) = flag; });
   }
   Kokkos::fence();
   return f;

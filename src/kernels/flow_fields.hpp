@@ -22,8 +22,9 @@ struct FlowFields {
   Field3 dt;            // local pseudo-time step
   Field3 scratch;       // scratch (tridiagonal coefficients)
   Field4 lu;            // LU-SGS: 1 / D, split_i, split_j and a row's products (lusgs.cpp)
-  Field4 ug;            // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
-  Field3 vgi, vgj;      // grid speed through the faces, u_g . S; zero on static grids
+  Field4 lines;  // line-implicit LU-SGS: the j-lines' block factors (lusgs.cpp); empty unless used
+  Field4 ug;     // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
+  Field3 vgi, vgj;  // grid speed through the faces, u_g . S; zero on static grids
   // Dual time stepping (SPEC §7): R* = R + time_coef vol W + tsrc, with
   // time_coef = 3 / (2 dt) and tsrc = (-4 (W vol)^n + (W vol)^(n-1)) / (2 dt) on
   // the finest level; coarse levels carry only the time_coef term (tsrc enters
@@ -43,7 +44,8 @@ struct FlowFields {
   // the fused residual skips reading the grid speeds of static grids.
   bool moving = false;
   // Slip-wall and symmetry faces by (block, side, t) (sides IMin, IMax, JMin,
-  // JMax; t along the side): 1 where the face carries the wall flux.
+  // JMax; t along the side): non-zero where the face carries the wall flux
+  // (2 at walls, 1 at symmetry planes).
   Kokkos::View<unsigned char***, Layout, MemSpace> slip_face;
   // Pivots (row 0) and ratios (row 1) of the constant-coefficient smoothing,
   // for every line length of the level (time_step.cpp).

@@ -83,20 +83,14 @@ KOKKOS_FORCEINLINE_FUNCTION Real anisotropy_factor(bool martinelli, Real sigma, 
   return martinelli ? kmath::fmax(1.0, kmath::pow(other / lam, sigma)) : 1.0;
 }
 
-// Matrix dissipative flux of a face (matrix_dissipation.cpp explains the
-// terms): the blended differences of the conserved variables of the four
-// cells m2 | m1 || c0 | p1 times |A_n| at the mean of m1 and c0, times |S| and
-// the face's anisotropy factor `aniso` (the mean of the two cells' factors).
-KOKKOS_FORCEINLINE_FUNCTION Cons matrix_dissipation(const Gas& gas, Real e2, Real e4, Real vn,
-                                                    Real vl, const Cons& wm, const Cons& w0,
-                                                    const Cons& w1, const Cons& w2, Real sx,
-                                                    Real sy, Real vg, Real af0, Real af1) {
-  const Real dd[4] = {jst_difference(e2, e4, wm.r, w0.r, w1.r, w2.r),
-                      jst_difference(e2, e4, wm.ru, w0.ru, w1.ru, w2.ru),
-                      jst_difference(e2, e4, wm.rv, w0.rv, w1.rv, w2.rv),
-                      jst_difference(e2, e4, wm.rE, w0.rE, w1.rE, w2.rE)};
-  const Real m[4] = {0.5 * (w0.r + w1.r), 0.5 * (w0.ru + w1.ru), 0.5 * (w0.rv + w1.rv),
-                     0.5 * (w0.rE + w1.rE)};
+// The matrix dissipation's product sc |A_n| dd (matrix_dissipation.cpp
+// explains the terms): |A_n| at the conserved state m, its eigenvalues limited
+// below by vn (acoustic) and vl (convective) times |V_r| + c, sc = |S| times
+// the mean of the anisotropy factors af0, af1. Also the matrix form of the
+// line-implicit smoother's j-couplings (lusgs.cpp).
+KOKKOS_FORCEINLINE_FUNCTION Cons abs_jacobian_product(const Gas& gas, Real vn, Real vl,
+                                                      const Real m[4], const Real dd[4], Real sx,
+                                                      Real sy, Real vg, Real af0, Real af1) {
   const Prim q = gas.prim({m[0], m[1], m[2], m[3]});
   const Real c = gas.sound_speed(q);
   const Real h = (m[3] + q.p) / m[0];
@@ -117,6 +111,23 @@ KOKKOS_FORCEINLINE_FUNCTION Cons matrix_dissipation(const Gas& gas, Real e2, Rea
   const Real sc = len * 0.5 * (af0 + af1);
   return {sc * (l3 * dd[0] + d1), sc * (l3 * dd[1] + d1 * q.u + d2 * nx),
           sc * (l3 * dd[2] + d1 * q.v + d2 * ny), sc * (l3 * dd[3] + d1 * h + d2 * vn_abs)};
+}
+
+// Matrix dissipative flux of a face: the blended differences of the
+// conserved variables of the four cells m2 | m1 || c0 | p1 times |A_n| at the
+// mean of m1 and c0, times |S| and the face's anisotropy factor (the mean of
+// the two cells' factors af0, af1).
+KOKKOS_FORCEINLINE_FUNCTION Cons matrix_dissipation(const Gas& gas, Real e2, Real e4, Real vn,
+                                                    Real vl, const Cons& wm, const Cons& w0,
+                                                    const Cons& w1, const Cons& w2, Real sx,
+                                                    Real sy, Real vg, Real af0, Real af1) {
+  const Real dd[4] = {jst_difference(e2, e4, wm.r, w0.r, w1.r, w2.r),
+                      jst_difference(e2, e4, wm.ru, w0.ru, w1.ru, w2.ru),
+                      jst_difference(e2, e4, wm.rv, w0.rv, w1.rv, w2.rv),
+                      jst_difference(e2, e4, wm.rE, w0.rE, w1.rE, w2.rE)};
+  const Real m[4] = {0.5 * (w0.r + w1.r), 0.5 * (w0.ru + w1.ru), 0.5 * (w0.rv + w1.rv),
+                     0.5 * (w0.rE + w1.rE)};
+  return abs_jacobian_product(gas, vn, vl, m, dd, sx, sy, vg, af0, af1);
 }
 
 // Pressure of a slip wall from the first two cells off it: linear

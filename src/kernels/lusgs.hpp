@@ -34,6 +34,19 @@ namespace osprey {
 struct LusgsParams {
   Real omega = 1.0;       // over-estimate of the Jacobian spectral radii (>= 1)
   Real max_change = 0.2;  // cap of |d rho| / rho and |d p| / p per cell and step
+  // Line-implicit variant (numerics.smoother = "lusgs-lines"): the j-direction
+  // part of the operator solved exactly along every j-line (block
+  // tridiagonal, the flux Jacobians A instead of the matrix-free products),
+  // the i-direction part factored as in LU-SGS over the lines:
+  //     (T + L_i) T^-1 (T + U_i) dW = -R,   T = D + L_j + U_j,
+  // a forward and a backward sweep over i, each a line solve per i. The
+  // factorisation error L_i T^-1 U_i no longer contains the j-couplings that
+  // dominate thin wall cells (docs/lusgs.md, "Line-implicit"). Needs
+  // FlowFields::lines (48 values per cell: T's factors).
+  bool lines = false;
+  // The residual's slip-wall pressure (BoundaryParams::linear_wall_pressure),
+  // linearised in the line variant's wall terms.
+  bool linear_wall_pressure = true;
 };
 
 // Viscous flow (laminar or RANS): the thin-layer scalar approximation of the

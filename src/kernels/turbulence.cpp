@@ -223,6 +223,103 @@ void sa_residual(const Geometry& g, const FlowFields& f, const ViscousFields& v,
   for_each_cell_vec("sa_residual", g.ext, Region::Cells, Residual(g, f, v, t, sp));
 }
 
+namespace {
+
+// Symmetric Gauss-Seidel over the j-lines (SaParams::sgs): the lines are
+// visited in increasing and then decreasing order of their column (a column
+// joined through the wake cut with its partner as one line, at the smaller
+// index), and the i-neighbours' terms of the operator take the increments of
+// the lines already solved in the sweep:
+//     forward:  (D + J_j) x* = -R - L_i x*,   backward: x = x* - (D + J_j)^-1 U_i x,
+// L_i (U_i) the couplings to columns visited before (after). A Jacobi
+// treatment of i (the j-lines update) has an iteration eigenvalue near -1
+// where the i-coupling is as large as the diagonal, which at large pseudo
+// steps shows as a two-cycle of nu~ (measured at the sharp trailing edge of
+// the CT5 grid, docs/lusgs.md); Gauss-Seidel has none. One work item per
+// block (the sweeps are sequential in i).
+struct SaLineSgs {
+  Field4 nt, res, lhs, tmp;
+  Field3 dt, vol;
+  IntView1 ni, nj;
+  Kokkos::View<int**, Layout, MemSpace> pb, pc;
+  Real ratio;
+  bool neg;
+  Real cut;
+  Real relax;
+
+  KOKKOS_INLINE_FUNCTION int partner(int b, int i) const { return pb(b, i) == b ? pc(b, i) : -1; }
+  KOKKOS_INLINE_FUNCTION int unit(int b, int i) const {
+    const int p = partner(b, i);
+    return p >= 0 && p < i ? p : i;
+  }
+  KOKKOS_INLINE_FUNCTION Real dia(int b, int j, int i) const {
+    return vol(b, j, i) / (ratio * dt(b, j, i)) + lhs(b, 1, j, i);
+  }
+  // The i-neighbours' terms sum_nb lhs_nb x_nb of the neighbours in earlier
+  // (later) units, x in tmp(2).
+  KOKKOS_INLINE_FUNCTION Real i_terms(int b, int j, int i, bool earlier) const {
+    const int u = unit(b, i);
+    Real s = 0.0;
+    if (i > 0 && (earlier ? unit(b, i - 1) < u : unit(b, i - 1) > u))
+      s += lhs(b, 3, j, i) * tmp(b, 2, j, i - 1);
+    if (i + 1 < ni(b) && (earlier ? unit(b, i + 1) < u : unit(b, i + 1) > u))
+      s += lhs(b, 4, j, i) * tmp(b, 2, j, i + 1);
+    return s;
+  }
+  // Thomas along the unit's line (down the partner column to the cut, then
+  // up column c), right-hand side r(j, i), solution to out(j, i, x).
+  template <class Rhs, class Out>
+  KOKKOS_INLINE_FUNCTION void solve_unit(int b, int c, const Rhs& r, const Out& out) const {
+    const int n = nj(b), pt = partner(b, c), len = pt >= 0 ? 2 * n : n;
+    Real cp = 0.0, dp = 0.0;
+    for (int k = 0; k < len; ++k) {
+      const bool down = pt >= 0 && k < n;
+      const int ii = down ? pt : c, jj = down ? n - 1 - k : (pt >= 0 ? k - n : k);
+      // Previous and next cell along the line: j + 1 and j - 1 going down.
+      const Real lo = lhs(b, 0, jj, ii), hi = lhs(b, 2, jj, ii);
+      const Real a = k > 0 ? (down ? hi : lo) : 0.0, cc = k + 1 < len ? (down ? lo : hi) : 0.0;
+      const Real m = dia(b, jj, ii) - a * cp;
+      cp = cc / m;
+      dp = (r(jj, ii) - a * dp) / m;
+      tmp(b, 0, jj, ii) = cp;
+      tmp(b, 1, jj, ii) = dp;
+    }
+    Real x = 0.0;
+    for (int k = len - 1; k >= 0; --k) {
+      const bool down = pt >= 0 && k < n;
+      const int ii = down ? pt : c, jj = down ? n - 1 - k : (pt >= 0 ? k - n : k);
+      x = tmp(b, 1, jj, ii) - tmp(b, 0, jj, ii) * x;
+      out(jj, ii, x);
+    }
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(int b) const {
+    for (int c = 0; c < ni(b); ++c)
+      if (unit(b, c) == c)
+        solve_unit(
+            b, c, [&](int j, int i) { return -res(b, 0, j, i) - i_terms(b, j, i, true); },
+            [&](int j, int i, Real x) { tmp(b, 2, j, i) = x; });
+    for (int c = ni(b) - 1; c >= 0; --c)
+      if (unit(b, c) == c)
+        solve_unit(
+            b, c, [&](int j, int i) { return i_terms(b, j, i, false); },
+            [&](int j, int i, Real z) { tmp(b, 2, j, i) -= z; });
+    for (int j = 0; j < nj(b); ++j)
+      for (int i = 0; i < ni(b); ++i)
+        nt(b, 0, j, i) = sa_apply_update(nt(b, 0, j, i), relax * tmp(b, 2, j, i), neg, cut);
+  }
+};
+
+// Every wake-cut partner in its own block (SaLineSgs joins only those).
+bool partners_in_block(const Geometry& g) {
+  const auto hb = Kokkos::create_mirror_view_and_copy(HostSpace(), g.bc.jline_block);
+  for (int b = 0; b < g.ext.nb; ++b)
+    for (int i = 0; i < g.ext.ni_h(b); ++i)
+      if (hb(b, i) >= 0 && hb(b, i) != b) return false;
+  return true;
+}
+
+}  // namespace
+
 void sa_implicit_update(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
                         const SaParams& sp) {
   const Field4 nt = t.nt, res = t.res, lhs = t.lhs, tmp = t.tmp;
@@ -255,6 +352,12 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
     return;
   }
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
+  if (sp.sgs && partners_in_block(g)) {
+    for_each_index(
+        "sa_line_sgs", g.ext.nb,
+        SaLineSgs{nt, res, lhs, tmp, dt, vol, ni, nj, pb, pc, ratio, neg, cut, sp.sgs_relaxation});
+    return;
+  }
   for_each_line(
       "sa_line_implicit_j", g.ext.nb, g.ext.ni_max, KOKKOS_LAMBDA(int b, int i) {
         if (i >= ni(b)) return;

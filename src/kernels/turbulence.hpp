@@ -62,6 +62,15 @@ struct SaParams {
   Real nut_inf = 0.0;     // far-field nu~ (3 nu_inf, TMR)
   Real cfl_ratio = 6.0;   // pseudo time step of the SA update / mean-flow local time step
   bool adi = false;       // implicit update: j lines only, or j lines then i lines (ADI)
+  // Implicit update: the j lines as a symmetric Gauss-Seidel in i (one rank;
+  // turbulence.cpp, SaLineSgs). Decomposed levels and wake cuts between
+  // blocks keep the j lines.
+  bool sgs = false;
+  // Fraction of the Gauss-Seidel increment applied (sgs only): at the large
+  // pseudo steps of the line-implicit smoother the wake's nu~ overshoots
+  // after the start of a real step and then decays by some 5 % per cycle
+  // (CT5, docs/lusgs.md); 0.7 measured best of 0.5, 0.7 and 1 there.
+  Real sgs_relaxation = 0.7;
   // Largest fraction of rho nu~ that one update may remove (standard model);
   // 1 = no limit, the update is only clipped at zero. The LU-SGS smoother
   // sets it below 1 (docs/lusgs.md): with its large SA steps a clipped cell

@@ -645,7 +645,10 @@ TEST(Viscous, RansRankIndependentAndRestartsAcrossRankCounts) {
                           "grid.cells_wake=16 --set grid.cells_normal=32 --set grid.levels=2 "
                           "--set multigrid.levels=2 --set run.max_iterations=30 --set "
                           "unsteady.steps_per_period=16 --set unsteady.periods=0.25 --set "
-                          "unsteady.inner_max=6 --set output.plots=false -q -o ";
+                          "unsteady.inner_max=6 --set output.plots=false "
+                          // the explicit smoother: rank-independent to the bit (the case
+                          // file's line-implicit one is block-Jacobi across the cuts)
+                          "--set numerics.smoother=rk -q -o ";
   const fs::path u1 = scratch("ct5sa1"), u2 = scratch("ct5sa2");
   ASSERT_EQ(mpirun_limited(1, ct5 + u1.string(), u1.string() + ".log"), 0)
       << slurp(u1.string() + ".log");

@@ -99,3 +99,40 @@ TEST(EulerNaca0012, LusgsConvergesToTheRungeKuttaSolution) {
   EXPECT_NEAR(b.run.co.cl, a.run.co.cl, 1e-9);
   EXPECT_NEAR(b.run.co.cd, a.run.co.cd, 1e-9);
 }
+
+TEST(EulerNaca0012, LineImplicitLusgsConvergesToTheSameSolution) {
+  // The line-implicit variant (docs/lusgs.md, "Line-implicit") changes only
+  // the operator: the same case as above, single grid, on the C-grid whose
+  // wake-cut columns it solves as joined lines and whose wall rows carry the
+  // linearised wall flux. Scalar dissipation: the RK solution to 1e-9 in C_l
+  // and C_d; matrix dissipation (the |A| blocks of the j couplings): that of
+  // the plain LU-SGS smoother (RK needs some 4600 cycles there).
+  const std::vector<std::string> g = {"grid.cells_airfoil=48",
+                                      "grid.cells_wake=8",
+                                      "grid.cells_normal=32",
+                                      "run.residual_drop=12.5",
+                                      "run.max_iterations=20000",
+                                      "numerics.farfield_vortex=false",
+                                      "numerics.wall_pressure=constant",
+                                      "multigrid.levels=1"};
+  for (const char* diss : {"scalar", "matrix"}) {
+    const bool matrix = std::string(diss) == "matrix";
+    auto ref = g, li = g;
+    ref.push_back(std::string("numerics.dissipation_type=") + diss);
+    li.push_back(std::string("numerics.dissipation_type=") + diss);
+    if (matrix)
+      ref.push_back("numerics.smoother=lusgs");
+    else
+      ref.back() = "multigrid.levels=2", ref.push_back("numerics.dissipation_type=scalar");
+    li.push_back("numerics.smoother=lusgs-lines");
+    const auto a = run_case("naca0012_euler_m050_a125.toml", ref);
+    const auto b = run_case("naca0012_euler_m050_a125.toml", li);
+    ASSERT_TRUE(a.run.converged) << diss << ": reference drop " << a.run.drop;
+    ASSERT_TRUE(b.run.converged) << diss << ": line-implicit drop " << b.run.drop;
+    std::printf("%s: %s %ld cycles; line-implicit 1 level: %ld steps; cl %.12f / %.12f\n", diss,
+                matrix ? "LU-SGS 1 level" : "RK 2 levels", a.run.iterations, b.run.iterations,
+                a.run.co.cl, b.run.co.cl);
+    EXPECT_NEAR(b.run.co.cl, a.run.co.cl, 1e-9) << diss;
+    EXPECT_NEAR(b.run.co.cd, a.run.co.cd, 1e-9) << diss;
+  }
+}

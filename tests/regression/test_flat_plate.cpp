@@ -114,35 +114,47 @@ ConvergedDrag converge_plate(const std::vector<std::string>& sets, double drop) 
   return r;
 }
 
-}  // namespace
-
-TEST(FlatPlate, ViscousLusgsConvergesToTheRungeKuttaSolution) {
-  // LU-SGS with the viscous spectral radii (docs/lusgs.md) changes only the
-  // path to R = 0: R itself is the RK stages' residual, so both smoothers
-  // must reach the same discrete solution. The tolerance comes from the
-  // runs' own convergence: with linear convergence the C_d error left at
-  // `drop` orders is about a tenth of its change over the last order, so
-  // 10 times the sum of the two changes bounds the difference of two correct
-  // runs; a wrong fixed point (a viscous term in R that the operator
-  // altered, a smoother that stalls) is far outside it.
+// The plate of the smoother tests below converged to `drop` orders by RK
+// (once, shared) and by `smoother`; both must reach the same discrete
+// solution. The tolerance comes from the runs' own convergence: with linear
+// convergence the C_d error left at `drop` orders is about a tenth of its
+// change over the last order, so 10 times the sum of the two changes bounds
+// the difference of two correct runs; a wrong fixed point (a viscous term in
+// R that the operator altered, a smoother that stalls) is far outside it.
+void expect_rk_solution(const std::string& smoother) {
   const std::vector<std::string> g = {"grid.plate_cells=48", "grid.plate_cells_upstream=16",
                                       "grid.cells_normal=32", "grid.levels=2",
                                       "multigrid.levels=2"};
-  auto lu = g;
-  lu.push_back("numerics.smoother=lusgs");
   const double drop = 7.0;
-  const ConvergedDrag a = converge_plate(g, drop);
-  const ConvergedDrag b = converge_plate(lu, drop);
+  static const ConvergedDrag a = converge_plate(g, drop);
+  auto other = g;
+  other.push_back("numerics.smoother=" + smoother);
+  const ConvergedDrag b = converge_plate(other, drop);
   ASSERT_TRUE(a.run.converged) << "RK drop " << a.run.drop;
-  ASSERT_TRUE(b.run.converged) << "LU-SGS drop " << b.run.drop;
+  ASSERT_TRUE(b.run.converged) << smoother << " drop " << b.run.drop;
   const double tol = 10.0 * (std::fabs(a.run.co.cd - a.cd_one_order_before) +
                              std::fabs(b.run.co.cd - b.cd_one_order_before));
-  std::printf("RK %ld cycles, LU-SGS %ld cycles: cd %.12e / %.12e, tolerance %.3e\n",
-              a.run.iterations, b.run.iterations, a.run.co.cd, b.run.co.cd, tol);
+  std::printf("RK %ld cycles, %s %ld cycles: cd %.12e / %.12e, tolerance %.3e\n", a.run.iterations,
+              smoother.c_str(), b.run.iterations, a.run.co.cd, b.run.co.cd, tol);
   EXPECT_GT(a.run.co.cd, 0.0);
   EXPECT_NEAR(b.run.co.cd, a.run.co.cd, tol);
   // The tolerance is a convergence error, far below the answer itself (about
   // 1e-4 of C_d: RK's C_d still moves 5e-8 over its last order; measured
-  // difference 8e-10).
+  // difference 8e-10 for LU-SGS, 1.7e-9 for the line-implicit variant).
   EXPECT_LT(tol, 1e-3 * a.run.co.cd);
+}
+
+}  // namespace
+
+TEST(FlatPlate, ViscousLusgsConvergesToTheRungeKuttaSolution) {
+  // LU-SGS with the viscous spectral radii (docs/lusgs.md) changes only the
+  // path to R = 0: R itself is the RK stages' residual.
+  expect_rk_solution("lusgs");
+}
+
+TEST(FlatPlate, LineImplicitLusgsConvergesToTheRungeKuttaSolution) {
+  // The line-implicit variant with the thin-layer viscous blocks and the
+  // no-slip wall row (docs/lusgs.md); matrix dissipation (the default of
+  // viscous flow) gives the |A| form of the j couplings.
+  expect_rk_solution("lusgs-lines");
 }

@@ -221,6 +221,23 @@ TEST(Unsteady, ReleaseAndBitIdenticalRestart) {
   std::filesystem::remove(ck1);
 }
 
+namespace {
+
+// Interior cells whose rho nu~ differs between two runs of the same case.
+template <class Case>
+long nut_differences(const Case& a, const Case& b) {
+  osprey::testing::HostField4 na(a.solver->viscous_level().t.nt),
+      nb(b.solver->viscous_level().t.nt);
+  const Geometry& g = a.solver->geometry();
+  long differ = 0;
+  for (int blk = 0; blk < g.ext.nb; ++blk)
+    for (int j = 0; j < g.ext.nj_h(blk); ++j)
+      for (int i = 0; i < g.ext.ni_h(blk); ++i) differ += na(blk, 0, j, i) != nb(blk, 0, j, i);
+  return differ;
+}
+
+}  // namespace
+
 // Forced pitch of the RANS-SA CT5 case on the coarse grid (Re 1e6), with
 // forced transition on the upper surface whose intermittency is recomputed
 // from the wall pressure every 3 cycles: a checkpoint at step 4 of 8
@@ -256,14 +273,7 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
   }
   EXPECT_EQ(a->run->steps_csv(), b->run->steps_csv());
   EXPECT_NE(ra.cl[8], ra.cl[4]);  // the loads do change over the continued steps
-  osprey::testing::HostField4 na(a->solver->viscous_level().t.nt),
-      nb(b->solver->viscous_level().t.nt);
-  const Geometry& g = a->solver->geometry();
-  long differ = 0;
-  for (int blk = 0; blk < g.ext.nb; ++blk)
-    for (int j = 0; j < g.ext.nj_h(blk); ++j)
-      for (int i = 0; i < g.ext.ni_h(blk); ++i) differ += na(blk, 0, j, i) != nb(blk, 0, j, i);
-  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(nut_differences(*a, *b), 0);
 
   const std::string ck1 =
       std::filesystem::temp_directory_path() / "osprey_unsteady_sa_restart_f1.bin";
@@ -282,19 +292,66 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
   std::filesystem::remove(ck1);
 }
 
+// The line-implicit smoother in dual time (docs/lusgs.md, "Line-implicit"):
+// the mean-flow line factors and the SA Gauss-Seidel sweeps are built afresh
+// from the state in every step, so a checkpoint at step 2 of 4 continues the
+// loads, the step log and rho nu~ bit-identically; and its inner iterations
+// converge: each step reaches the density drop within the cap.
+TEST(Unsteady, LineImplicitRansPitchRestartsBitIdentically) {
+  const std::vector<std::string> sets =
+      coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
+              "unsteady.periods=0.25", "unsteady.inner_max=12", "unsteady.inner_drop=2",
+              "numerics.smoother=lusgs-lines"});
+  auto a = make_case("naca0012_ct5_sa.toml", sets);
+  a->run->start(60, 10);
+  const std::string ck = std::filesystem::temp_directory_path() / "osprey_unsteady_lines.bin";
+  while (a->run->steps_done() < a->run->total_steps()) {
+    a->run->step();
+    if (a->run->steps_done() == 2) a->run->write_checkpoint(ck);
+  }
+  auto b = make_case("naca0012_ct5_sa.toml", sets);
+  b->run->read_checkpoint(ck);
+  while (b->run->steps_done() < b->run->total_steps()) b->run->step();
+  const st::ResponseSeries &ra = a->run->response(), &rb = b->run->response();
+  ASSERT_EQ(ra.size(), 5u);
+  ASSERT_EQ(rb.size(), ra.size());
+  for (size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra.cl[k], rb.cl[k]) << "sample " << k;
+    EXPECT_EQ(ra.cd[k], rb.cd[k]) << "sample " << k;
+  }
+  EXPECT_EQ(a->run->steps_csv(), b->run->steps_csv());
+  EXPECT_EQ(nut_differences(*a, *b), 0);
+  std::istringstream csv(a->run->steps_csv());
+  std::string line;
+  std::getline(csv, line);  // header: step,tau,t_flow,cycles,drop,drop_sa,...
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
+    ASSERT_GE(c.size(), 6u) << line;
+    EXPECT_GE(std::stod(c[4]), 2.0) << "step " << c[0] << ": density drop " << c[4];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  std::filesystem::remove(ck);
+}
+
 // With RANS-SA a real step ends only when the SA residual has dropped by
 // inner_drop as well as the density residual (both reported in steps.csv).
-// On this grid the SA residual falls far more slowly than the density one
+// With the explicit smoother (the case file's line-implicit one converges
+// both) the SA residual on this grid falls far more slowly than the density one
 // (0.07-0.33 against 1.9-2.2 orders in the 40 cycles of each step), so a stop on the
 // density alone would end the steps with nu~ (and mu_T) lagging the motion:
 // here every step must run to the cap although its density drop is reached.
 TEST(Unsteady, RansInnerStopWaitsForTheSaResidual) {
   const double target = 1.5;
   const int cap = 40;
-  auto a = make_case(
-      "naca0012_ct5_sa.toml",
-      coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
-              "unsteady.periods=0.25", "unsteady.inner_max=40", "unsteady.inner_drop=1.5"}));
+  auto a =
+      make_case("naca0012_ct5_sa.toml",
+                coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
+                        "unsteady.periods=0.25", "unsteady.inner_max=40", "unsteady.inner_drop=1.5",
+                        "numerics.smoother=rk"}));
   a->run->start(60, 10);
   while (a->run->steps_done() < a->run->total_steps()) a->run->step();
   std::istringstream csv(a->run->steps_csv());

@@ -6,6 +6,7 @@ osprey_add_test(NAME unit_residual SOURCES test_residual.cpp LIBS ${_libs} LABEL
 osprey_add_test(NAME unit_transfer SOURCES test_transfer.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_smoothing SOURCES test_smoothing.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_lusgs SOURCES test_lusgs.cpp LIBS ${_libs} LABELS unit KOKKOS)
+osprey_add_test(NAME unit_line_implicit SOURCES test_line_implicit.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_fused SOURCES test_fused.cpp LIBS ${_libs} LABELS unit KOKKOS)
 osprey_add_test(NAME unit_config SOURCES test_config.cpp LIBS osprey_core LABELS unit)
 osprey_add_test(NAME unit_options_doc SOURCES test_options_doc.cpp LIBS osprey_driver LABELS unit)

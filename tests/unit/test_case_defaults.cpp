@@ -27,6 +27,8 @@ TEST(CaseOptions, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(o.lusgs.params.omega, d.lusgs.params.omega);
   EXPECT_EQ(o.lusgs.params.max_change, d.lusgs.params.max_change);
   EXPECT_EQ(o.lusgs.sa_cfl, d.lusgs.sa_cfl);
+  EXPECT_EQ(o.lusgs.sa_cfl_unsteady, d.lusgs.sa_cfl_unsteady);
+  EXPECT_EQ(o.lusgs.params.lines, d.lusgs.params.lines);
   EXPECT_EQ(o.lusgs.sa_max_decrease, d.lusgs.sa_max_decrease);
   EXPECT_EQ(o.diss.jst.k2, d.diss.jst.k2);
   EXPECT_EQ(o.diss.jst.alpha1, d.diss.jst.alpha1);
