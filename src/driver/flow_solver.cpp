@@ -87,7 +87,8 @@ FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int 
     Level& L = *levels_[l];
     L.f = make_flow_fields(L.g);
     if (opt_.lusgs.enabled && opt_.lusgs.params.lines)
-      L.f.lines = make_field4("lusgs_lines", L.g.ext, 48);
+      L.f.lines = Kokkos::View<Real****, Layout, MemSpace>(
+          "lusgs_lines", L.g.ext.nb, L.g.ext.nj_max, L.g.ext.ni_max, LINE_VALUES);
     L.diss = opt_.diss;
     L.diss.coarse = l > 0;
     L.cfl = (l > 0 && opt_.mg.coarse_cfl > 0) ? opt_.mg.coarse_cfl : opt_.cfl;

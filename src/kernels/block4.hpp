@@ -68,37 +68,41 @@ KOKKOS_INLINE_FUNCTION Cons apply(const Block4& m, const Cons& x) {
           m.a[3][0] * x.r + m.a[3][1] * x.ru + m.a[3][2] * x.rv + m.a[3][3] * x.rE};
 }
 
-// Gauss-Jordan with partial pivoting. The pivots of the line factorisation
-// are diagonally dominant blocks (D >= the Rusanov couplings), so a zero
-// pivot cannot occur; the pivoting guards the accuracy.
-KOKKOS_INLINE_FUNCTION Block4 inverse(Block4 m) {
-  Block4 r = scaled_identity(1.0);
-  for (int c = 0; c < 4; ++c) {
-    int p = c;
-    for (int k = c + 1; k < 4; ++k)
-      if (kmath::fabs(m.a[k][c]) > kmath::fabs(m.a[p][c])) p = k;
-    if (p != c)
-      for (int k = 0; k < 4; ++k) {
-        const Real t = m.a[c][k], u = r.a[c][k];
-        m.a[c][k] = m.a[p][k];
-        r.a[c][k] = r.a[p][k];
-        m.a[p][k] = t;
-        r.a[p][k] = u;
-      }
-    const Real inv = 1.0 / m.a[c][c];
-    for (int k = 0; k < 4; ++k) {
-      m.a[c][k] *= inv;
-      r.a[c][k] *= inv;
-    }
-    for (int row = 0; row < 4; ++row) {
-      if (row == c) continue;
-      const Real f = m.a[row][c];
-      for (int k = 0; k < 4; ++k) {
-        m.a[row][k] -= f * m.a[c][k];
-        r.a[row][k] -= f * r.a[c][k];
-      }
-    }
-  }
+// The inverse by Laplace expansion in complementary 2 x 2 minors: the six
+// minors s of rows 0-1 and t of rows 2-3 give the determinant
+// s01 t23 - s02 t13 + s03 t12 + s12 t03 - s13 t02 + s23 t01 and every
+// cofactor as three products, without branches (with the row-pivoting
+// elimination it replaced, the line factorisation took 16 % of a TMR run
+// with this smoother, now 12.5 %, perf record). The
+// pivot blocks of the line factorisation are diagonally dominant
+// (D >= the couplings), far from singular.
+KOKKOS_INLINE_FUNCTION Block4 inverse(const Block4& m) {
+  const Real(&a)[4] = m.a[0], (&b)[4] = m.a[1], (&c)[4] = m.a[2], (&d)[4] = m.a[3];
+  const Real s01 = a[0] * b[1] - a[1] * b[0], s02 = a[0] * b[2] - a[2] * b[0];
+  const Real s03 = a[0] * b[3] - a[3] * b[0], s12 = a[1] * b[2] - a[2] * b[1];
+  const Real s13 = a[1] * b[3] - a[3] * b[1], s23 = a[2] * b[3] - a[3] * b[2];
+  const Real t01 = c[0] * d[1] - c[1] * d[0], t02 = c[0] * d[2] - c[2] * d[0];
+  const Real t03 = c[0] * d[3] - c[3] * d[0], t12 = c[1] * d[2] - c[2] * d[1];
+  const Real t13 = c[1] * d[3] - c[3] * d[1], t23 = c[2] * d[3] - c[3] * d[2];
+  const Real det = s01 * t23 - s02 * t13 + s03 * t12 + s12 * t03 - s13 * t02 + s23 * t01;
+  const Real f = 1.0 / det;
+  Block4 r;
+  r.a[0][0] = f * (b[1] * t23 - b[2] * t13 + b[3] * t12);
+  r.a[0][1] = f * (-a[1] * t23 + a[2] * t13 - a[3] * t12);
+  r.a[0][2] = f * (d[1] * s23 - d[2] * s13 + d[3] * s12);
+  r.a[0][3] = f * (-c[1] * s23 + c[2] * s13 - c[3] * s12);
+  r.a[1][0] = f * (-b[0] * t23 + b[2] * t03 - b[3] * t02);
+  r.a[1][1] = f * (a[0] * t23 - a[2] * t03 + a[3] * t02);
+  r.a[1][2] = f * (-d[0] * s23 + d[2] * s03 - d[3] * s02);
+  r.a[1][3] = f * (c[0] * s23 - c[2] * s03 + c[3] * s02);
+  r.a[2][0] = f * (b[0] * t13 - b[1] * t03 + b[3] * t01);
+  r.a[2][1] = f * (-a[0] * t13 + a[1] * t03 - a[3] * t01);
+  r.a[2][2] = f * (d[0] * s13 - d[1] * s03 + d[3] * s01);
+  r.a[2][3] = f * (-c[0] * s13 + c[1] * s03 - c[3] * s01);
+  r.a[3][0] = f * (-b[0] * t12 + b[1] * t02 - b[2] * t01);
+  r.a[3][1] = f * (a[0] * t12 - a[1] * t02 + a[2] * t01);
+  r.a[3][2] = f * (-d[0] * s12 + d[1] * s02 - d[2] * s01);
+  r.a[3][3] = f * (c[0] * s12 - c[1] * s02 + c[2] * s01);
   return r;
 }
 

@@ -7,6 +7,8 @@
 
 namespace osprey {
 
+constexpr int LINE_VALUES = 52;  // FlowFields::lines: three 4 x 4 blocks and a 4-vector
+
 struct FlowFields {
   Field4 w;             // conserved state W, ghosts included
   Field4 w0;            // W at the start of the pseudo-time step
@@ -22,8 +24,11 @@ struct FlowFields {
   Field3 dt;            // local pseudo-time step
   Field3 scratch;       // scratch (tridiagonal coefficients)
   Field4 lu;            // LU-SGS: 1 / D, split_i, split_j and a row's products (lusgs.cpp)
-  Field4 lines;  // line-implicit LU-SGS: the j-lines' block factors (lusgs.cpp); empty unless used
-  Field4 ug;     // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
+  // Line-implicit LU-SGS (lusgs.cpp): per interior cell (b, j, i) its j-line
+  // blocks, cell-contiguous (LINE_VALUES values: the line solves walk j with
+  // a cell's 48 block entries read together); empty unless that smoother runs.
+  Kokkos::View<Real****, Layout, MemSpace> lines;
+  Field4 ug;        // grid velocity at the cell centroid (b, 2, j, i); zero on static grids
   Field3 vgi, vgj;  // grid speed through the faces, u_g . S; zero on static grids
   // Dual time stepping (SPEC §7): R* = R + time_coef vol W + tsrc, with
   // time_coef = 3 / (2 dt) and tsrc = (-4 (W vol)^n + (W vol)^(n-1)) / (2 dt) on

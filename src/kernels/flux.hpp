@@ -83,35 +83,55 @@ KOKKOS_FORCEINLINE_FUNCTION Real anisotropy_factor(bool martinelli, Real sigma, 
   return martinelli ? kmath::fmax(1.0, kmath::pow(other / lam, sigma)) : 1.0;
 }
 
-// The matrix dissipation's product sc |A_n| dd (matrix_dissipation.cpp
-// explains the terms): |A_n| at the conserved state m, its eigenvalues limited
-// below by vn (acoustic) and vl (convective) times |V_r| + c, sc = |S| times
-// the mean of the anisotropy factors af0, af1. Also the matrix form of the
+// |A_n| of the matrix dissipation (matrix_dissipation.cpp explains the
+// terms) at the conserved state m: its eigenvalues limited below by vn
+// (acoustic) and vl (convective) times |V_r| + c, scaled by sc = |S| times
+// the mean of the anisotropy factors af0, af1. A rank-two update of l3 I:
+//     sc |A_n| = sc (l3 I + e1 (a g1/c^2 p + bb/c r)^T + e2 (a r + bb g1/c p)^T),
+// e1 = (1, u, v, H), e2 = (0, nx, ny, u_n), p = (|u|^2/2, -u, -v, 1),
+// r = (-u_n, nx, ny, 0). `times` is the residual's product (the operations
+// of the matrix dissipation, in their order); `matrix` the block, for the
 // line-implicit smoother's j-couplings (lusgs.cpp).
-KOKKOS_FORCEINLINE_FUNCTION Cons abs_jacobian_product(const Gas& gas, Real vn, Real vl,
-                                                      const Real m[4], const Real dd[4], Real sx,
-                                                      Real sy, Real vg, Real af0, Real af1) {
-  const Prim q = gas.prim({m[0], m[1], m[2], m[3]});
-  const Real c = gas.sound_speed(q);
-  const Real h = (m[3] + q.p) / m[0];
-  const Real len = kmath::sqrt(sx * sx + sy * sy);
-  const Real nx = sx / len, ny = sy / len;
-  const Real vn_abs = q.u * nx + q.v * ny;
-  const Real vr = vn_abs - vg / len;
-  const Real rad = kmath::fabs(vr) + c;
-  const Real l1 = max_num(kmath::fabs(vr + c), vn * rad);
-  const Real l2 = max_num(kmath::fabs(vr - c), vn * rad);
-  const Real l3 = max_num(kmath::fabs(vr), vl * rad);
-  const Real a = 0.5 * (l1 + l2) - l3, bb = 0.5 * (l1 - l2);
-  const Real q2 = q.u * q.u + q.v * q.v;
-  const Real dp = gas.gm1() * (0.5 * q2 * dd[0] - q.u * dd[1] - q.v * dd[2] + dd[3]);
-  const Real rdv = nx * dd[1] + ny * dd[2] - vn_abs * dd[0];
-  const Real d1 = a * dp / (c * c) + bb * rdv / c;
-  const Real d2 = a * rdv + bb * dp / c;
-  const Real sc = len * 0.5 * (af0 + af1);
-  return {sc * (l3 * dd[0] + d1), sc * (l3 * dd[1] + d1 * q.u + d2 * nx),
-          sc * (l3 * dd[2] + d1 * q.v + d2 * ny), sc * (l3 * dd[3] + d1 * h + d2 * vn_abs)};
-}
+struct AbsJacobian {
+  Real g1, c, h, nx, ny, vn_abs, l3, a, bb, q2, u, v, sc;
+  KOKKOS_FORCEINLINE_FUNCTION AbsJacobian(const Gas& gas, Real vn, Real vl, const Real m[4],
+                                          Real sx, Real sy, Real vg, Real af0, Real af1) {
+    const Prim q = gas.prim({m[0], m[1], m[2], m[3]});
+    g1 = gas.gm1();
+    c = gas.sound_speed(q);
+    h = (m[3] + q.p) / m[0];
+    const Real len = kmath::sqrt(sx * sx + sy * sy);
+    nx = sx / len, ny = sy / len;
+    vn_abs = q.u * nx + q.v * ny;
+    const Real vr = vn_abs - vg / len;
+    const Real rad = kmath::fabs(vr) + c;
+    const Real l1 = max_num(kmath::fabs(vr + c), vn * rad);
+    const Real l2 = max_num(kmath::fabs(vr - c), vn * rad);
+    l3 = max_num(kmath::fabs(vr), vl * rad);
+    a = 0.5 * (l1 + l2) - l3, bb = 0.5 * (l1 - l2);
+    q2 = q.u * q.u + q.v * q.v;
+    u = q.u, v = q.v;
+    sc = len * 0.5 * (af0 + af1);
+  }
+  KOKKOS_FORCEINLINE_FUNCTION Cons times(const Real dd[4]) const {
+    const Real dp = g1 * (0.5 * q2 * dd[0] - u * dd[1] - v * dd[2] + dd[3]);
+    const Real rdv = nx * dd[1] + ny * dd[2] - vn_abs * dd[0];
+    const Real d1 = a * dp / (c * c) + bb * rdv / c;
+    const Real d2 = a * rdv + bb * dp / c;
+    return {sc * (l3 * dd[0] + d1), sc * (l3 * dd[1] + d1 * u + d2 * nx),
+            sc * (l3 * dd[2] + d1 * v + d2 * ny), sc * (l3 * dd[3] + d1 * h + d2 * vn_abs)};
+  }
+  // The block times `f`, row-major into m[4][4].
+  KOKKOS_FORCEINLINE_FUNCTION void matrix(Real f, Real (&m)[4][4]) const {
+    const Real p[4] = {0.5 * q2, -u, -v, 1.0}, r[4] = {-vn_abs, nx, ny, 0.0};
+    const Real e1[4] = {1.0, u, v, h}, e2[4] = {0.0, nx, ny, vn_abs};
+    const Real k1 = a * g1 / (c * c), k2 = bb / c, k3 = bb * g1 / c, fs = f * sc;
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 4; ++k)
+        m[i][k] = fs * ((i == k ? l3 : 0.0) + e1[i] * (k1 * p[k] + k2 * r[k]) +
+                        e2[i] * (a * r[k] + k3 * p[k]));
+  }
+};
 
 // Matrix dissipative flux of a face: the blended differences of the
 // conserved variables of the four cells m2 | m1 || c0 | p1 times |A_n| at the
@@ -127,7 +147,7 @@ KOKKOS_FORCEINLINE_FUNCTION Cons matrix_dissipation(const Gas& gas, Real e2, Rea
                       jst_difference(e2, e4, wm.rE, w0.rE, w1.rE, w2.rE)};
   const Real m[4] = {0.5 * (w0.r + w1.r), 0.5 * (w0.ru + w1.ru), 0.5 * (w0.rv + w1.rv),
                      0.5 * (w0.rE + w1.rE)};
-  return abs_jacobian_product(gas, vn, vl, m, dd, sx, sy, vg, af0, af1);
+  return AbsJacobian(gas, vn, vl, m, sx, sy, vg, af0, af1).times(dd);
 }
 
 // Pressure of a slip wall from the first two cells off it: linear

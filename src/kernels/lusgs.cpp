@@ -40,9 +40,10 @@ struct Sweep {
   // row being swept (lower_row, upper_row).
   Field4 lu;
   // Line-implicit variant (LusgsParams::lines): per cell the j-line factors
-  // of T (0..15: P^-1, the inverse pivot block; 16..31: G = L_j P_(j-1)^-1;
-  // 32..47: U_j, the coupling to j + 1).
-  Field4 ln;
+  // of T (0..15: P^-1, the inverse pivot block; 16..31 and 32..47: the
+  // couplings to j - 1 and j + 1, the one to the previous cell along the line
+  // replaced by G = L P_prev^-1; 48..51: the forward elimination's y).
+  Kokkos::View<Real****, Layout, MemSpace> ln;
   Kokkos::View<const unsigned char***, Layout, MemSpace> slip;
   bool linear_wall;
   Real vn, vl;                                   // the matrix dissipation's eigenvalue limits
@@ -185,12 +186,12 @@ struct Sweep {
   KOKKOS_INLINE_FUNCTION Block4 block(int b, int c0, int j, int i) const {
     Block4 m;
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) m.a[r][c] = ln(b, c0 + 4 * r + c, j, i);
+      for (int c = 0; c < 4; ++c) m.a[r][c] = ln(b, j, i, c0 + 4 * r + c);
     return m;
   }
   KOKKOS_INLINE_FUNCTION void put(int b, int c0, int j, int i, const Block4& m) const {
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) ln(b, c0 + 4 * r + c, j, i) = m.a[r][c];
+      for (int c = 0; c < 4; ++c) ln(b, j, i, c0 + 4 * r + c) = m.a[r][c];
   }
   // dR_c/dW_nb of the j-neighbour, the matrix form of off_diagonal:
   // 0.5 (A(W_nb) . S_c->nb - (omega c_nb + 2 lv_nb) I).
@@ -246,7 +247,7 @@ struct Sweep {
   }
   // Matrix dissipation (the finest level): the j-couplings take the
   // residual's own first-order dissipation, 0.5 omega |A_n| of the j-face
-  // (j, i) with its eigenvalue limits (abs_jacobian_product), instead of the
+  // (j, i) with its eigenvalue limits (AbsJacobian), instead of the
   // spectral radius on every wave. The Rusanov form damps the shear and
   // entropy waves of the wall rows at the acoustic speed, 1 / vl = 40 times
   // their dissipation in the residual, and their error then decays by a few
@@ -258,16 +259,8 @@ struct Sweep {
     const Real af0 = anisotropy_factor(martinelli, sigma, lj(b, j - 1, i), li(b, j - 1, i));
     const Real af1 = anisotropy_factor(martinelli, sigma, lj(b, j, i), li(b, j, i));
     Block4 r;
-    for (int k = 0; k < 4; ++k) {
-      const Real dd[4] = {k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0,
-                          k == 3 ? 1.0 : 0.0};
-      const Cons c = abs_jacobian_product(gas, vn, vl, m, dd, sj(b, 0, j, i), sj(b, 1, j, i),
-                                          vgj(b, j, i), af0, af1);
-      r.a[0][k] = 0.5 * omega * c.r;
-      r.a[1][k] = 0.5 * omega * c.ru;
-      r.a[2][k] = 0.5 * omega * c.rv;
-      r.a[3][k] = 0.5 * omega * c.rE;
-    }
+    AbsJacobian(gas, vn, vl, m, sj(b, 0, j, i), sj(b, 1, j, i), vgj(b, j, i), af0, af1)
+        .matrix(0.5 * omega, r.a);
     return r;
   }
   // k mu_e and k gamma mu_h of a cell (k = |S_j|^2 / V of its j direction).
@@ -424,7 +417,7 @@ struct Sweep {
     }
   }
   // Solves T x = r along the unit's line, r = rhs(j, i) of its cells, and
-  // passes x to out(j, i, x); the forward elimination's y in lu (3..6).
+  // passes x to out(j, i, x); the forward elimination's y in ln (48..51).
   template <class Rhs, class Out>
   KOKKOS_INLINE_FUNCTION void solve_unit(int b, int c, const Rhs& rhs, const Out& out) const {
     const int n = nj(b), pt = partner(b, c), len = pt >= 0 ? 2 * n : n;
@@ -439,17 +432,17 @@ struct Sweep {
         r = {r.r - gy.r, r.ru - gy.ru, r.rv - gy.rv, r.rE - gy.rE};
       }
       y = r;
-      lu(b, 3, jj, ii) = y.r;
-      lu(b, 4, jj, ii) = y.ru;
-      lu(b, 5, jj, ii) = y.rv;
-      lu(b, 6, jj, ii) = y.rE;
+      ln(b, jj, ii, 48) = y.r;
+      ln(b, jj, ii, 49) = y.ru;
+      ln(b, jj, ii, 50) = y.rv;
+      ln(b, jj, ii, 51) = y.rE;
     }
     Cons x{0, 0, 0, 0};
     for (int k = len - 1; k >= 0; --k) {
       int ii, jj;
       bool down;
       position(n, c, pt, k, ii, jj, down);
-      Cons r{lu(b, 3, jj, ii), lu(b, 4, jj, ii), lu(b, 5, jj, ii), lu(b, 6, jj, ii)};
+      Cons r{ln(b, jj, ii, 48), ln(b, jj, ii, 49), ln(b, jj, ii, 50), ln(b, jj, ii, 51)};
       if (k + 1 < len) {
         const Cons ux = apply(block(b, down ? 16 : 32, jj, ii), x);
         r = {r.r - ux.r, r.ru - ux.ru, r.rv - ux.rv, r.rE - ux.rE};
@@ -562,7 +555,7 @@ void lusgs_step(const Geometry& g, const FlowFields& f, const Gas& gas, const Lu
     // The lines' factors in parallel; the sweeps over i are sequential within
     // a block (each line needs its neighbour's finished solution): one work
     // item per block.
-    if (f.lines.extent(1) < 48)
+    if (f.lines.extent(3) < static_cast<size_t>(LINE_VALUES) || f.lines.extent(0) < size_t(e.nb))
       throw std::logic_error("lusgs_step: FlowFields::lines not allocated");
     for_each_line(
         "lusgs_line_rows", e.nb, e.ni_max,

@@ -42,7 +42,7 @@ struct LusgsParams {
   // a forward and a backward sweep over i, each a line solve per i. The
   // factorisation error L_i T^-1 U_i no longer contains the j-couplings that
   // dominate thin wall cells (docs/lusgs.md, "Line-implicit"). Needs
-  // FlowFields::lines (48 values per cell: T's factors).
+  // FlowFields::lines (LINE_VALUES per cell: T's factors).
   bool lines = false;
   // The residual's slip-wall pressure (BoundaryParams::linear_wall_pressure),
   // linearised in the line variant's wall terms.

@@ -93,7 +93,7 @@ TEST(LineImplicit, ThinLayerViscousJacobianMatchesCentralDifferences) {
   }
 }
 
-// |A_n| from abs_jacobian_product (the matrix dissipation's own product) for
+// |A_n| from AbsJacobian::times (the matrix dissipation's own product) for
 // states whose eigenvalues u_n - vg, u_n - vg +- c all exceed the limits vn
 // and vl times the spectral radius: then |A| = R |Lambda| R^-1 exactly, so
 // |A|^2 = A^2 and |A| A = A |A| with A = flux_jacobian / |S| (eigenvalues of
@@ -118,9 +118,15 @@ TEST(LineImplicit, MatrixDissipationIsTheAbsoluteFluxJacobian) {
     for (int k = 0; k < 4; ++k) {
       const Real dd[4] = {k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0,
                           k == 3 ? 1.0 : 0.0};
-      const Cons col = abs_jacobian_product(gas, vn, vl, m, dd, sx, sy, vg, 1.0, 1.0);
+      const Cons col = AbsJacobian(gas, vn, vl, m, sx, sy, vg, 1.0, 1.0).times(dd);
       for (int r = 0; r < 4; ++r) ab.a[r][k] = comp(col, r);
     }
+    // The block form equals the product on the unit vectors.
+    Block4 mb;
+    AbsJacobian(gas, vn, vl, m, sx, sy, vg, 1.0, 1.0).matrix(1.0, mb.a);
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(mb.a[r][k], ab.a[r][k], 1e-13 * (1.0 + std::fabs(ab.a[r][k])));
     const Block4 a = flux_jacobian(gas, w, sx, sy, vg);
     const Block4 aa = multiply(a, a), bb = multiply(ab, ab);
     const Block4 x = multiply(ab, a), y = multiply(a, ab);
@@ -143,7 +149,7 @@ TEST(LineImplicit, InverseTimesBlockIsTheIdentity) {
     Block4 m;
     for (int r = 0; r < 4; ++r)
       for (int k = 0; k < 4; ++k) m.a[r][k] = u(rng) + (r == k ? 0.2 : 0.0);
-    // Some blocks with a zero leading entry: the pivoting must take another row.
+    // Some blocks with a zero leading entry (no pivot of an elimination).
     if (t % 4 == 0) m.a[0][0] = 0.0;
     const Block4 p = multiply(inverse(m), m);
     for (int r = 0; r < 4; ++r)
@@ -169,7 +175,8 @@ LineCase make_line_case(double scale, int seed) {
   s.jmin = mesh::BcType::Wall;
   LineCase st{build_geometry(osprey::testing::make_box(s)), {}, {}};
   st.f = make_flow_fields(st.g);
-  st.f.lines = make_field4("lines", st.g.ext, 48);
+  st.f.lines = Kokkos::View<Real****, Layout, MemSpace>("lines", st.g.ext.nb, st.g.ext.nj_max,
+                                                        st.g.ext.ni_max, LINE_VALUES);
   FreeStream fs;
   fs.mach = 0.6;
   fs.alpha = 0.1;
