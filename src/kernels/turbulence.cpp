@@ -231,12 +231,14 @@ namespace {
 // index), and the i-neighbours' terms of the operator take the increments of
 // the lines already solved in the sweep:
 //     forward:  (D + J_j) x* = -R - L_i x*,   backward: x = x* - (D + J_j)^-1 U_i x,
-// L_i (U_i) the couplings to columns visited before (after). A Jacobi
-// treatment of i (the j-lines update) has an iteration eigenvalue near -1
-// where the i-coupling is as large as the diagonal, which at large pseudo
-// steps shows as a two-cycle of nu~ (measured at the sharp trailing edge of
-// the CT5 grid, docs/lusgs.md); Gauss-Seidel has none. One work item per
-// block (the sweeps are sequential in i).
+// L_i (U_i) the couplings to columns visited before (after), and the
+// increment scaled by `relax` (SaParams::sgs_relaxation) before the clip.
+// Made for the large SA pseudo steps of the line-implicit smoother in dual
+// time: on the CT5 case the sweeps alone moved the SA orders per step by at
+// most 0.06 against the Jacobi treatment of i (the j-lines update), with the
+// relaxation 0.7 on top 63 of 300 steps reached 2 orders against 4
+// (docs/lusgs.md, "Line-implicit"). One work item per block (the sweeps are
+// sequential in i).
 struct SaLineSgs {
   Field4 nt, res, lhs, tmp;
   Field3 dt, vol;
