@@ -47,6 +47,13 @@ template <class F>
 Real central(const F& f, const Cons& w, int r, int k, Real h) {
   return (comp(f(shifted(w, k, h)), r) - comp(f(shifted(w, k, -h)), r)) / (2.0 * h);
 }
+// Every entry of the block m against the central difference of f at w.
+template <class F>
+void expect_derivative(const Block4& m, const F& f, const Cons& w) {
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(m.a[r][k], central(f, w, r, k, 1e-5), 1e-8) << "entry " << r << k;
+}
 
 }  // namespace
 
@@ -57,11 +64,8 @@ TEST(LineImplicit, FluxJacobianMatchesCentralDifferences) {
   for (int t = 0; t < 20; ++t) {
     const Cons w = random_state(rng, gas, 0.6);
     const Real sx = u(rng), sy = u(rng), vg = 0.3 * u(rng);
-    const Block4 a = flux_jacobian(gas, w, sx, sy, vg);
     const auto f = [&](const Cons& x) { return convective_flux(gas, x, sx, sy, vg); };
-    for (int r = 0; r < 4; ++r)
-      for (int k = 0; k < 4; ++k)
-        EXPECT_NEAR(a.a[r][k], central(f, w, r, k, 1e-5), 1e-8) << "entry " << r << k;
+    expect_derivative(flux_jacobian(gas, w, sx, sy, vg), f, w);
   }
 }
 
@@ -86,10 +90,7 @@ TEST(LineImplicit, ThinLayerViscousJacobianMatchesCentralDifferences) {
       const Real fx = kmu * (uu + nx * un / 3.0), fy = kmu * (vv + ny * un / 3.0);
       return Cons{0.0, fx, fy, ub * fx + vb * fy + kh * e};
     };
-    const Block4 m = thin_layer_viscous_jacobian(w, nx, ny, kmu, kh);
-    for (int r = 0; r < 4; ++r)
-      for (int k = 0; k < 4; ++k)
-        EXPECT_NEAR(m.a[r][k], central(f, w, r, k, 1e-5), 1e-8) << "entry " << r << k;
+    expect_derivative(thin_layer_viscous_jacobian(w, nx, ny, kmu, kh), f, w);
   }
 }
 
@@ -177,16 +178,9 @@ LineCase make_line_case(double scale, int seed) {
   st.f = make_flow_fields(st.g);
   st.f.lines = Kokkos::View<Real****, Layout, MemSpace>("lines", st.g.ext.nb, st.g.ext.nj_max,
                                                         st.g.ext.ni_max, LINE_VALUES);
-  FreeStream fs;
-  fs.mach = 0.6;
-  fs.alpha = 0.1;
-  fs.p = 1.0 / st.gas.gamma;
-  const Cons c = st.gas.cons(fs.prim());
   std::mt19937 rng(7);
+  osprey::testing::set_perturbed_free_stream(st.f.w, st.gas, 0.6, 0.1, 0.05, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double base[NVAR] = {c.r, c.ru, c.rv, c.rE};
-  osprey::testing::set_field4(
-      st.f.w, NVAR, [&](int, int v, int, int) { return base[v] * (1.0 + 0.05 * u(rng)); });
   std::mt19937 rr(seed);
   osprey::testing::set_field4(st.f.res, NVAR, [&](int, int, int, int) { return scale * u(rr); });
   compute_cell_aux(st.g, st.f, st.gas);

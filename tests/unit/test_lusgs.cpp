@@ -36,16 +36,9 @@ LusgsCase make_setup(int ni, int nj, double residual_scale) {
   s.distortion = 0.3;
   LusgsCase st{build_geometry(osprey::testing::make_box(s)), {}, {}};
   st.f = make_flow_fields(st.g);
-  FreeStream fs;
-  fs.mach = 0.7;
-  fs.alpha = 0.1;
-  fs.p = 1.0 / st.gas.gamma;
-  const Cons c = st.gas.cons(fs.prim());
   std::mt19937 rng(7);
+  osprey::testing::set_perturbed_free_stream(st.f.w, st.gas, 0.7, 0.1, 0.05, rng);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double base[NVAR] = {c.r, c.ru, c.rv, c.rE};
-  osprey::testing::set_field4(
-      st.f.w, NVAR, [&](int, int v, int, int) { return base[v] * (1.0 + 0.05 * u(rng)); });
   osprey::testing::set_field4(st.f.res, NVAR,
                               [&](int, int, int, int) { return residual_scale * u(rng); });
   auto set3 = [&](const Field3& f3, double scale) {
