@@ -59,9 +59,10 @@ struct LusgsOptions {
   // valid for arbitrarily large steps (docs/lusgs.md).
   Real sa_cfl = 4.0;
   // The same in the inner iterations of dual time stepping (the finest
-  // level's BDF coefficient is non-zero). Large: the CT5 case's SA residual
-  // then drops 2 orders per real step with the line-implicit smoother, where
-  // 4 gave 0.4-0.6; the steady TMR case froze at 5 orders with 1000 (docs/lusgs.md).
+  // level's BDF coefficient is non-zero). Large: with the line-implicit
+  // smoother the CT5 case's SA residual then drops 1.3-2.1 orders per real
+  // step (median 1.8), where 4 gave 0.4-0.6; the steady TMR case froze at 5
+  // orders with 1000 (docs/lusgs.md).
   Real sa_cfl_unsteady = 1.0e3;
   // SaParams::max_decrease under LU-SGS (RK keeps 1, the plain clip).
   Real sa_max_decrease = 0.5;
