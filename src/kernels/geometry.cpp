@@ -82,6 +82,7 @@ Boundaries make_boundaries(const std::vector<std::vector<mesh::BoundarySegment>>
         const int n = g.end - g.begin;
         for (int k = 0; k < n; ++k) {
           hb(b, g.begin + k) = g.donor_block;
+          bc.jline_other_block = bc.jline_other_block || g.donor_block != static_cast<int>(b);
           hc(b, g.begin + k) = g.reversed ? g.donor_begin + n - 1 - k : g.donor_begin + k;
         }
       }

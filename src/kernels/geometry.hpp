@@ -41,6 +41,7 @@ struct Boundaries {
   // the donor block and column of column (b, i), or -1. Residual smoothing
   // solves such a pair of columns as one line through the cut.
   Kokkos::View<int**, Layout, MemSpace> jline_block, jline_col;
+  bool jline_other_block = false;  // some column's partner is in another block
   // Host copy of the segments of each block (for outputs and coarsening).
   std::vector<std::vector<mesh::BoundarySegment>> segments;
   const FaceList& of(mesh::BcType t) const;

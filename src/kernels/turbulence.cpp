@@ -311,15 +311,6 @@ struct SaLineSgs {
   }
 };
 
-// Every wake-cut partner in its own block (SaLineSgs joins only those).
-bool partners_in_block(const Geometry& g) {
-  const auto hb = Kokkos::create_mirror_view_and_copy(HostSpace(), g.bc.jline_block);
-  for (int b = 0; b < g.ext.nb; ++b)
-    for (int i = 0; i < g.ext.ni_h(b); ++i)
-      if (hb(b, i) >= 0 && hb(b, i) != b) return false;
-  return true;
-}
-
 }  // namespace
 
 void sa_implicit_update(const Geometry& g, const FlowFields& f, const TurbulenceFields& t,
@@ -354,7 +345,8 @@ void sa_implicit_update(const Geometry& g, const FlowFields& f, const Turbulence
     return;
   }
   const auto pb = g.bc.jline_block, pc = g.bc.jline_col;
-  if (sp.sgs && partners_in_block(g)) {
+  // SaLineSgs joins only partners in the same block.
+  if (sp.sgs && !g.bc.jline_other_block) {
     for_each_index(
         "sa_line_sgs", g.ext.nb,
         SaLineSgs{nt, res, lhs, tmp, dt, vol, ni, nj, pb, pc, ratio, neg, cut, sp.sgs_relaxation});
