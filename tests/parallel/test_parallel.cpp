@@ -648,7 +648,7 @@ TEST(Viscous, RansRankIndependentAndRestartsAcrossRankCounts) {
                           "unsteady.inner_max=6 --set output.plots=false "
                           // the explicit smoother: rank-independent to the bit (the case
                           // file's line-implicit one is block-Jacobi across the cuts)
-                          "--set numerics.smoother=rk -q -o ";
+                          "--set numerics.smoother=rk --set multigrid.pre_smooth=1 -q -o ";
   const fs::path u1 = scratch("ct5sa1"), u2 = scratch("ct5sa2");
   ASSERT_EQ(mpirun_limited(1, ct5 + u1.string(), u1.string() + ".log"), 0)
       << slurp(u1.string() + ".log");

@@ -184,7 +184,7 @@ TEST(FreeTransition, UnsteadyPitchUpdatesEveryStepAndRestartsBitIdentically) {
   const auto sets =
       coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "flow.mach=0.5", "transition.mode=\"free\"",
               "unsteady.steps_per_period=16", "unsteady.periods=0.5", "unsteady.inner_max=6",
-              "unsteady.inner_drop=2"});
+              "unsteady.inner_drop=2", "multigrid.pre_smooth=1"});
   auto a = make_case("naca0012_ct5_sa.toml", sets, true);
   ASSERT_TRUE(a->solver->free_transition());
   a->run->start(30, 10);

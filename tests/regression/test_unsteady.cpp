@@ -246,10 +246,10 @@ long nut_differences(const Case& a, const Case& b) {
 // The checkpoint rewritten in format 1 (no SA state) is refused with the file
 // and the reason, and so is the RANS-SA checkpoint for an Euler case.
 TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
-  const std::vector<std::string> sets =
-      coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
-              "unsteady.periods=0.5", "unsteady.inner_max=6", "unsteady.inner_drop=2",
-              "transition.xtr_upper=0.1", "transition.update_interval=3"});
+  const std::vector<std::string> sets = coarse(
+      {"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
+       "unsteady.periods=0.5", "unsteady.inner_max=6", "unsteady.inner_drop=2",
+       "transition.xtr_upper=0.1", "transition.update_interval=3", "multigrid.pre_smooth=1"});
   auto a = make_case("naca0012_ct5_sa.toml", sets);
   ASSERT_TRUE(a->solver->turbulent());
   a->run->start(60, 10);
@@ -296,7 +296,8 @@ TEST(Unsteady, RansSaForcedPitchRestartsBitIdentically) {
 // the mean-flow line factors and the SA Gauss-Seidel sweeps are built afresh
 // from the state in every step, so a checkpoint at step 2 of 4 continues the
 // loads, the step log and rho nu~ bit-identically; and its inner iterations
-// converge: each step reaches the density drop within the cap.
+// converge: each step reaches the density and SA drops within the cap (with
+// the case file's four fine-level smoothing steps per cycle).
 TEST(Unsteady, LineImplicitRansPitchRestartsBitIdentically) {
   const std::vector<std::string> sets =
       coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
@@ -331,6 +332,9 @@ TEST(Unsteady, LineImplicitRansPitchRestartsBitIdentically) {
     for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
     ASSERT_GE(c.size(), 6u) << line;
     EXPECT_GE(std::stod(c[4]), 2.0) << "step " << c[0] << ": density drop " << c[4];
+    EXPECT_GE(std::stod(c[5]), 2.0) << "step " << c[0] << ": SA drop " << c[5];
+    std::printf("step %s: %s cycles, density drop %s, SA drop %s\n", c[0].c_str(), c[3].c_str(),
+                c[4].c_str(), c[5].c_str());
     ++rows;
   }
   EXPECT_EQ(rows, 4);
@@ -351,7 +355,7 @@ TEST(Unsteady, RansInnerStopWaitsForTheSaResidual) {
       make_case("naca0012_ct5_sa.toml",
                 coarse({"flow.reynolds=1e6", "grid.reynolds=1e6", "unsteady.steps_per_period=16",
                         "unsteady.periods=0.25", "unsteady.inner_max=40", "unsteady.inner_drop=1.5",
-                        "numerics.smoother=rk"}));
+                        "numerics.smoother=rk", "multigrid.pre_smooth=1"}));
   a->run->start(60, 10);
   while (a->run->steps_done() < a->run->total_steps()) a->run->step();
   std::istringstream csv(a->run->steps_csv());
