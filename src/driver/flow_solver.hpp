@@ -61,8 +61,9 @@ struct LusgsOptions {
   // The same in the inner iterations of dual time stepping (the finest
   // level's BDF coefficient is non-zero). Large: with the line-implicit
   // smoother the CT5 case's SA residual then drops 1.3-2.1 orders per real
-  // step (median 1.8), where 4 gave 0.4-0.6; the steady TMR case froze at 5
-  // orders with 1000 (docs/lusgs.md).
+  // step (median 1.8; 2 in every step with the case file's four fine-level
+  // smoothing steps per cycle), where 4 gave 0.4-0.6; the steady TMR case
+  // froze at 5 orders with 1000 (docs/lusgs.md).
   Real sa_cfl_unsteady = 1.0e3;
   // SaParams::max_decrease under LU-SGS (RK keeps 1, the plain clip).
   Real sa_max_decrease = 0.5;

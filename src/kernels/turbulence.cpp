@@ -236,9 +236,10 @@ namespace {
 // Made for the large SA pseudo steps of the line-implicit smoother in dual
 // time: on the CT5 case the sweeps alone moved the SA orders per step by at
 // most 0.06 against the Jacobi treatment of i (the j-lines update), with the
-// relaxation 0.7 on top 63 of 300 steps reached 2 orders against 4
-// (docs/lusgs.md, "Line-implicit"). One work item per block (the sweeps are
-// sequential in i).
+// relaxation 0.7 on top 63 of 300 steps reached 2 orders against 4, with
+// one fine-level smoothing step per cycle (all 300 with the case file's
+// four; docs/lusgs.md, "Line-implicit"). One work item per block (the sweeps
+// are sequential in i).
 struct SaLineSgs {
   Field4 nt, res, lhs, tmp;
   Field3 dt, vol;
