@@ -35,9 +35,13 @@ def read_points(path):
     if not d.size or not d.dtype.names:
         return []
     # Flutter points only: boundary.csv also has the rows where the class of the
-    # motion changes (kind equilibrium_change, class_change; issue 27).
-    return [(float(m), float(v), k == "onset") for m, v, k in zip(d["mach"], d["vf"], d["kind"])
-            if k in ("onset", "recovery")]
+    # motion changes (kind equilibrium_change, class_change; issue 27), and a
+    # ROM boundary flags the points of models that failed their validation
+    # (column valid, rom.max_validation_error): those are left out.
+    valid = d["valid"] if "valid" in d.dtype.names else np.ones(d.size, dtype=int)
+    return [(float(m), float(v), k == "onset")
+            for m, v, k, ok in zip(d["mach"], d["vf"], d["kind"], valid)
+            if k in ("onset", "recovery") and int(ok) == 1]
 
 
 def main(argv):

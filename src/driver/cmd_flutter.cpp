@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -379,10 +380,15 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
     } catch (const InputError& e) {
       throw InputError(cfg.source() + ": key 'rom.models': " + e.what());
     }
-    jmodels.push_back({{"mach", models.back().mach},
-                       {"order", models.back().order()},
-                       {"file", p.string()},
-                       {"source", "rom.models"}});
+    json entry = {{"mach", models.back().mach},
+                  {"order", models.back().order()},
+                  {"file", p.string()},
+                  {"source", "rom.models"}};
+    // Its validation error, where the file holds one (osprey identify writes it).
+    const json file = json::parse(read_file_bytes(p.string()), nullptr, false);
+    if (file.is_object() && file.contains("validation_error"))
+      entry["validation_error"] = file["validation_error"];
+    jmodels.push_back(entry);
   }
   // Writes a model's files (the root of the ranks that identified it) and
   // returns its entry of summary.json.
@@ -460,6 +466,32 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
       jmodels.push_back(m.at("entry"));
     }
   }
+  // A model that misses its validation record (rom.max_validation_error) is
+  // not a description of the flow: its points are reported and flagged, and
+  // the flutter speed index is the first onset of a valid one.
+  std::vector<bool> model_valid;
+  for (json& e : jmodels) {
+    bool ok = true;
+    if (e.contains("validation_error")) {
+      const json& v = e["validation_error"];
+      auto num = [](const json& x) {
+        return x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN();
+      };
+      ok = v.is_array() && v.size() == 2 &&
+           st::validation_within({num(v[0]), num(v[1])}, ro.max_validation_error);
+    }
+    e["valid"] = ok;
+    model_valid.push_back(ok);
+    if (!ok && root)
+      std::cout << "ROM of M " << e["mach"].get<double>()
+                << ": not valid (validation error above rom.max_validation_error = "
+                << ro.max_validation_error << "); its flutter points are flagged valid = 0\n";
+  }
+  auto valid_at = [&](double mach) {
+    for (size_t i = 0; i < models.size(); ++i)
+      if (std::abs(models[i].mach - mach) <= 1e-9) return static_cast<bool>(model_valid[i]);
+    return models.size() == 1 && static_cast<bool>(model_valid.front());  // incompressible
+  };
   st::RomAeroModel model(sp, models, ro.band_factor);
   st::FlutterSearchOptions search = st::flutter_search_from_config(cfg);
   search.vf_sweep.clear();
@@ -487,7 +519,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   sweep << "mach,vf,growth_rate,frequency_ratio,kappa,source,refinement,valid\n";
   pts << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations\n";
   bnd << "mach,vf,frequency_ratio,kappa,kind,vf_lo,vf_hi,iterations,source,growth_below,"
-         "growth_above,confirmed,in_band\n";
+         "growth_above,confirmed,in_band,valid\n";
   json jpoints = json::array(), jconfirm = json::array(), jref = json::array();
   json jcross = json::array();  // every traced branch's sign changes (modes.csv)
   std::unique_ptr<st::AeroModel> reference;
@@ -497,11 +529,12 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   size_t ci = 0;
   for (size_t mi = 0; mi < machs.size(); ++mi) {
     const st::FlutterSearchResult& res = results[mi];
+    const bool mvalid = valid_at(machs[mi]);
     std::vector<double> vfs;
     for (auto& s : res.samples) {
       sweep << s.mach << "," << s.vf << "," << s.growth_rate << "," << s.frequency_ratio << ","
             << s.kappa << "," << s.source << "," << (s.refinement ? 1 : 0) << ","
-            << (s.valid ? 1 : 0) << "\n";
+            << (s.valid && mvalid ? 1 : 0) << "\n";
       if (!s.refinement) vfs.push_back(s.vf);
     }
     // Every root against V_F (the V-g and root-locus data) on the sweep's points.
@@ -554,7 +587,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
         bnd << q.mach << "," << vtd << "," << 0.5 * (lo.frequency_ratio + hi.frequency_ratio)
             << ",nan," << (q.onset ? "onset" : "recovery") << "," << lo.vf << "," << hi.vf
             << ",0,time_domain," << lo.growth_rate << "," << hi.growth_rate << "," << verdict
-            << ",\n";
+            << ",," << (lo.valid && hi.valid ? 1 : 0) << "\n";
         jconfirm.push_back({{"mach", q.mach},
                             {"rom_vf", q.vf},
                             {"vf", json_number(vtd)},
@@ -567,7 +600,9 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
       }
       bnd << q.mach << "," << q.vf << "," << q.frequency_ratio << "," << q.kappa << ","
           << (q.onset ? "onset" : "recovery") << "," << q.vf_lo << "," << q.vf_hi << ","
-          << q.iterations << ",rom,nan,nan," << verdict << "," << (in_band ? 1 : 0) << "\n";
+          << q.iterations << ",rom,nan,nan," << verdict << "," << (in_band ? 1 : 0) << ","
+          << (mvalid ? 1 : 0) << "\n";
+      jp["valid"] = mvalid;
       jpoints.push_back(jp);
       if (root) {
         std::cout << "  " << (q.onset ? "onset   " : "recovery") << " V_F = " << q.vf
@@ -576,6 +611,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
           std::cout << "  (eigenvalues: " << ref_points[k].vf << ", difference "
                     << 100.0 * (q.vf - ref_points[k].vf) / ref_points[k].vf << " %)";
         if (!verdict.empty()) std::cout << "  time-domain confirmation: " << verdict;
+        if (!mvalid) std::cout << "  (model not valid)";
         std::cout << "\n";
       }
     }
@@ -589,7 +625,7 @@ void run_flutter_rom(const FlutterCliOptions& o, const Config& cfg, const std::s
   j["points"] = jpoints;
   const json* first = nullptr;
   for (auto& q : jpoints)
-    if (q["kind"] == "onset") {
+    if (q["kind"] == "onset" && q["valid"].get<bool>()) {
       first = &q;
       break;
     }

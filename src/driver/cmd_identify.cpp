@@ -102,6 +102,8 @@ void run_identify(const IdentifyCliOptions& o) {
   j["ds"] = r.id.rom.ds;
   j["fit_error"] = {json_number(r.id.fit_error(0)), json_number(r.id.fit_error(1))};
   j["validation_error"] = {json_number(r.validation_error(0)), json_number(r.validation_error(1))};
+  const bool valid = st::validation_within(r.validation_error, ro.max_validation_error);
+  j["valid"] = valid;
   j["linearity_difference"] = {json_number(r.linearity_difference(0)),
                                json_number(r.linearity_difference(1))};
   j["flutter_points"] = points_json(fr.points);
@@ -131,6 +133,9 @@ void run_identify(const IdentifyCliOptions& o) {
       std::cout << "; linearity (x" << ro.linearity_factor << ") C_l " << r.linearity_difference(0)
                 << ", C_m " << r.linearity_difference(1);
     std::cout << "\n";
+    if (!valid)
+      std::cout << "  not a valid model: validation error above rom.max_validation_error = "
+                << ro.max_validation_error << " (its flutter points below mean nothing)\n";
     for (const auto& p : fr.points)
       std::cout << "  " << (p.onset ? "onset   " : "recovery") << " V_F = " << p.vf
                 << "  omega/omega_alpha = " << p.frequency_ratio << "\n";

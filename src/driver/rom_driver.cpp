@@ -252,6 +252,8 @@ std::string rom_json_text(const st::RomIdentification& r, const st::RomOptions& 
   j["order_candidates"] = cand;
   j["fit_error"] = vec2_json(r.id.fit_error);
   j["validation_error"] = vec2_json(r.validation_error);
+  j["max_validation_error"] = o.max_validation_error;
+  j["valid"] = st::validation_within(r.validation_error, o.max_validation_error);
   j["linearity_difference"] = vec2_json(r.linearity_difference);
   j["linearity_factor"] = o.linearity_factor;
   j["error_definition"] = "||y - y_model|| / ||y|| per output (C_l, C_m) over the record";

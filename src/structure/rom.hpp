@@ -130,6 +130,10 @@ struct RomOptions {
   double vf_min = 0.2, vf_max = 4.0;
   bool confirm = false;
   double confirm_margin = 0.05;
+  // A model that misses its validation record (C_l or C_m) by more than this
+  // relative error is not a valid description of the flow (a flow that jumps
+  // between states, a nonlinear response): its points are reported, flagged.
+  double max_validation_error = 0.2;
   std::vector<std::string> models;
 
   double ds() const;  // identification step, semichords
@@ -155,6 +159,11 @@ struct RomIdentification {
   Eigen::Vector2d linearity_difference =
       Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
+// Whether a model's validation errors (C_l, C_m) are within rom.max_validation_error
+// (a NaN error, a failed validation, is not).
+inline bool validation_within(const Eigen::Vector2d& error, double max_error) {
+  return error(0) <= max_error && error(1) <= max_error;
+}
 // Identifies from the records and validates (the linearity record may be empty).
 RomIdentification identify_and_validate(IdentificationRecord identification,
                                         IdentificationRecord validation,

@@ -206,6 +206,12 @@ void declare_rom_options(Schema& s) {
         "relative distance of the confirming runs from the ROM flutter point")
       .def(d.confirm_margin)
       .range(1e-6, 0.5);
+  s.add("rom.max_validation_error", OptType::Real,
+        "a model whose relative validation error of C_l or C_m exceeds this is not valid: "
+        "flutter.aero = rom reports its points with valid = 0 (boundary.csv, summary.json) and "
+        "takes no flutter speed index from them; osprey identify marks rom.json")
+      .def(d.max_validation_error)
+      .positive();
 }
 
 void declare_flutter_options(Schema& s) {
@@ -463,6 +469,7 @@ RomOptions rom_options_from_config(const Config& c) {
   o.models = c.strings("rom.models");
   o.confirm = c.boolean("rom.confirm");
   o.confirm_margin = c.real("rom.confirm_margin");
+  o.max_validation_error = c.real("rom.max_validation_error");
   // The signals' own limits (enough harmonics, pulses inside the record), named by [rom] key.
   for (const auto& [x, key] : {std::pair{o.identification_signal(), "rom.length"},
                                std::pair{o.validation_signal_spec(), "rom.validation_length"}}) {

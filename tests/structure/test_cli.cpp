@@ -269,6 +269,36 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
             0)
       << slurp(scratch("rom_again.log"));
   EXPECT_EQ(read_json(again / "summary.json")["flutter_speed_index"].get<double>(), vrom);
+  // rom.max_validation_error: the model validates to ~2e-11 (above), so it is
+  // valid by default (20 %) and not valid at a limit of half its own error:
+  // then the point stays in boundary.csv flagged valid = 0 and gives no V_F*.
+  EXPECT_TRUE(b["models"][0]["valid"].get<bool>());
+  EXPECT_TRUE(b["points"][0]["valid"].get<bool>());
+  EXPECT_NE(csv.find(",rom,nan,nan,yes,1,1\n"), std::string::npos) << csv;
+  const nlohmann::json rj = read_json(rom / "rom/analytic/rom.json");
+  const double verr = std::min(rj["validation_error"][0].get<double>(),
+                               rj["validation_error"][1].get<double>());
+  ASSERT_GT(verr, 0.0);
+  EXPECT_TRUE(rj["valid"].get<bool>());
+  const fs::path strict = scratch("rom_strict_out");
+  char limit[64];
+  std::snprintf(limit, sizeof limit, "%.17g", 0.5 * verr);
+  ASSERT_EQ(run("flutter-boundary " + input + " -o " + strict.string() +
+                    " --set flutter.aero=rom --set flutter.plots=false --set 'rom.models=[\"" +
+                    (rom / "rom/analytic/rom.json").string() +
+                    "\"]' --set rom.max_validation_error=" + limit,
+                scratch("rom_strict.log")),
+            0)
+      << slurp(scratch("rom_strict.log"));
+  const nlohmann::json c = read_json(strict / "summary.json");
+  EXPECT_TRUE(c["flutter_speed_index"].is_null()) << c.dump();
+  ASSERT_EQ(c["points"].size(), 1u);
+  EXPECT_FALSE(c["points"][0]["valid"].get<bool>());
+  EXPECT_EQ(c["points"][0]["vf"].get<double>(), vrom);  // reported, not dropped
+  EXPECT_FALSE(c["models"][0]["valid"].get<bool>());
+  const std::string scsv = slurp(strict / "boundary.csv");
+  EXPECT_NE(scsv.find(",rom,nan,nan,,1,0\n"), std::string::npos) << scsv;
+  EXPECT_NE(slurp(scratch("rom_strict.log")).find("not valid"), std::string::npos);
   // A model file that is not one is refused with the file and the key named.
   const fs::path bad = scratch("not_a_rom.json");
   std::ofstream(bad) << "{\"format\": \"osprey-rom\", \"order\": 2}\n";
