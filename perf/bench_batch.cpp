@@ -27,7 +27,8 @@ namespace st = osprey::structure;
 int main(int argc, char** argv) {
   driver::Environment env(argc, argv);
   std::string case_file = "inputs/isogai_euler_coarse.toml", mode = "batch", json_file;
-  int k = 8, steps = 16;
+  int k = 8, steps = 16, npart = 0, per_solver = 0;
+  double vf0 = 0.4, dvf = 0.1;  // case c at V_F vf0 + c dvf
   std::vector<std::string> sets = {"motion.release_periods=0.03125", "run.max_iterations=100"};
   for (int a = 1; a < argc; ++a) {
     const std::string o = argv[a];
@@ -40,13 +41,23 @@ int main(int argc, char** argv) {
       k = std::stoi(next());
     else if (o == "--steps")
       steps = std::stoi(next());
+    else if (o == "--vf")
+      vf0 = std::stod(next());
+    else if (o == "--vf-step")
+      dvf = std::stod(next());
+    else if (o == "--cases-per-solver")
+      per_solver = std::stoi(next());
+    else if (o == "--partitions")
+      npart = std::stoi(next());
     else if (o == "--json")
       json_file = next();
     else if (o == "--set")
       sets.push_back(next());
     else {
       std::cerr << "usage: bench_batch [--case CASE.toml] [--mode batch|single] [--cases K] "
-                   "[--steps N] [--set KEY=VALUE ...] [--json FILE]\n";
+                   "[--steps N] [--vf V] [--vf-step D] [--partitions P] [--cases-per-solver C] "
+                   "[--set KEY=VALUE ...] "
+                   "[--json FILE]\n";
       return 2;
     }
   }
@@ -61,7 +72,7 @@ int main(int argc, char** argv) {
   std::vector<Config> cfgs;
   std::vector<driver::BatchCase> cases;
   for (int c = 0; c < k; ++c) {
-    cfgs.push_back(config(0.4 + 0.1 * c));
+    cfgs.push_back(config(vf0 + dvf * c));
     const Config& g = cfgs.back();
     cases.push_back({st::TypicalSection(st::section_from_config(g)), st::motion_from_config(g),
                      st::start_from_config(g), driver::unsteady_settings(g)});
@@ -72,18 +83,17 @@ int main(int argc, char** argv) {
   using clock = std::chrono::steady_clock;
   double step_s = 0, start_s = 0;
   long case_steps = 0, cycles = 0;
+  int partitions = 1;
+  std::vector<double> part_s;  // each partition's own stepping
   if (mode == "batch") {
-    const auto t0 = clock::now();
-    driver::FlowSolver s(grid, so, k);
-    driver::BatchRun run(s, cases);
-    run.start([&] { return std::make_unique<driver::FlowSolver>(grid, so); }, rc.max_iterations,
-              rc.target_drop);
-    const auto t1 = clock::now();
-    for (int n = 0; n < steps; ++n) run.step();
-    Kokkos::fence();
-    const auto t2 = clock::now();
-    start_s = std::chrono::duration<double>(t1 - t0).count();
-    step_s = std::chrono::duration<double>(t2 - t1).count();
+    // As osprey flutter-boundary --batch runs it: split over the host
+    // partitions of the threads (--partitions P; 0 automatic, 1 one batch).
+    driver::PartitionedBatch run(grid, so, cases, npart, per_solver);
+    run.run(rc.max_iterations, rc.target_drop, {}, steps);
+    partitions = run.partitions();
+    for (int q = 0; q < partitions; ++q) part_s.push_back(run.step_seconds(q));
+    start_s = run.start_seconds();
+    step_s = run.step_seconds();
     case_steps = run.case_steps();
     for (int c = 0; c < k; ++c) cycles += run.total_cycles(c);
   } else {
@@ -109,6 +119,9 @@ int main(int argc, char** argv) {
                          {"steps", steps},
                          {"cells_per_case", grid.cells()},
                          {"concurrency", Kokkos::DefaultExecutionSpace().concurrency()},
+                         {"partitions", partitions},
+                         {"cases_per_solver", per_solver},
+                         {"partition_stepping_seconds", part_s},
                          {"case_steps", case_steps},
                          {"inner_cycles", cycles},
                          {"stepping_seconds", step_s},

@@ -1,9 +1,13 @@
 #include "driver/batch_run.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "kernels/host_partitions.hpp"
 
 namespace osprey::driver {
 namespace st = osprey::structure;
@@ -287,6 +291,118 @@ double BatchRun::free_from(int c) const {
 }
 st::ResponseSummary BatchRun::analyze(int c) const {
   return st::analyze_response(cases_[c]->response, cases_[c]->analysis_options());
+}
+
+struct PartitionedBatch::Part {
+  std::vector<std::vector<BatchCase>> chunks;  // one solver each, run one after another
+  std::vector<std::unique_ptr<FlowSolver>> solvers;
+  std::vector<std::unique_ptr<BatchRun>> runs;
+  long steps = 0;
+  double start_s = 0, step_s = 0;
+};
+
+PartitionedBatch::PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so,
+                                   std::vector<BatchCase> cases, int partitions,
+                                   int cases_per_solver)
+    : grid_(grid), so_(so), cases_(std::move(cases)) {
+  const int k = static_cast<int>(cases_.size());
+  const int p = std::min(partitions > 0 ? partitions : batch_partitions(k), std::max(k, 1));
+  for (int q = 0; q < p; ++q) parts_.push_back(std::make_unique<Part>());
+  // Back and forth (0 1 1 0 0 1 ...): a sweep's cases come in order of V_F,
+  // and their cost (inner cycles, steps to a limit cycle) tends to follow it;
+  // plain round robin gave the 2-core batch of 8 a 7 % longer second partition.
+  std::vector<std::vector<int>> mine(p);
+  for (int c = 0; c < k; ++c) {
+    const int r = c % p;
+    mine[(c / p) % 2 == 0 ? r : p - 1 - r].push_back(c);
+  }
+  where_.resize(k);
+  for (int q = 0; q < p; ++q) {
+    const int n = static_cast<int>(mine[q].size());
+    const int per = cases_per_solver > 0 ? cases_per_solver : std::max(n, 1);
+    for (int i = 0; i < n; ++i) {
+      if (i % per == 0) parts_[q]->chunks.emplace_back();
+      where_[mine[q][i]] = {q, static_cast<int>(parts_[q]->chunks.size()) - 1, i % per};
+      parts_[q]->chunks.back().push_back(cases_[mine[q][i]]);
+    }
+  }
+}
+
+PartitionedBatch::~PartitionedBatch() = default;
+
+const BatchRun& PartitionedBatch::at(int c) const {
+  const Part& p = *parts_[where_[c].part];
+  if (where_[c].chunk >= static_cast<int>(p.runs.size()))
+    throw std::logic_error("PartitionedBatch: run() has not run this case");
+  return *p.runs[where_[c].chunk];
+}
+
+int PartitionedBatch::run(long max_iterations, double target_drop, const std::function<int()>& stop,
+                          long max_steps) {
+  using clock = std::chrono::steady_clock;
+  std::atomic<int> stopped{0};
+  // Everything of a partition (its solvers' memory first of all) is made on
+  // that partition's thread.
+  run_host_partitions(partitions(), [&](int q) {
+    Part& p = *parts_[q];
+    p.steps = 0;
+    p.start_s = p.step_s = 0;
+    p.solvers.clear();
+    p.runs.clear();
+    for (const std::vector<BatchCase>& chunk : p.chunks) {
+      if (stopped.load() != 0) break;
+      const auto t0 = clock::now();
+      p.solvers.push_back(
+          std::make_unique<FlowSolver>(grid_, so_, static_cast<int>(chunk.size()), true));
+      p.runs.push_back(std::make_unique<BatchRun>(*p.solvers.back(), chunk));
+      BatchRun& run = *p.runs.back();
+      run.start([&] { return std::make_unique<FlowSolver>(grid_, so_); }, max_iterations,
+                target_drop);
+      Kokkos::fence();
+      const auto t1 = clock::now();
+      long steps = 0;
+      while (!run.done() && stopped.load() == 0 && (max_steps < 0 || steps < max_steps)) {
+        run.step();
+        ++steps;
+        if (stop && !run.done())
+          if (const int sig = stop()) stopped.store(sig);
+      }
+      Kokkos::fence();
+      p.start_s += std::chrono::duration<double>(t1 - t0).count();
+      p.step_s += std::chrono::duration<double>(clock::now() - t1).count();
+      p.steps = std::max(p.steps, steps);
+    }
+  });
+  return stopped.load();
+}
+
+double PartitionedBatch::start_seconds() const {
+  double m = 0;
+  for (const auto& p : parts_) m = std::max(m, p->start_s);
+  return m;
+}
+
+double PartitionedBatch::step_seconds() const {
+  double m = 0;
+  for (const auto& p : parts_) m = std::max(m, p->step_s);
+  return m;
+}
+
+double PartitionedBatch::step_seconds(int partition) const {
+  return parts_[partition]->step_s;
+}
+
+long PartitionedBatch::steps() const {
+  long m = 0;
+  for (const auto& p : parts_) m = std::max(m, p->steps);
+  return m;
+}
+
+long PartitionedBatch::case_steps() const {
+  long n = 0;
+  for (const auto& p : parts_)
+    for (const auto& r : p->runs) n += r->case_steps();
+  return n;
 }
 
 }  // namespace osprey::driver

@@ -84,4 +84,59 @@ class BatchRun {
   long case_steps_ = 0;
 };
 
+// A batch on the host partitions (kernels/host_partitions.hpp): the cases go
+// back and forth to `partitions` parts (0: batch_partitions(K)), each run on
+// its own partition of the threads, in batches of `cases_per_solver` cases
+// (0: all of the part's) one after another, each a FlowSolver and BatchRun
+// built and run to its end on that partition's thread, so that each core keeps
+// its cases' fields in its own cache (perf/README.md "Host partitions"). With
+// one partition (devices, one thread, Kokkos 4) and cases_per_solver 0 it is
+// the one batch of all K, each launch covering all of them. Each case equals
+// its own run on its partition's threads bit for bit
+// (tests/regression/test_batch.cpp).
+class PartitionedBatch {
+ public:
+  PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so, std::vector<BatchCase> cases,
+                   int partitions = 0, int cases_per_solver = 0);
+  ~PartitionedBatch();
+  // Steady starts and real steps of every case to its end. `stop` (called on
+  // every partition's thread between real steps, so it must be thread-safe:
+  // stop_signal(false) is) returning non-zero stops every partition after its
+  // current step; run returns that value (0: every case ran to its end).
+  // max_steps >= 0: at most that many real steps per case (benchmarks).
+  int run(long max_iterations, double target_drop, const std::function<int()>& stop = {},
+          long max_steps = -1);
+  int partitions() const { return static_cast<int>(parts_.size()); }
+  int cases() const { return static_cast<int>(where_.size()); }
+  // Wall time of the last run() in steady starts and in real steps: the most
+  // of any partition (each partition's own: step_seconds(p)).
+  double start_seconds() const;
+  double step_seconds() const;
+  double step_seconds(int partition) const;
+  long steps() const;  // real steps of the batch that took most
+  bool failed(int c) const { return at(c).failed(idx(c)); }
+  const structure::ResponseSeries& response(int c) const { return at(c).response(idx(c)); }
+  const std::string& steps_csv(int c) const { return at(c).steps_csv(idx(c)); }
+  long steps_done(int c) const { return at(c).steps_done(idx(c)); }
+  long unconverged_steps(int c) const { return at(c).unconverged_steps(idx(c)); }
+  long total_cycles(int c) const { return at(c).total_cycles(idx(c)); }
+  double dtau(int c) const { return at(c).dtau(idx(c)); }
+  double free_from(int c) const { return at(c).free_from(idx(c)); }
+  structure::ResponseSummary analyze(int c) const { return at(c).analyze(idx(c)); }
+  long case_steps() const;
+
+ private:
+  struct Part;
+  struct Where {
+    int part = 0, chunk = 0, index = 0;
+  };
+  const BatchRun& at(int c) const;
+  int idx(int c) const { return where_[c].index; }
+  const mesh::Grid& grid_;
+  SolverOptions so_;
+  std::vector<BatchCase> cases_;
+  std::vector<std::unique_ptr<Part>> parts_;
+  std::vector<Where> where_;
+};
+
 }  // namespace osprey::driver

@@ -478,21 +478,14 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
     cases.push_back({st::TypicalSection(st::section_from_config(cfgs[k])),
                      st::motion_from_config(cfgs[k]), st::start_from_config(cfgs[k]),
                      unsteady_settings(cfgs[k])});
-  FlowSolver solver(grid, so, static_cast<int>(todo.size()));
-  BatchRun run(solver, cases);
-  run.start([&] { return std::make_unique<FlowSolver>(grid, so); }, rc.max_iterations,
-            rc.target_drop);
-  long steps = 0;
-  while (!run.done()) {
-    run.step();
-    ++steps;
-    if (run.done()) break;
-    if (const int sig = stop_signal(false))
-      throw Interrupted(sig, signal_name(sig) + " in a batch of " + std::to_string(todo.size()) +
-                                 " coupled runs at M " + exact(points[todo[0]].mach) +
-                                 " after real step " + std::to_string(steps) +
-                                 " (no checkpoints: a resumed search runs the batch again)");
-  }
+  // On the host back-ends the batch is split over the threads' partitions
+  // (each core its own cases), on a device one batch (batch_run.hpp).
+  PartitionedBatch run(grid, so, cases);
+  if (const int sig = run.run(rc.max_iterations, rc.target_drop, [] { return stop_signal(false); }))
+    throw Interrupted(sig, signal_name(sig) + " in a batch of " + std::to_string(todo.size()) +
+                               " coupled runs at M " + exact(points[todo[0]].mach) +
+                               " after real step " + std::to_string(run.steps()) +
+                               " (no checkpoints: a resumed search runs the batch again)");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (std::size_t q = 0; q < todo.size(); ++q) {
     const std::size_t k = todo[q];
@@ -516,8 +509,11 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
                 << ", omega/omega_alpha " << a.frequency_ratio << " (" << a.steps_per_period
                 << " steps per period, dtau " << run.dtau(c) << "), " << e.steps << " steps ("
                 << e.unconverged_steps << " with unconverged inner iterations), "
-                << run.total_cycles(c) << " cycles, " << s << " s (batch of " << todo.size() << ")"
-                << std::endl;
+                << run.total_cycles(c) << " cycles, " << s << " s (batch of " << todo.size()
+                << (run.partitions() > 1
+                        ? " on " + std::to_string(run.partitions()) + " host partitions"
+                        : std::string())
+                << ")" << std::endl;
     }
   }
   return out;

@@ -33,9 +33,9 @@ mesh::Grid replicate_grid(const mesh::Grid& grid, int cases) {
   return r;
 }
 
-FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int cases)
-    : cases_(std::max(cases, 1)), opt_(opt) {
-  if (cases_ > 1) {
+FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int cases, bool batch)
+    : cases_(std::max(cases, 1)), batch_(batch || cases > 1), opt_(opt) {
+  if (batch_) {
     // What a case of a batch cannot have (driver/batch_run.hpp): state shared
     // across its blocks that the batch would share across cases, or a
     // per-case parameter that the kernels take as one value.
@@ -47,8 +47,8 @@ FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int 
     if (opt_.lusgs.enabled)
       throw InputError("--batch: the explicit Runge-Kutta smoother only (numerics.smoother)");
   }
-  const mesh::Grid batch = cases_ > 1 ? replicate_grid(grid_in, cases_) : mesh::Grid();
-  const mesh::Grid& grid = cases_ > 1 ? batch : grid_in;
+  const mesh::Grid replicated = cases_ > 1 ? replicate_grid(grid_in, cases_) : mesh::Grid();
+  const mesh::Grid& grid = cases_ > 1 ? replicated : grid_in;
   if (opt_.diss.coarse_eps2 < 0) opt_.diss.coarse_eps2 = auto_coarse_eps2(opt_.viscous.viscous());
   if (opt_.rk.alpha.empty() || opt_.rk.alpha.size() != opt_.rk.beta.size())
     throw InputError("numerics: rk_alpha and rk_beta must have the same, non-zero length");
@@ -98,7 +98,7 @@ FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int 
     }
     if (l + 1 < levels()) L.weights = prolongation_weights(L.g, levels_[l + 1]->g);
   }
-  if (cases_ > 1) {
+  if (batch_) {
     for (auto& L : levels_) {
       L->f.time_coef_b = RealView1("time_coef_b", L->g.ext.nb);
       L->f.active = IntView1("active", L->g.ext.nb);
@@ -268,7 +268,7 @@ void FlowSolver::rk_step(int l, ResidualNorms* norms, bool ghosts_current) {
       sa_residual_ = turbulence_step(L.g, L.f, L.visc, opt_.viscous);
     if (m == 0 && norms) {
       prof::Scope t("residual_norms", l);
-      if (cases_ > 1) {
+      if (batch_) {
         // Each case's own reduction (its run's box over its blocks); a
         // stopped case keeps its last norms.
         const int nbc = blocks_per_case();
@@ -421,7 +421,7 @@ void FlowSolver::update_auxiliary() {
 }
 
 void FlowSolver::set_active_cases(const std::vector<char>& on) {
-  if (cases_ == 1 || on == active_) return;
+  if (!batch_ || on == active_) return;
   active_ = on;
   const int nbc = blocks_per_case();
   auto h = Kokkos::create_mirror_view(levels_[0]->f.active);
@@ -454,7 +454,7 @@ Coefficients FlowSolver::case_wall_coefficients(int c, Real xref, Real yref) con
 }
 
 void FlowSolver::set_case_freestreams(const std::vector<FarFieldParams>& far) {
-  if (cases_ == 1 || static_cast<int>(far.size()) != cases_)
+  if (!batch_ || static_cast<int>(far.size()) != cases_)
     throw std::logic_error("set_case_freestreams: one far field per case of a batch");
   case_far_ = far;
   upload_case_far();

@@ -117,7 +117,9 @@ class FlowSolver {
   // `cases` > 1: a batch of that many independent cases of `grid` packed
   // along the block index (replicate_grid), on one rank, Euler flow with the
   // explicit smoother only (driver/batch_run.hpp says why).
-  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt, int cases = 1);
+  // `batch`: the batch machinery (per-case time coefficients, masks, norms,
+  // loads) also for one case, a batch of one of PartitionedBatch.
+  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt, int cases = 1, bool batch = false);
 
   void set_freestream();
   // One multigrid cycle (one RK step on a single grid). Returns the finest-level
@@ -305,6 +307,7 @@ class FlowSolver {
   long local_cells() const;
 
   int cases_ = 1;
+  bool batch_ = false;  // cases_ > 1, or built as a batch of one
   std::vector<ResidualNorms> case_norms_;
   std::vector<char> active_;
   std::vector<int> case_wall_begin_;      // wall faces [begin[c], begin[c + 1]) of case c

@@ -5,7 +5,7 @@
 # and the wall distance.
 add_library(osprey_kernels geometry.cpp boundary.cpp residual.cpp time_step.cpp reductions.cpp transfer.cpp
                            matrix_dissipation.cpp fused_residual.cpp lusgs.cpp viscous.cpp turbulence.cpp wall_distance.cpp
-                           parallel.cpp halo.cpp grid_motion.cpp phase_timer.cpp kokkos_types.cpp)
+                           parallel.cpp halo.cpp grid_motion.cpp phase_timer.cpp kokkos_types.cpp host_partitions.cpp)
 target_include_directories(osprey_kernels PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(osprey_kernels PUBLIC Kokkos::kokkos osprey_mesh osprey_core
                       PRIVATE osprey_build_flags)

@@ -387,7 +387,10 @@ void complete_buffers(const RealBuf& rbuf, Transfer& t, int level) {
 #ifdef OSPREY_HAVE_MPI
   {
     prof::Scope timer("halo_wait", level);
-    MPI_Waitall(static_cast<int>(t.req.size()), t.req.data(), MPI_STATUSES_IGNORE);
+    // No requests (every piece on this rank): no MPI call, which a thread
+    // other than the main one may not make (host_partitions.hpp).
+    if (!t.req.empty())
+      MPI_Waitall(static_cast<int>(t.req.size()), t.req.data(), MPI_STATUSES_IGNORE);
   }
   if (t.hr.data()) Kokkos::deep_copy(rbuf, t.hr);
 #else

@@ -7,10 +7,21 @@
 
 namespace osprey::par {
 
+namespace {
+thread_local bool t_one_rank = false;
+}  // namespace
+OneRankScope::OneRankScope() : was_(t_one_rank) {
+  t_one_rank = true;
+}
+OneRankScope::~OneRankScope() {
+  t_one_rank = was_;
+}
+
 #ifdef OSPREY_HAVE_MPI
 namespace {
 MPI_Comm g_comm = MPI_COMM_NULL;
 bool mpi_ready() {
+  if (t_one_rank) return false;
   int init = 0, fin = 0;
   MPI_Initialized(&init);
   MPI_Finalized(&fin);

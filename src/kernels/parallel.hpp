@@ -19,6 +19,19 @@ void set_comm(MPI_Comm c);
 #endif
 int rank();  // in comm(); 0 before MPI_Init
 int size();  // of comm(); 1 before MPI_Init
+
+// In this scope this thread's par:: calls answer as rank 0 of one and make
+// no MPI call: the threads of a batch's host partitions (host_partitions.hpp),
+// which run on one rank, under MPI_THREAD_FUNNELED.
+class OneRankScope {
+  bool was_;
+
+ public:
+  OneRankScope();
+  ~OneRankScope();
+  OneRankScope(const OneRankScope&) = delete;
+  OneRankScope& operator=(const OneRankScope&) = delete;
+};
 inline bool root() {
   return rank() == 0;
 }

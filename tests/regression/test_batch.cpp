@@ -24,6 +24,8 @@
 #include "driver/case_schema.hpp"
 #include "driver/commands.hpp"
 #include "driver/steady_batch.hpp"
+#include "kernels/host_partitions.hpp"
+#include "kernels/kokkos_types.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
 #include "support/case_runner.hpp"
@@ -106,6 +108,73 @@ TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
   // Different speed indices: different responses and inner-cycle counts (the
   // masked cases of every step).
   EXPECT_TRUE(cycles_differ);
+}
+
+// The batch on host partitions (driver/batch_run.hpp PartitionedBatch, what
+// `osprey flutter-boundary --batch` runs): five cases split over two
+// partitions of the threads, as one batch per partition and as batches of one,
+// equal their own runs bit for bit, those run on a partition of the same
+// threads (the OpenMP reductions' partial sums depend on the thread count: a
+// partition of one thread sums as a run on one thread).
+TEST(Batch, CasesOnHostPartitionsEqualTheirOwnRunsBitForBit) {
+  Schema schema;
+  driver::declare_case_options(schema);
+  const std::vector<double> vfs = {0.5, 0.65, 0.8, 0.95, 1.1};
+  std::vector<Config> cfgs;
+  std::vector<driver::BatchCase> cases;
+  for (double vf : vfs) {
+    cfgs.push_back(
+        Config::load(schema, osprey::testing::input_path("isogai_euler_coarse.toml"),
+                     {"structure.vf=" + std::to_string(vf), "motion.release_periods=0.03125",
+                      "run.max_iterations=40", "unsteady.periods=0.1"}));
+    const Config& c = cfgs.back();
+    cases.push_back({st::TypicalSection(st::section_from_config(c)), st::motion_from_config(c),
+                     st::start_from_config(c), driver::unsteady_settings(c)});
+  }
+  const mesh::Grid grid = mesh::build_grid(cfgs[0]);
+  const driver::SolverOptions so = driver::solver_options(cfgs[0]);
+  const driver::RunControl rc = driver::run_control(cfgs[0]);
+  const int n = static_cast<int>(cases.size());
+  // Each case's own run, on partition c % 2 of two (one thread each on 2 threads).
+  std::vector<std::string> logs(n);
+  std::vector<st::ResponseSeries> series(n);
+  std::vector<long> cycles(n);
+  run_host_partitions(2, [&](int p) {
+    for (int c = p; c < n; c += 2) {
+      driver::FlowSolver s(grid, so);
+      driver::UnsteadyRun run(s, cases[c].section, cases[c].motion, cases[c].start, cases[c].u);
+      s.full_multigrid_start();
+      run.start(rc.max_iterations, rc.target_drop);
+      while (!run.done()) run.step();
+      logs[c] = run.steps_csv();
+      series[c] = run.response();
+      cycles[c] = run.total_cycles();
+    }
+  });
+  for (int per_solver : {0, 1}) {
+    driver::PartitionedBatch batch(grid, so, cases, 2, per_solver);
+    EXPECT_EQ(batch.partitions(), 2);
+    EXPECT_EQ(batch.run(rc.max_iterations, rc.target_drop), 0);
+    long case_steps = 0;
+    for (int c = 0; c < n; ++c) {
+      const std::string what =
+          "case " + std::to_string(c) + ", cases per solver " + std::to_string(per_solver);
+      ASSERT_FALSE(batch.failed(c)) << what;
+      EXPECT_EQ(batch.total_cycles(c), cycles[c]) << what;
+      EXPECT_EQ(batch.steps_csv(c), logs[c]) << what;
+      expect_same_series(batch.response(c).alpha_deg, series[c].alpha_deg, what + " alpha");
+      expect_same_series(batch.response(c).h_over_b, series[c].h_over_b, what + " h/b");
+      expect_same_series(batch.response(c).cl, series[c].cl, what + " C_l");
+      expect_same_series(batch.response(c).cm, series[c].cm, what + " C_m");
+      case_steps += batch.steps_done(c);
+    }
+    EXPECT_EQ(batch.case_steps(), case_steps);
+  }
+  EXPECT_NE(logs[0], logs[4]);  // different cases, different step logs
+  // How many a batch is split over: at most one partition per thread and case.
+  EXPECT_GE(batch_partitions(n), 1);
+  EXPECT_LE(batch_partitions(n), std::min(n, compat::concurrency<ExecSpace>()));
+  EXPECT_EQ(batch_partitions(1), 1);
 }
 
 }  // namespace

@@ -276,8 +276,8 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
   EXPECT_TRUE(b["points"][0]["valid"].get<bool>());
   EXPECT_NE(csv.find(",rom,nan,nan,yes,1,1\n"), std::string::npos) << csv;
   const nlohmann::json rj = read_json(rom / "rom/analytic/rom.json");
-  const double verr = std::min(rj["validation_error"][0].get<double>(),
-                               rj["validation_error"][1].get<double>());
+  const double verr =
+      std::min(rj["validation_error"][0].get<double>(), rj["validation_error"][1].get<double>());
   ASSERT_GT(verr, 0.0);
   EXPECT_TRUE(rj["valid"].get<bool>());
   const fs::path strict = scratch("rom_strict_out");
