@@ -89,7 +89,9 @@ class BatchRun {
 // its own partition of the threads, in batches of `cases_per_solver` cases
 // (0: all of the part's) one after another, each a FlowSolver and BatchRun
 // built and run to its end on that partition's thread, so that each core keeps
-// its cases' fields in its own cache (perf/README.md "Host partitions"). With
+// its cases' fields in its own cache (docs/batch.md, perf/README.md "Host
+// partitions": 1.64-1.70x the runs one after another on 2 cores, 1.36x as one
+// batch). With
 // one partition (devices, one thread, Kokkos 4) and cases_per_solver 0 it is
 // the one batch of all K, each launch covering all of them. Each case equals
 // its own run on its partition's threads bit for bit

@@ -16,6 +16,7 @@
 #include "driver/ensemble.hpp"
 #include "driver/interrupt.hpp"
 #include "driver/unsteady_run.hpp"
+#include "kernels/host_partitions.hpp"
 #include "kernels/parallel.hpp"
 #include "mesh/grid_options.hpp"
 #include "structure/structure_options.hpp"
@@ -171,6 +172,10 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
       batches[open[q]].push_back(k);
     }
     const long nbatch = static_cast<long>(batches.size());
+    const bool partitioned = [&] {  // asked on the group's communicator, as the batches
+      const Ensemble::OnGroup on(ens);
+      return batch_partitions(batch_) > 1;
+    }();
     bool go = true;
     for (long q = ens.next(); go && q < nbatch; q = ens.next()) {
       const std::vector<long>& ks = batches[q];
@@ -194,8 +199,17 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_all(
         // A batch that fails as a whole (its steady start, its set-up): each
         // point on its own, which reports the error its own run meets.
       }
-      for (std::size_t p = 0; go && p < ks.size(); ++p)
-        go = run_one(ks[p], whole && !failed[p] ? &evs[p] : nullptr);
+      // The points run on their own (a batch of one, a case that broke in
+      // its batch) run on one thread where the batches run on host
+      // partitions of one thread, so every run of the search sums as a run
+      // on one thread (the same bits as the serial search on one thread).
+      for (std::size_t p = 0; go && p < ks.size(); ++p) {
+        const st::StabilityEvaluation* done = whole && !failed[p] ? &evs[p] : nullptr;
+        if (done || !partitioned)
+          go = run_one(ks[p], done);
+        else
+          run_on_one_thread([&] { go = run_one(ks[p], nullptr); });
+      }
     }
   }
   std::vector<st::StabilityEvaluation> out(points.size());

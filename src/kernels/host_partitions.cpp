@@ -63,4 +63,28 @@ void run_host_partitions(int n, const std::function<void(int)>& f) {
     if (e) std::rethrow_exception(e);
 }
 
+void run_on_one_thread(const std::function<void()>& f) {
+  std::exception_ptr error;
+#if defined(KOKKOS_ENABLE_OPENMP) && KOKKOS_VERSION < 40000
+  if (kCanPartition && compat::concurrency<ExecSpace>() > 1) {
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(std::max(levels, 2));
+    // One partition: its thread is the calling one (MPI calls stay allowed).
+    Kokkos::OpenMP::partition_master(
+        [&](int, int) {
+          try {
+            f();
+          } catch (...) {
+            error = std::current_exception();
+          }
+        },
+        1, 1);
+    omp_set_max_active_levels(levels);
+    if (error) std::rethrow_exception(error);
+    return;
+  }
+#endif
+  f();
+}
+
 }  // namespace osprey

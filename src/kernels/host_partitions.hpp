@@ -22,4 +22,9 @@ int batch_partitions(int cases);
 // (the batch's ranks are one) and the flow kernels see the partition's threads.
 void run_host_partitions(int n, const std::function<void(int)>& f);
 
+// Runs f on the calling thread as a partition of one thread where partitions
+// can be made (else as is): a run beside partitioned batches sums its
+// reductions as they do, so it equals its run on one thread bit for bit.
+void run_on_one_thread(const std::function<void()>& f);
+
 }  // namespace osprey

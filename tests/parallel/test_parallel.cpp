@@ -231,6 +231,24 @@ TEST(FlutterBoundary, BatchesOnTwoRanksEqualTheSerialRuns) {
   }
   EXPECT_GE(runs, 12);
   EXPECT_EQ(std::distance(fs::directory_iterator(two / "runs"), fs::directory_iterator{}), runs);
+  // Two threads per rank: each batch of 3 on two host partitions of one
+  // thread (batch_run.hpp PartitionedBatch), and the batches of one (the
+  // finer-step reruns) on one thread, still give the serial search's runs
+  // (one thread) bit for bit.
+  const fs::path part = scratch("flutter_b2p");
+  ASSERT_EQ(
+      mpirun(2, args + part.string() + " --batch 3", part.string() + ".log", "OMP_NUM_THREADS=2"),
+      0)
+      << slurp(part.string() + ".log");
+  EXPECT_NE(slurp(part.string() + ".log").find("(batch of 3 on 2 host partitions)"),
+            std::string::npos)
+      << slurp(part.string() + ".log");
+  for (const char* f : {"sweep.csv", "boundary.csv"})
+    EXPECT_EQ(slurp(one / f), slurp(part / f)) << f;
+  for (const auto& d : fs::directory_iterator(one / "runs"))
+    for (const char* f : {"response.csv", "steps.csv", "evaluation.json"})
+      EXPECT_EQ(slurp(d.path() / f), slurp(part / "runs" / d.path().filename() / f))
+          << part / "runs" / d.path().filename() / f;
   // A batch needs groups of one rank.
   const fs::path bad = scratch("flutter_b_bad");
   EXPECT_EQ(mpirun(2, args + bad.string() + " --batch 3 --group-size 2", bad.string() + ".log"), 2);
