@@ -46,21 +46,33 @@ void expect_same_series(const std::vector<double>& a, const std::vector<double>&
     ASSERT_TRUE(same_bits(a[k], b[k])) << what << " sample " << k << ": " << a[k] << " vs " << b[k];
 }
 
-TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
+// Coarse Isogai cases at the speed indices `vfs`, released for 1/32 period,
+// `periods` periods long, 40 steady-start cycles; cfgs[0] gives the grid. (The
+// configurations refer to the schema: built in place, not copied.)
+struct IsogaiCases {
   Schema schema;
-  driver::declare_case_options(schema);
-  const std::vector<double> vfs = {0.5, 0.8, 1.1};
   std::vector<Config> cfgs;
   std::vector<driver::BatchCase> cases;
-  for (double vf : vfs) {
-    cfgs.push_back(
-        Config::load(schema, osprey::testing::input_path("isogai_euler_coarse.toml"),
-                     {"structure.vf=" + std::to_string(vf), "motion.release_periods=0.03125",
-                      "run.max_iterations=40", "unsteady.periods=0.125"}));
-    const Config& c = cfgs.back();
-    cases.push_back({st::TypicalSection(st::section_from_config(c)), st::motion_from_config(c),
-                     st::start_from_config(c), driver::unsteady_settings(c)});
+  IsogaiCases(const std::vector<double>& vfs, const std::string& periods) {
+    driver::declare_case_options(schema);
+    for (double vf : vfs) {
+      cfgs.push_back(
+          Config::load(schema, osprey::testing::input_path("isogai_euler_coarse.toml"),
+                       {"structure.vf=" + std::to_string(vf), "motion.release_periods=0.03125",
+                        "run.max_iterations=40", "unsteady.periods=" + periods}));
+      const Config& c = cfgs.back();
+      cases.push_back({st::TypicalSection(st::section_from_config(c)), st::motion_from_config(c),
+                       st::start_from_config(c), driver::unsteady_settings(c)});
+    }
   }
+  IsogaiCases(const IsogaiCases&) = delete;
+  IsogaiCases& operator=(const IsogaiCases&) = delete;
+};
+
+TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
+  const IsogaiCases ic({0.5, 0.8, 1.1}, "0.125");
+  const std::vector<Config>& cfgs = ic.cfgs;
+  const std::vector<driver::BatchCase>& cases = ic.cases;
   const mesh::Grid grid = mesh::build_grid(cfgs[0]);
   const driver::SolverOptions so = driver::solver_options(cfgs[0]);
   const driver::RunControl rc = driver::run_control(cfgs[0]);
@@ -117,20 +129,9 @@ TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
 // threads (the OpenMP reductions' partial sums depend on the thread count: a
 // partition of one thread sums as a run on one thread).
 TEST(Batch, CasesOnHostPartitionsEqualTheirOwnRunsBitForBit) {
-  Schema schema;
-  driver::declare_case_options(schema);
-  const std::vector<double> vfs = {0.5, 0.65, 0.8, 0.95, 1.1};
-  std::vector<Config> cfgs;
-  std::vector<driver::BatchCase> cases;
-  for (double vf : vfs) {
-    cfgs.push_back(
-        Config::load(schema, osprey::testing::input_path("isogai_euler_coarse.toml"),
-                     {"structure.vf=" + std::to_string(vf), "motion.release_periods=0.03125",
-                      "run.max_iterations=40", "unsteady.periods=0.1"}));
-    const Config& c = cfgs.back();
-    cases.push_back({st::TypicalSection(st::section_from_config(c)), st::motion_from_config(c),
-                     st::start_from_config(c), driver::unsteady_settings(c)});
-  }
+  const IsogaiCases ic({0.5, 0.65, 0.8, 0.95, 1.1}, "0.1");
+  const std::vector<Config>& cfgs = ic.cfgs;
+  const std::vector<driver::BatchCase>& cases = ic.cases;
   const mesh::Grid grid = mesh::build_grid(cfgs[0]);
   const driver::SolverOptions so = driver::solver_options(cfgs[0]);
   const driver::RunControl rc = driver::run_control(cfgs[0]);
