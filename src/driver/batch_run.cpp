@@ -376,16 +376,22 @@ int PartitionedBatch::run(long max_iterations, double target_drop, const std::fu
   return stopped.load();
 }
 
-double PartitionedBatch::start_seconds() const {
-  double m = 0;
-  for (const auto& p : parts_) m = std::max(m, p->start_s);
+namespace {
+// The largest of a member over the partitions.
+template <class Parts, class Get>
+auto most(const Parts& parts, Get get) {
+  decltype(get(*parts.front())) m{};
+  for (const auto& p : parts) m = std::max(m, get(*p));
   return m;
+}
+}  // namespace
+
+double PartitionedBatch::start_seconds() const {
+  return most(parts_, [](const Part& p) { return p.start_s; });
 }
 
 double PartitionedBatch::step_seconds() const {
-  double m = 0;
-  for (const auto& p : parts_) m = std::max(m, p->step_s);
-  return m;
+  return most(parts_, [](const Part& p) { return p.step_s; });
 }
 
 double PartitionedBatch::step_seconds(int partition) const {
@@ -393,9 +399,7 @@ double PartitionedBatch::step_seconds(int partition) const {
 }
 
 long PartitionedBatch::steps() const {
-  long m = 0;
-  for (const auto& p : parts_) m = std::max(m, p->steps);
-  return m;
+  return most(parts_, [](const Part& p) { return p.steps; });
 }
 
 long PartitionedBatch::case_steps() const {
