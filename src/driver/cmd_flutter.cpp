@@ -42,7 +42,11 @@ using nlohmann::json;
 namespace st = osprey::structure;
 namespace fs = std::filesystem;
 
-// Writes each time-domain response before handing the evaluation on.
+// Writes each time-domain response before handing the evaluation on (the
+// root writes). Every rank wraps its model alike and the lists of points go
+// on whole to the inner model's evaluate_all: the CFD model shares them out
+// over the ranks' groups there, so a rank that evaluated them one by one
+// instead (as the root once did here) waited for the others for ever.
 class RecordingModel : public st::AeroModel {
  public:
   RecordingModel(st::AeroModel& inner, std::string dir) : inner_(inner), dir_(std::move(dir)) {}
@@ -54,10 +58,17 @@ class RecordingModel : public st::AeroModel {
   st::StabilityEvaluation evaluate_at_step(double mach, double vf, double dtau) override {
     return record(inner_.evaluate_at_step(mach, vf, dtau), dtau);
   }
+  std::vector<st::StabilityEvaluation> evaluate_all(
+      const std::vector<st::MachVf>& points) override {
+    std::vector<st::StabilityEvaluation> out = inner_.evaluate_all(points);
+    for (std::size_t k = 0; k < out.size() && k < points.size(); ++k)
+      out[k] = record(std::move(out[k]), points[k].dtau);
+    return out;
+  }
 
  private:
   st::StabilityEvaluation record(st::StabilityEvaluation e, double dtau) {
-    if (e.has_response)
+    if (e.has_response && par::root())
       st::write_response_csv(dir_ + "/" + recorded_response_name(e.mach, e.vf, dtau), e.response);
     return e;
   }
@@ -217,9 +228,9 @@ void run_flutter(const FlutterCliOptions& o) {
 
   std::unique_ptr<RecordingModel> recorder;
   st::AeroModel* used = model.get();
-  if (root && cfg.boolean("flutter.write_responses") &&
+  if (cfg.boolean("flutter.write_responses") &&
       method == st::AnalyticAeroModel::Method::TimeDomain) {
-    fs::create_directories(out + "/responses", ec);
+    if (root) fs::create_directories(out + "/responses", ec);
     recorder = std::make_unique<RecordingModel>(*model, out + "/responses");
     used = recorder.get();
   }

@@ -234,12 +234,17 @@ TEST(FlutterBoundary, BatchesOnTwoRanksEqualTheSerialRuns) {
   // Two threads per rank: each batch of 3 on two host partitions of one
   // thread (batch_run.hpp PartitionedBatch), and the batches of one (the
   // finer-step reruns) on one thread, still give the serial search's runs
-  // (one thread) bit for bit.
+  // (one thread) bit for bit. With flutter.write_responses (which made the
+  // root evaluate the points alone while the other rank waited in the
+  // ensemble: a hang until December 24, 2026; hence the time limit) every
+  // response is written once.
   const fs::path part = scratch("flutter_b2p");
-  ASSERT_EQ(
-      mpirun(2, args + part.string() + " --batch 3", part.string() + ".log", "OMP_NUM_THREADS=2"),
-      0)
+  ASSERT_EQ(mpirun(2, args + part.string() + " --batch 3 --set flutter.write_responses=true",
+                   part.string() + ".log", "OMP_NUM_THREADS=2 timeout 600"),
+            0)
       << slurp(part.string() + ".log");
+  EXPECT_EQ(std::distance(fs::directory_iterator(part / "responses"), fs::directory_iterator{}),
+            runs);
   EXPECT_NE(slurp(part.string() + ".log").find("(batch of 3 on 2 host partitions)"),
             std::string::npos)
       << slurp(part.string() + ".log");
