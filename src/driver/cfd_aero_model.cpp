@@ -296,6 +296,10 @@ std::string CfdAeroModel::run_dir(double mach, double vf, double dtau) const {
   return out_dir_ + name;
 }
 
+Config CfdAeroModel::run_config(double mach, double vf) const {
+  return case_config(mach, vf, 0.0);
+}
+
 CfdAeroModel::RunSetup CfdAeroModel::run_setup(double mach, double vf, double dtau) const {
   const Config cfg = case_config(mach, vf, dtau);
   RunSetup r;

@@ -56,6 +56,8 @@ class CfdAeroModel : public structure::AeroModel {
   // Loads the case as a run at `mach` would (InputError naming the key if an
   // override does not fit the case's schema), without running it.
   void check_case(double mach) const;
+  // The case as a run at (mach, vf) loads it, with the case's own real step.
+  Config run_config(double mach, double vf) const;
   // Evaluations run by each group so far (the load balance of the queue).
   const std::vector<long>& runs_per_group() const { return runs_per_group_; }
   // Resume a stopped search: take a run's finished evaluation from its folder,

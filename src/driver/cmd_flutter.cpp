@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -77,6 +78,35 @@ class RecordingModel : public st::AeroModel {
   st::AeroModel& inner_;
   std::string dir_;
 };
+
+// aero = cfd: the coupled runs take [motion] from flutter.case, so a [motion]
+// key given in the boundary file with another value than the case's would go
+// unused without a word (a release sign meant for the runs did so once).
+void refuse_unused_motion(const Config& cfg, const CfdAeroModel& m, double mach) {
+  auto motion = [](const std::string& dump) {  // key -> value text of the [motion] table
+    std::map<std::string, std::string> r;
+    std::istringstream in(dump);
+    bool in_motion = false;
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] == '[') {
+        in_motion = line == "[motion]";
+      } else if (in_motion) {
+        const auto eq = line.find(" = ");
+        if (eq != std::string::npos) r[line.substr(0, eq)] = line.substr(eq + 3);
+      }
+    }
+    return r;
+  };
+  const auto mine = motion(cfg.dump()), run = motion(m.run_config(mach, 1.0).dump());
+  for (const auto& [k, v] : mine) {
+    const auto it = run.find(k);
+    if (cfg.has("motion." + k) && it != run.end() && it->second != v)
+      throw InputError(cfg.source() + ": key 'motion." + k + "' (" + v +
+                       "): flutter.aero = \"cfd\" runs take [motion] from flutter.case (" +
+                       cfg.file("flutter.case") + ": " + it->second +
+                       "); give it to the runs with flutter.case_set or --case-set");
+  }
+}
 
 // The overrides of the case in the CFD runs, in the order they apply:
 // flutter.periods, flutter.case_set, flutter.mach_case_set ("MACH: KEY=VALUE",
@@ -215,6 +245,7 @@ void run_flutter(const FlutterCliOptions& o) {
   if (cfg.string("flutter.aero") == "rom") return run_flutter_rom(o, cfg, out, t_start);
   auto model = make_model(cfg, method, out, o.case_sets);
   const bool cfd = cfg.string("flutter.aero") == "cfd";
+  if (cfd) refuse_unused_motion(cfg, static_cast<const CfdAeroModel&>(*model), machs.front());
   if (cfd) static_cast<CfdAeroModel&>(*model).set_resume(o.resume);
   if (cfd) static_cast<CfdAeroModel&>(*model).set_batch(o.batch);
   if (!cfd && o.batch > 1) throw InputError("--batch: needs flutter.aero = \"cfd\"");

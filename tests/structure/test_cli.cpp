@@ -316,6 +316,23 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
   EXPECT_NE(slurp(blog).find("'A'"), std::string::npos) << slurp(blog);
 }
 
+// aero = cfd: the runs take [motion] from flutter.case, so a [motion] key of
+// the boundary file that differs from the case's is refused before any run,
+// naming the key, both values and the way to give it to the runs; the
+// boundary file's own [motion] (equal to the case's) passes.
+TEST(OspreyFlutterBoundary, CfdBoundaryRefusesAMotionKeyItsRunsWouldNotUse) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/small_flutter.toml";
+  const fs::path log = scratch("motion_unused.log");
+  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("motion_unused_out").string() +
+                    " --set motion.release_sign=-1",
+                log),
+            2);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("motion.release_sign"), std::string::npos) << text;
+  EXPECT_NE(text.find("flutter.case_set"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(scratch("motion_unused_out") / "runs")) << text;
+}
+
 // `osprey identify` refuses a design that cannot work before any CFD: a record
 // too short for a multisine up to rom.kmax, and a fixed unsteady.dtau (the step
 // is the design's), each naming the key; exit 2.
