@@ -1,16 +1,18 @@
 #include "kernels/host_partitions.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
-#include <mutex>
+#include <type_traits>
 #include <string>
 #include <vector>
 
 #include "kernels/kokkos_types.hpp"
 #include "kernels/parallel.hpp"
+
+#if defined(KOKKOS_ENABLE_OPENMP)
+#include <omp.h>
+#endif
 
 namespace osprey {
 
