@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "kernels/kokkos_types.hpp"
