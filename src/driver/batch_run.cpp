@@ -302,10 +302,10 @@ struct PartitionedBatch::Part {
 };
 
 PartitionedBatch::PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so,
-                                   std::vector<BatchCase> cases, int partitions,
+                                   const std::vector<BatchCase>& cases, int partitions,
                                    int cases_per_solver)
-    : grid_(grid), so_(so), cases_(std::move(cases)) {
-  const int k = static_cast<int>(cases_.size());
+    : grid_(grid), so_(so) {
+  const int k = static_cast<int>(cases.size());
   const int p = std::min(partitions > 0 ? partitions : batch_partitions(k), std::max(k, 1));
   for (int q = 0; q < p; ++q) parts_.push_back(std::make_unique<Part>());
   // Back and forth (0 1 1 0 0 1 ...): a sweep's cases come in order of V_F,
@@ -323,7 +323,7 @@ PartitionedBatch::PartitionedBatch(const mesh::Grid& grid, const SolverOptions& 
     for (int i = 0; i < n; ++i) {
       if (i % per == 0) parts_[q]->chunks.emplace_back();
       where_[mine[q][i]] = {q, static_cast<int>(parts_[q]->chunks.size()) - 1, i % per};
-      parts_[q]->chunks.back().push_back(cases_[mine[q][i]]);
+      parts_[q]->chunks.back().push_back(cases[mine[q][i]]);
     }
   }
 }

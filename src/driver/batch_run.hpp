@@ -98,8 +98,9 @@ class BatchRun {
 // (tests/regression/test_batch.cpp).
 class PartitionedBatch {
  public:
-  PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so, std::vector<BatchCase> cases,
-                   int partitions = 0, int cases_per_solver = 0);
+  PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so,
+                   const std::vector<BatchCase>& cases, int partitions = 0,
+                   int cases_per_solver = 0);
   ~PartitionedBatch();
   // Steady starts and real steps of every case to its end. `stop` (called on
   // every partition's thread between real steps, so it must be thread-safe:
@@ -136,7 +137,6 @@ class PartitionedBatch {
   int idx(int c) const { return where_[c].index; }
   const mesh::Grid& grid_;
   SolverOptions so_;
-  std::vector<BatchCase> cases_;
   std::vector<std::unique_ptr<Part>> parts_;
   std::vector<Where> where_;
 };
