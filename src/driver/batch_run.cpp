@@ -50,6 +50,14 @@ BatchRun::BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases) : s_(s) {
   // the coupled steps here would need the same per case.
   if (s.options().bc.far.vortex)
     throw InputError("--batch: no far-field vortex (its circulation follows each case's lift)");
+  if (cases.size() == 1) {
+    // Its own run: the same result (bit for bit), without the masks and
+    // per-case coefficients (3-7 % of a 4608-cell case, perf/README.md).
+    single_in_ = std::make_unique<BatchCase>(cases[0]);
+    const BatchCase& c = *single_in_;
+    single_ = std::make_unique<UnsteadyRun>(s, c.section, c.motion, c.start, c.u);
+    return;
+  }
   for (const BatchCase& bc : cases) {
     auto c = std::make_unique<Case>(
         Case{bc, {}, {}, {}, 0, nullptr, {}, {}, {}, {}, 0, 0, 0, false, false});
@@ -92,7 +100,37 @@ std::vector<st::AeroLoads> BatchRun::loads_of(const std::vector<char>& which) {
 }
 
 void BatchRun::start(const std::function<std::unique_ptr<FlowSolver>()>& make_single,
-                     long max_iterations, double target_drop) {
+                     long max_iterations, double target_drop, StartCache* cache) {
+  if (single_) {
+    const BatchCase& in = *single_in_;
+    const st::RigidGridMotion g = st::rigid_grid_motion(
+        single_->structure().motion(),
+        {s_.options().chord, in.u.x_le, in.u.y_le, in.section.params().a},
+        {s_.options().bc.far.fs.mach, in.section.params().vf, in.section.params().mu});
+    StartCache::Entry* e = nullptr;
+    if (cache)
+      for (StartCache::Entry& x : cache->entries)
+        if (x.theta == g.theta && x.dx == g.dx && x.dy == g.dy) e = &x;
+    if (e) {
+      // The state of the earlier case's steady run, as a batch copies it
+      // into its cases (below); start() with no cycles does the rest.
+      Kokkos::deep_copy(s_.fields(0).w.view(), e->w);
+      Kokkos::fence();
+      s_.set_iterations(e->iterations);
+      single_->start(0, target_drop);
+      return;
+    }
+    s_.full_multigrid_start();  // as a batch's start converges each case (below)
+    single_->start(max_iterations, target_drop);
+    if (cache) {
+      StartCache::Entry x{g.theta, g.dx, g.dy, {}, s_.iterations()};
+      x.w = decltype(x.w)("batch_start_w", s_.fields(0).w.view().layout());
+      Kokkos::deep_copy(x.w, s_.fields(0).w.view());
+      Kokkos::fence();
+      cache->entries.push_back(std::move(x));
+    }
+    return;
+  }
   const int nbc = s_.blocks_per_case();
   std::vector<st::RigidGridMotion> g0(cases());
   for (int k = 0; k < cases(); ++k) {
@@ -150,6 +188,16 @@ void BatchRun::fail(int k) {
 }
 
 void BatchRun::step() {
+  if (single_) {
+    if (single_failed_ || single_->done()) return;
+    try {
+      single_->step();
+      ++case_steps_;
+    } catch (const DivergenceError&) {
+      single_failed_ = true;  // as a batch's broken case: run again on its own by the caller
+    }
+    return;
+  }
   const int n = cases();
   std::vector<char> running(n, 0);
   std::vector<StepReport> r(n);
@@ -260,43 +308,47 @@ void BatchRun::step() {
 }
 
 bool BatchRun::done() const {
+  if (single_) return single_failed_ || single_->done();
   for (const auto& c : cases_)
     if (!c->done()) return false;
   return true;
 }
 
 bool BatchRun::failed(int c) const {
-  return cases_[c]->failed;
+  return single_ ? single_failed_ : cases_[c]->failed;
 }
 const st::ResponseSeries& BatchRun::response(int c) const {
-  return cases_[c]->response;
+  return single_ ? single_->response() : cases_[c]->response;
 }
 const std::string& BatchRun::steps_csv(int c) const {
-  return cases_[c]->steps_csv;
+  return single_ ? single_->steps_csv() : cases_[c]->steps_csv;
 }
 long BatchRun::steps_done(int c) const {
-  return cases_[c]->step;
+  return single_ ? single_->steps_done() : cases_[c]->step;
 }
 long BatchRun::unconverged_steps(int c) const {
-  return cases_[c]->unconverged;
+  return single_ ? single_->unconverged_steps() : cases_[c]->unconverged;
 }
 long BatchRun::total_cycles(int c) const {
-  return cases_[c]->total_cycles;
+  return single_ ? single_->total_cycles() : cases_[c]->total_cycles;
 }
 double BatchRun::dtau(int c) const {
-  return cases_[c]->timing.dtau;
+  return single_ ? single_->dtau() : cases_[c]->timing.dtau;
 }
 double BatchRun::free_from(int c) const {
-  return st::free_response_start(cases_[c]->in.section, cases_[c]->in.motion);
+  return single_ ? single_->free_from()
+                 : st::free_response_start(cases_[c]->in.section, cases_[c]->in.motion);
 }
 st::ResponseSummary BatchRun::analyze(int c) const {
-  return st::analyze_response(cases_[c]->response, cases_[c]->analysis_options());
+  return single_ ? single_->analyze()
+                 : st::analyze_response(cases_[c]->response, cases_[c]->analysis_options());
 }
 
 struct PartitionedBatch::Part {
   std::vector<std::vector<BatchCase>> chunks;  // one solver each, run one after another
   std::vector<std::unique_ptr<FlowSolver>> solvers;
   std::vector<std::unique_ptr<BatchRun>> runs;
+  BatchRun::StartCache starts;  // the batches of one share their starts
   long steps = 0;
   double start_s = 0, step_s = 0;
 };
@@ -306,6 +358,7 @@ PartitionedBatch::PartitionedBatch(const mesh::Grid& grid, const SolverOptions& 
                                    int cases_per_solver)
     : grid_(grid), so_(so) {
   const int k = static_cast<int>(cases.size());
+  if (k > 1) check_batch_options(so);
   const int p = std::min(partitions > 0 ? partitions : batch_partitions(k), std::max(k, 1));
   for (int q = 0; q < p; ++q) parts_.push_back(std::make_unique<Part>());
   // Back and forth (0 1 1 0 0 1 ...): a sweep's cases come in order of V_F,
@@ -319,7 +372,11 @@ PartitionedBatch::PartitionedBatch(const mesh::Grid& grid, const SolverOptions& 
   where_.resize(k);
   for (int q = 0; q < p; ++q) {
     const int n = static_cast<int>(mine[q].size());
-    const int per = cases_per_solver > 0 ? cases_per_solver : std::max(n, 1);
+    // Default: on several partitions (host cores) each case as its own run,
+    // 1.86-1.92x against 1.70-1.80x for a batch per partition (the masked
+    // cases of a batch, its per-case machinery; perf/README.md); on one (a
+    // device) the one batch of all.
+    const int per = cases_per_solver > 0 ? cases_per_solver : p > 1 ? 1 : std::max(n, 1);
     for (int i = 0; i < n; ++i) {
       if (i % per == 0) parts_[q]->chunks.emplace_back();
       where_[mine[q][i]] = {q, static_cast<int>(parts_[q]->chunks.size()) - 1, i % per};
@@ -349,15 +406,15 @@ int PartitionedBatch::run(long max_iterations, double target_drop, const std::fu
     p.start_s = p.step_s = 0;
     p.solvers.clear();
     p.runs.clear();
+    p.starts.entries.clear();
     for (const std::vector<BatchCase>& chunk : p.chunks) {
       if (stopped.load() != 0) break;
       const auto t0 = clock::now();
-      p.solvers.push_back(
-          std::make_unique<FlowSolver>(grid_, so_, static_cast<int>(chunk.size()), true));
+      p.solvers.push_back(std::make_unique<FlowSolver>(grid_, so_, static_cast<int>(chunk.size())));
       p.runs.push_back(std::make_unique<BatchRun>(*p.solvers.back(), chunk));
       BatchRun& run = *p.runs.back();
       run.start([&] { return std::make_unique<FlowSolver>(grid_, so_); }, max_iterations,
-                target_drop);
+                target_drop, &p.starts);
       Kokkos::fence();
       const auto t1 = clock::now();
       long steps = 0;

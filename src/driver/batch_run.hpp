@@ -30,6 +30,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "driver/unsteady_run.hpp"
@@ -45,20 +47,35 @@ struct BatchCase {
 
 class BatchRun {
  public:
-  // `s`: a FlowSolver built with cases = cases.size().
+  // Converged steady starts by start position (the grid's rigid motion at
+  // rest), kept for the next batches of one of a partition: a case that
+  // starts where an earlier one did takes its state (W and the cycle count,
+  // what a batch copies into its cases' blocks), not a steady run of its own.
+  struct StartCache {
+    struct Entry {
+      double theta = 0, dx = 0, dy = 0;
+      std::decay_t<decltype(std::declval<const Field4&>().view())> w;
+      long iterations = 0;
+    };
+    std::vector<Entry> entries;
+  };
+
+  // `s`: a FlowSolver built with cases = cases.size(). One case is run as its
+  // own run (an UnsteadyRun on `s`): nothing to mask, no per-case machinery.
   BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases);
   ~BatchRun();
 
   // The steady start of every case: `make_single` builds a solver of one case
   // (the grid and options of the batch), on which each distinct start
   // position is converged as UnsteadyRun::start converges it.
+  // A batch of one converges its own solver (or takes the state of `cache`).
   void start(const std::function<std::unique_ptr<FlowSolver>()>& make_single, long max_iterations,
-             double target_drop);
+             double target_drop, StartCache* cache = nullptr);
   // One real step of every case still running.
   void step();
   bool done() const;
 
-  int cases() const { return static_cast<int>(cases_.size()); }
+  int cases() const { return single_ ? 1 : static_cast<int>(cases_.size()); }
   // Case c broke in the batch (it is to be run on its own).
   bool failed(int c) const;
   const structure::ResponseSeries& response(int c) const;
@@ -81,21 +98,23 @@ class BatchRun {
   FlowSolver& s_;
   std::vector<std::unique_ptr<Case>> cases_;
   std::unique_ptr<DualTimeFlow> flow_;
+  std::unique_ptr<UnsteadyRun> single_;  // a batch of one
+  std::unique_ptr<BatchCase> single_in_;
+  bool single_failed_ = false;
   long case_steps_ = 0;
 };
 
 // A batch on the host partitions (kernels/host_partitions.hpp): the cases go
 // back and forth to `partitions` parts (0: batch_partitions(K)), each run on
 // its own partition of the threads, in batches of `cases_per_solver` cases
-// (0: all of the part's) one after another, each a FlowSolver and BatchRun
-// built and run to its end on that partition's thread, so that each core keeps
-// its cases' fields in its own cache (docs/batch.md, perf/README.md "Host
-// partitions": 1.64-1.70x the runs one after another on 2 cores, 1.36x as one
-// batch). With
-// one partition (devices, one thread, Kokkos 4) and cases_per_solver 0 it is
-// the one batch of all K, each launch covering all of them. Each case equals
-// its own run on its partition's threads bit for bit
-// (tests/regression/test_batch.cpp).
+// one after another, each a FlowSolver and BatchRun built and run to its end
+// on that partition's thread, so that each core keeps its cases' fields in its
+// own cache. cases_per_solver 0: one (each case its own run) on several
+// partitions, all of the part's on one (devices, one thread, Kokkos 4: the one
+// batch of all K, each launch covering all of them). On 2 cores 1.86-1.92x the
+// runs one after another, 1.70-1.80x with a batch per partition, 1.36x as one
+// batch (docs/batch.md, perf/README.md "Host partitions"). Each case equals its
+// own run on its partition's threads bit for bit (tests/regression/test_batch.cpp).
 class PartitionedBatch {
  public:
   PartitionedBatch(const mesh::Grid& grid, const SolverOptions& so,

@@ -33,20 +33,20 @@ mesh::Grid replicate_grid(const mesh::Grid& grid, int cases) {
   return r;
 }
 
-FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int cases, bool batch)
-    : cases_(std::max(cases, 1)), batch_(batch || cases > 1), opt_(opt) {
-  if (batch_) {
-    // What a case of a batch cannot have (driver/batch_run.hpp): state shared
-    // across its blocks that the batch would share across cases, or a
-    // per-case parameter that the kernels take as one value.
-    if (par::size() > 1)
-      throw InputError(
-          "--batch: a batch runs on one rank (use groups of one rank: --group-size 1)");
-    if (opt_.viscous.viscous())
-      throw InputError("--batch: Euler flow only (flow.model = \"euler\")");
-    if (opt_.lusgs.enabled)
-      throw InputError("--batch: the explicit Runge-Kutta smoother only (numerics.smoother)");
-  }
+void check_batch_options(const SolverOptions& opt) {
+  // What a case of a batch cannot have (driver/batch_run.hpp): state shared
+  // across its blocks that the batch would share across cases, or a
+  // per-case parameter that the kernels take as one value.
+  if (par::size() > 1)
+    throw InputError("--batch: a batch runs on one rank (use groups of one rank: --group-size 1)");
+  if (opt.viscous.viscous()) throw InputError("--batch: Euler flow only (flow.model = \"euler\")");
+  if (opt.lusgs.enabled)
+    throw InputError("--batch: the explicit Runge-Kutta smoother only (numerics.smoother)");
+}
+
+FlowSolver::FlowSolver(const mesh::Grid& grid_in, const SolverOptions& opt, int cases)
+    : cases_(std::max(cases, 1)), batch_(cases > 1), opt_(opt) {
+  if (batch_) check_batch_options(opt_);
   const mesh::Grid replicated = cases_ > 1 ? replicate_grid(grid_in, cases_) : mesh::Grid();
   const mesh::Grid& grid = cases_ > 1 ? replicated : grid_in;
   if (opt_.diss.coarse_eps2 < 0) opt_.diss.coarse_eps2 = auto_coarse_eps2(opt_.viscous.viscous());

@@ -112,14 +112,17 @@ Real auto_coarse_eps2(bool viscous);
 // its connections (the wake cut) among its own blocks (driver/batch_run.hpp).
 mesh::Grid replicate_grid(const mesh::Grid& grid, int cases);
 
+// InputError where a batch of several cases cannot run these options (the
+// FlowSolver of a batch checks it; PartitionedBatch also where its solvers
+// hold one case each, so that --batch accepts the same cases everywhere).
+void check_batch_options(const SolverOptions& opt);
+
 class FlowSolver {
  public:
   // `cases` > 1: a batch of that many independent cases of `grid` packed
   // along the block index (replicate_grid), on one rank, Euler flow with the
   // explicit smoother only (driver/batch_run.hpp says why).
-  // `batch`: the batch machinery (per-case time coefficients, masks, norms,
-  // loads) also for one case, a batch of one of PartitionedBatch.
-  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt, int cases = 1, bool batch = false);
+  FlowSolver(const mesh::Grid& grid, const SolverOptions& opt, int cases = 1);
 
   void set_freestream();
   // One multigrid cycle (one RK step on a single grid). Returns the finest-level
@@ -307,7 +310,7 @@ class FlowSolver {
   long local_cells() const;
 
   int cases_ = 1;
-  bool batch_ = false;  // cases_ > 1, or built as a batch of one
+  bool batch_ = false;  // cases_ > 1
   std::vector<ResidualNorms> case_norms_;
   std::vector<char> active_;
   std::vector<int> case_wall_begin_;      // wall faces [begin[c], begin[c + 1]) of case c

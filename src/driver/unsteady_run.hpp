@@ -128,7 +128,7 @@ class UnsteadyRun {
   // response.csv: the series' columns, and with free transition the applied
   // x_tr of each sample (xtr_upper, xtr_lower; `osprey analyze` reads past them).
   std::string response_csv() const;
-  std::string steps_csv() const { return steps_csv_; }
+  const std::string& steps_csv() const { return steps_csv_; }
   structure::StructuralModel& structure() { return *model_; }
   const structure::AeroLoads& loads() const { return loads_; }
   long total_cycles() const { return total_cycles_; }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/error.hpp"
 #include "driver/batch_run.hpp"
 #include "driver/case_options.hpp"
 #include "driver/case_schema.hpp"
@@ -124,7 +125,8 @@ TEST(Batch, ThreeIsogaiCasesEqualTheirOwnRunsBitForBit) {
 
 // The batch on host partitions (driver/batch_run.hpp PartitionedBatch, what
 // `osprey flutter-boundary --batch` runs): five cases split over two
-// partitions of the threads, as one batch per partition and as batches of one,
+// partitions of the threads, as batches of one (the default there: each its
+// own run) and as one batch per partition (3 and 2 cases: masked cases),
 // equal their own runs bit for bit, those run on a partition of the same
 // threads (the OpenMP reductions' partial sums depend on the thread count: a
 // partition of one thread sums as a run on one thread).
@@ -152,7 +154,7 @@ TEST(Batch, CasesOnHostPartitionsEqualTheirOwnRunsBitForBit) {
       cycles[c] = run.total_cycles();
     }
   });
-  for (int per_solver : {0, 1}) {
+  for (int per_solver : {0, 3}) {
     driver::PartitionedBatch batch(grid, so, cases, 2, per_solver);
     EXPECT_EQ(batch.partitions(), 2);
     EXPECT_EQ(batch.run(rc.max_iterations, rc.target_drop), 0);
@@ -176,6 +178,52 @@ TEST(Batch, CasesOnHostPartitionsEqualTheirOwnRunsBitForBit) {
   EXPECT_GE(batch_partitions(n), 1);
   EXPECT_LE(batch_partitions(n), std::min(n, compat::concurrency<ExecSpace>()));
   EXPECT_EQ(batch_partitions(1), 1);
+}
+
+// A case whose flow breaks (V_F 20: a non-physical state in the third real
+// step of its own run) leaves its batch marked failed, for the caller to run
+// on its own (cfd_aero_model.cpp), and the other cases still equal their own
+// runs bit for bit: as its own run on a partition (cases per solver 0) and as
+// one of a batch of two on it (2: the case's blocks are masked from then on).
+TEST(Batch, ABrokenCaseLeavesTheBatchAndTheOthersEqualTheirOwnRuns) {
+  const IsogaiCases ic({0.5, 20.0, 0.8}, "0.1");
+  const std::vector<driver::BatchCase>& cases = ic.cases;
+  const mesh::Grid grid = mesh::build_grid(ic.cfgs[0]);
+  const driver::SolverOptions so = driver::solver_options(ic.cfgs[0]);
+  const driver::RunControl rc = driver::run_control(ic.cfgs[0]);
+  std::vector<std::string> logs(3);
+  std::vector<st::ResponseSeries> series(3);
+  bool broke = false;
+  run_host_partitions(2, [&](int p) {
+    for (int c = p; c < 3; c += 2) {
+      driver::FlowSolver s(grid, so);
+      driver::UnsteadyRun run(s, cases[c].section, cases[c].motion, cases[c].start, cases[c].u);
+      s.full_multigrid_start();
+      run.start(rc.max_iterations, rc.target_drop);
+      try {
+        while (!run.done()) run.step();
+      } catch (const DivergenceError&) {
+        if (c == 1) broke = true;
+        continue;
+      }
+      logs[c] = run.steps_csv();
+      series[c] = run.response();
+    }
+  });
+  ASSERT_TRUE(broke) << "the V_F 20 case's own run did not break";
+  for (int per_solver : {0, 2}) {
+    // Back and forth over two partitions: cases 1 and 2 on the second.
+    driver::PartitionedBatch batch(grid, so, cases, 2, per_solver);
+    EXPECT_EQ(batch.run(rc.max_iterations, rc.target_drop), 0);
+    const std::string what = "cases per solver " + std::to_string(per_solver);
+    EXPECT_TRUE(batch.failed(1)) << what;
+    for (int c : {0, 2}) {
+      ASSERT_FALSE(batch.failed(c)) << what << ", case " << c;
+      EXPECT_EQ(batch.steps_csv(c), logs[c]) << what << ", case " << c;
+      expect_same_series(batch.response(c).alpha_deg, series[c].alpha_deg, what + " alpha");
+      expect_same_series(batch.response(c).cl, series[c].cl, what + " C_l");
+    }
+  }
 }
 
 }  // namespace
