@@ -224,6 +224,22 @@ TEST(Lusgs, ZeroResidualLeavesTheStateUnchanged) {
 // exactly once and after its lower neighbours. The recurrence
 // x(i, j) = x(i-1, j) + 2 x(i, j-1) + 1 (x = 0 outside the block) holds exact
 // integers, so a cell run before a neighbour or twice shows as a wrong value.
+// (A free function: CUDA's extended lambdas may not live in a test's private
+// TestBody.)
+void run_wavefront_recurrence(const PackExtents& e, const WavefrontTiles& t, const Field3& x,
+                              const Field3& visits) {
+  for (int s = 0; s < t.planes(); ++s)
+    for_each_wavefront_tile(
+        "test_wavefront", e, t, s, KOKKOS_LAMBDA(int b, int i0, int i1, int j0, int j1) {
+          for (int j = j0; j < j1; ++j)
+            for (int i = i0; i < i1; ++i) {
+              x(b, j, i) = x(b, j, i - 1) + 2.0 * x(b, j - 1, i) + 1.0;
+              visits(b, j, i) += 1.0;
+            }
+        });
+  Kokkos::fence();
+}
+
 TEST(Lusgs, WavefrontTilesMeetTheSweepDependencies) {
   PackExtents e;
   e.nb = 2;
@@ -252,16 +268,7 @@ TEST(Lusgs, WavefrontTilesMeetTheSweepDependencies) {
     t.ntj = (e.nj_max + tj - 1) / tj;
     const Field3 x = make_field3("x", e);
     const Field3 visits = make_field3("visits", e);
-    for (int s = 0; s < t.planes(); ++s)
-      for_each_wavefront_tile(
-          "test_wavefront", e, t, s, KOKKOS_LAMBDA(int b, int i0, int i1, int j0, int j1) {
-            for (int j = j0; j < j1; ++j)
-              for (int i = i0; i < i1; ++i) {
-                x(b, j, i) = x(b, j, i - 1) + 2.0 * x(b, j - 1, i) + 1.0;
-                visits(b, j, i) += 1.0;
-              }
-          });
-    Kokkos::fence();
+    run_wavefront_recurrence(e, t, x, visits);
     const HostField3 xh(x), vh(visits);
     for (int b = 0; b < 2; ++b)
       for (int j = 0; j < e.nj_h(b); ++j)
