@@ -717,8 +717,9 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
                   "MPI ranks per coupled run (default: flutter.group_size)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--batch", o->batch,
-                  "aero = cfd: run up to K coupled runs of one Mach number in one solver, each "
-                  "equal to its own run (one rank per group; docs/batch.md)")
+                  "aero = cfd: run up to K coupled runs of one Mach number together, each equal "
+                  "to its own run: on a device in one solver, on CPU threads one run per thread "
+                  "(one rank per group; docs/batch.md)")
       ->check(CLI::PositiveNumber);
   cmd->callback([o, &result]() {
     // Every rank runs the search (the CFD model spreads its runs over the ranks);
