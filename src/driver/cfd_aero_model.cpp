@@ -355,12 +355,13 @@ bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, doubl
 }
 
 void CfdAeroModel::write_run(const std::string& dir, const std::string& key,
-                             const st::StabilityEvaluation& e, const std::string& steps_csv) const {
+                             const st::StabilityEvaluation& e, const std::string& response_csv,
+                             const std::string& steps_csv) const {
   if (dir.empty()) return;
   const std::string ckpt = dir + "/checkpoint.bin", ckpt_key = dir + "/checkpoint.case_crc32";
   par::root_only([&] {
     std::filesystem::create_directories(dir);
-    st::write_response_csv(dir + "/response.csv", e.response);
+    write_file_atomic(dir + "/response.csv", response_csv);
     write_file_atomic(dir + "/steps.csv", steps_csv);
     const nlohmann::json j{{"case_crc32", key}, {"evaluation", pack(0, e, Failure::None, "")}};
     write_file_atomic(dir + "/evaluation.json", j.dump(1) + "\n");
@@ -449,7 +450,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.steps = run.steps_done();
   e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run(dir, key, e, run.steps_csv());
+  write_run(dir, key, e, run.response_csv(), run.steps_csv());
   if (!quiet_ && par::root()) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
@@ -520,7 +521,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
     e.free_from = run.free_from(c);
     e.steps = run.steps_done(c);
     e.unconverged_steps = run.unconverged_steps(c);
-    write_run(dirs[k], keys[k], e, run.steps_csv(c));
+    write_run(dirs[k], keys[k], e, st::response_csv_text(e.response), run.steps_csv(c));
     if (!quiet_ && par::root()) {
       const st::ResponseSummary a = run.analyze(c);
       std::cout << "  cfd run M " << e.mach << " V_F " << e.vf << ": growth rate " << a.growth_rate

@@ -100,9 +100,11 @@ class CfdAeroModel : public structure::AeroModel {
   // A finished evaluation of a stopped search in `dir` (resume), if any.
   bool resumed(const std::string& dir, const std::string& key, double mach, double vf,
                structure::StabilityEvaluation& e) const;
-  // response.csv, steps.csv and evaluation.json of a finished run in `dir`.
+  // response.csv (its text: with free transition x_tr per sample, as `osprey
+  // run` writes it), steps.csv and evaluation.json of a finished run in `dir`.
   void write_run(const std::string& dir, const std::string& key,
-                 const structure::StabilityEvaluation& e, const std::string& steps_csv) const;
+                 const structure::StabilityEvaluation& e, const std::string& response_csv,
+                 const std::string& steps_csv) const;
   int batch_ = 1;
   Config case_config(double mach, double vf, double dtau) const;
   std::string run_dir(double mach, double vf, double dtau) const;

@@ -333,6 +333,70 @@ TEST(OspreyFlutterBoundary, CfdBoundaryRefusesAMotionKeyItsRunsWouldNotUse) {
   EXPECT_FALSE(fs::exists(scratch("motion_unused_out") / "runs")) << text;
 }
 
+// aero = cfd with free transition: each run's response.csv carries the x_tr
+// of every sample (as `osprey run` writes it), the same as its steps.csv
+// (sample k + 1 is step k's prediction, the first the steady start's). A
+// coarse RANS-SA free-transition Isogai case, two V_F of 32 short steps.
+TEST(OspreyFlutterBoundary, FreeTransitionRunsWriteTheirXtrInResponseCsv) {
+  const fs::path input = scratch("free_boundary.toml");
+  std::ofstream(input)
+      << "[structure]\na = -2.0\nx_alpha = 1.8\nr_alpha2 = 3.48\nomega_ratio = 1.0\nmu = 60.0\n"
+         "damping = [0.0, 0.0]\n[flutter]\naero = \"cfd\"\ncase = \""
+      << OSPREY_SOURCE_DIR
+      << "/inputs/isogai_sa_free_m080.toml\"\nmach = [0.8]\nvf_sweep = [0.5, 0.6]\n"
+         "refine = \"interpolate\"\nperiods = 4.0\nmin_steps_per_period = 0\nskip_cycles = 0\n"
+         "case_set = [\"unsteady.steps_per_period=8\", \"grid.cells_airfoil=96\", "
+         "\"grid.cells_wake=16\", \"grid.cells_normal=32\", \"grid.levels=2\", "
+         "\"multigrid.levels=2\", \"run.max_iterations=120\", \"unsteady.inner_max=4\", "
+         "\"motion.release_periods=0.5\"]\n";
+  const fs::path out = scratch("free_boundary_out"), log = scratch("free_boundary.log");
+  ASSERT_EQ(run("flutter-boundary " + input.string() + " -o " + out.string() +
+                    " --set flutter.plots=false",
+                log),
+            0)
+      << slurp(log);
+  // Rows of a CSV file as numbers by column name.
+  auto table = [](const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> cells;
+      std::istringstream l(line);
+      for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  auto column = [](const std::vector<std::vector<std::string>>& t, const std::string& name) {
+    const auto at = std::find(t[0].begin(), t[0].end(), name);
+    EXPECT_NE(at, t[0].end()) << name;
+    std::vector<double> v;
+    for (std::size_t r = 1; r < t.size() && at != t[0].end(); ++r)
+      v.push_back(std::stod(t[r][static_cast<std::size_t>(at - t[0].begin())]));
+    return v;
+  };
+  int runs = 0;
+  for (const auto& d : fs::directory_iterator(out / "runs")) {
+    const auto resp = table(slurp(d.path() / "response.csv"));
+    const auto steps = table(slurp(d.path() / "steps.csv"));
+    for (const char* side : {"xtr_upper", "xtr_lower"}) {
+      const std::vector<double> r = column(resp, side), s = column(steps, side);
+      ASSERT_EQ(r.size(), s.size() + 1) << d.path() << " " << side;
+      bool moved = false;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        // steps.csv prints 10 significant digits, response.csv 12.
+        EXPECT_NEAR(r[k + 1], s[k], 1e-9 * std::fabs(s[k]) + 1e-12) << d.path() << " step " << k;
+        EXPECT_GE(s[k], 0.0);
+        EXPECT_LE(s[k], 1.0);
+        moved = moved || s[k] != r[0];
+      }
+      EXPECT_TRUE(moved) << d.path() << " " << side << ": no prediction after the start";
+    }
+    ++runs;
+  }
+  EXPECT_EQ(runs, 2);
+}
+
 // `osprey identify` refuses a design that cannot work before any CFD: a record
 // too short for a multisine up to rom.kmax, and a fixed unsteady.dtau (the step
 // is the design's), each naming the key; exit 2.
