@@ -12,6 +12,16 @@
 namespace osprey::driver {
 namespace st = osprey::structure;
 
+namespace {
+// A case's section geometry and flow units (as UnsteadyRun makes them).
+st::SectionGeometry geometry_of(const FlowSolver& s, const BatchCase& c) {
+  return {s.options().chord, c.u.x_le, c.u.y_le, c.section.params().a};
+}
+st::FlowUnits units_of(const FlowSolver& s, const BatchCase& c) {
+  return {s.options().bc.far.fs.mach, c.section.params().vf, c.section.params().mu};
+}
+}  // namespace
+
 // One case of the batch: what UnsteadyRun holds for its run, less the flow.
 struct BatchRun::Case {
   BatchCase in;
@@ -61,8 +71,8 @@ BatchRun::BatchRun(FlowSolver& s, const std::vector<BatchCase>& cases) : s_(s) {
   for (const BatchCase& bc : cases) {
     auto c = std::make_unique<Case>(
         Case{bc, {}, {}, {}, 0, nullptr, {}, {}, {}, {}, 0, 0, 0, false, false});
-    c->geo = {s.options().chord, bc.u.x_le, bc.u.y_le, bc.section.params().a};
-    c->units = {s.options().bc.far.fs.mach, bc.section.params().vf, bc.section.params().mu};
+    c->geo = geometry_of(s, bc);
+    c->units = units_of(s, bc);
     c->timing = unsteady_timing(bc.section, bc.motion, bc.u);
     c->dt_flow = c->units.tflow_from_tau(c->timing.dtau);
     c->model = st::make_structural_model(bc.section, bc.section.params().vf, bc.motion,
@@ -103,10 +113,8 @@ void BatchRun::start(const std::function<std::unique_ptr<FlowSolver>()>& make_si
                      long max_iterations, double target_drop, StartCache* cache) {
   if (single_) {
     const BatchCase& in = *single_in_;
-    const st::RigidGridMotion g = st::rigid_grid_motion(
-        single_->structure().motion(),
-        {s_.options().chord, in.u.x_le, in.u.y_le, in.section.params().a},
-        {s_.options().bc.far.fs.mach, in.section.params().vf, in.section.params().mu});
+    const st::RigidGridMotion g =
+        st::rigid_grid_motion(single_->structure().motion(), geometry_of(s_, in), units_of(s_, in));
     StartCache::Entry* e = nullptr;
     if (cache)
       for (StartCache::Entry& x : cache->entries)
