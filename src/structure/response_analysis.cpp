@@ -283,42 +283,136 @@ double frequency_from_spectrum(const std::vector<double>& tau, const std::vector
 
 namespace {
 
-// Growth that saturated early into a large, irregular motion (no regular limit
-// cycle): from tau0 the |h/b| peaks rose monotonically by more than a factor 4
-// (beyond what a transient exchange between the modes gives), and the at least
-// 3 peaks after the end of the rise stay below 1.5 times its last peak (the
-// envelope stopped growing). A fit through the whole window mixes the growth
-// with the saturated motion: it comes out near zero or even negative (a
-// violently unstable case classed as neutral or stable). Returns the fit of the
-// rise (extended back towards the release while the peaks rose there, when it
-// holds fewer than 3 peaks or less than the factor 4) if it is exponential
-// (R^2 >= 0.9); not ok otherwise.
+// The release: the largest |y - ref| from from_tau to the first sign change
+// of y - ref (the half cycle half_cycle_peaks drops, cut by the start of the
+// free response), with its tau; value 0 if the record never changes sign.
+// half_cycle: the time from from_tau to that sign change.
+Peak release_peak(const std::vector<double>& tau, const std::vector<double>& y, double ref,
+                  double from_tau, double& half_cycle) {
+  Peak best;
+  int sign = 0;
+  for (size_t i = 0; i < std::min(tau.size(), y.size()); ++i) {
+    if (tau[i] < from_tau) continue;
+    const double d = y[i] - ref;
+    if (d == 0.0) continue;
+    const int sg = d > 0 ? 1 : -1;
+    if (sign != 0 && sg != sign) {
+      half_cycle = tau[i] - from_tau;
+      return best;
+    }
+    sign = sg;
+    if (std::abs(d) > std::abs(best.value)) best = {tau[i], d};
+  }
+  return {};
+}
+
+// Growth that saturated into a large motion without a regular limit cycle:
+// over the last half of the free response (from t_half, at least 6 peaks) the
+// envelope holds (the median |peak| of its two halves within a factor 1.5 of
+// each other) at a level L (the median |peak| there) of at least 4 times the
+// release amplitude (beyond what a transient exchange between the modes
+// gives). A fit through the whole window mixes the growth with the saturated
+// motion: it comes out near zero or even negative (a violently unstable case
+// classed as neutral or stable). The growth is that of the rise: the peaks
+// rising monotonically up to the first that reaches L/2, fitted when they are
+// at least 3 and exponential (R^2 >= 0.9), otherwise the mean rate
+// ln|p_e/p_s| / (tau_e - tau_s) of the last two (r_squared NaN, the note says
+// so). A violent instability reaches L/2 within the half cycle after the
+// release, before any peak: then the rise is from the release (rel, the peak
+// of that cut half cycle, used only when it lasted a quarter period; its
+// amplitude is the reference L is compared with), else the larger of rel and
+// the first peak is. A record with a forced part (a release of given
+// amplitude) also counts as grown when alpha's late level (the median |alpha
+// peak| about its centre over the last half) is at least 4 times the largest
+// |alpha| of the forcing; when the rise then took less than the first half
+// cycle (h/b cannot show it: a pitch release starts at h 0), the rate is
+// alpha's mean ln(level / forcing) / (tau_e - free_from). Not ok when any of
+// this fails. The rise may lie in the cycles the fit window skips.
 // Limit: a beat of two decaying modes of close frequencies that starts at its
-// minimum looks the same over its first rise; the note names the window fitted.
-GrowthFit saturated_growth(const std::vector<Peak>& p, double tau0, double h0, std::string& note) {
-  size_t k0 = 0;
-  while (k0 < p.size() && p[k0].tau < tau0 - 1e-12 * std::abs(tau0)) ++k0;
-  size_t ke = k0;
-  while (ke + 1 < p.size() && std::abs(p[ke + 1].value) > std::abs(p[ke].value)) ++ke;
-  if (ke + 3 >= p.size()) return {};
-  double later = 0.0;
-  for (size_t k = ke + 1; k < p.size(); ++k) later = std::max(later, std::abs(p[k].value));
-  if (later > 1.5 * std::abs(p[ke].value)) return {};
-  // Back into the skipped cycles (not the first half cycle after the release)
-  // while the peaks rose there too, as far as 3 peaks and the factor 4 need.
-  auto enough = [&](size_t ks) {
-    return ke - ks + 1 >= 3 && std::abs(p[ke].value) > 4.0 * std::abs(p[ks].value);
+// minimum looks the same over its first rise, but not over a held late half;
+// the note names the peaks fitted.
+struct SaturationReference {
+  Peak release;               // of h/b about the reference (release_peak)
+  double alpha_forced = 0.0;  // largest |alpha| before free_from
+  double alpha_level = 0.0;   // median |alpha peak| about its centre over the last half
+  double free_from = 0.0;
+};
+
+GrowthFit saturated_growth(const std::vector<Peak>& p, const SaturationReference& sr, double t_half,
+                           double h0, std::string& note) {
+  const Peak& rel = sr.release;
+  size_t kl = 0;
+  while (kl < p.size() && p[kl].tau < t_half) ++kl;
+  if (kl == 0 || p.size() - kl < 6) return {};
+  // Medians of |peak| (robust to the uneven peaks of a motion that does not
+  // always cross the reference): the late half, and its two halves.
+  auto median = [&](size_t a, size_t e) {
+    std::vector<double> v;
+    for (size_t k = a; k < e; ++k) v.push_back(std::abs(p[k].value));
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
   };
-  size_t ks = k0;
-  while (!enough(ks) && ks > 1 && std::abs(p[ks - 1].value) < std::abs(p[ks].value)) --ks;
-  if (!enough(ks)) return {};
-  GrowthFit g = fit_growth(p, p[ks].tau, h0, p[ke + 1].tau);
-  if (!g.ok || g.r_squared < 0.9) return {};
-  char b[256];
-  std::snprintf(b, sizeof b,
-                "|h/b| grew by a factor %.3g until tau = %.6g and saturated: growth rate fitted "
-                "over the growing phase (tau %.6g to %.6g)",
-                std::abs(p[ke].value) / std::abs(p[ks].value), p[ke].tau, p[ks].tau, p[ke].tau);
+  const size_t km = kl + (p.size() - kl) / 2;
+  const double level = median(kl, p.size()), m1 = median(kl, km), m2 = median(km, p.size());
+  if (!(m2 < 1.5 * m1 && m1 < 1.5 * m2)) return {};
+  size_t ke = 0;
+  while (ke < kl && std::abs(p[ke].value) < 0.5 * level) ++ke;
+  if (ke >= kl) return {};
+  // The rise: peaks from ks (or the release, ks == npos) to ke.
+  const size_t npos = static_cast<size_t>(-1);
+  size_t ks = ke;
+  while (ks > 0 && std::abs(p[ks - 1].value) < std::abs(p[ks].value)) --ks;
+  const double ref =
+      ke == 0 ? std::abs(rel.value) : std::max(std::abs(rel.value), std::abs(p.front().value));
+  const bool grown_h = ref > 0.0 && level >= 4.0 * ref;
+  const bool grown_alpha = sr.alpha_forced > 0.0 && sr.alpha_level >= 4.0 * sr.alpha_forced;
+  if (!grown_h && !grown_alpha) return {};
+  if (ke == 0) ks = npos;
+  if (ks == npos && !grown_h) {
+    // Within the release's half cycle, seen in alpha only.
+    GrowthFit g;
+    g.ok = true;
+    g.tau0 = sr.free_from;
+    g.tau_end = p[ke].tau + 1e-9 * std::abs(p[ke].tau);
+    g.n_peaks = 1;
+    g.h0 = std::abs(p[ke].value);
+    g.prefactor = 1.0;
+    g.growth_rate = std::log(sr.alpha_level / sr.alpha_forced) / (p[ke].tau - sr.free_from);
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "the motion grew within the first half cycle after the release (|h/b| %.3g at "
+                  "tau %.6g) and saturated at |h/b| %.3g, |alpha| %.3g deg (released at %.3g): too "
+                  "fast a rise to fit, the growth rate is alpha's mean rate to tau %.6g",
+                  std::abs(p[ke].value), p[ke].tau, level, sr.alpha_level, sr.alpha_forced,
+                  p[ke].tau);
+    note = b;
+    return g;
+  }
+  const Peak& e = p[ke];
+  char b[320];
+  GrowthFit g;
+  if (ks != npos && ke >= ks + 2) {
+    g = fit_growth(p, p[ks].tau, h0, e.tau + 1e-9 * std::abs(e.tau));
+    if (!g.ok || g.r_squared < 0.9) return {};
+    std::snprintf(b, sizeof b,
+                  "|h/b| grew by a factor %.3g until tau = %.6g and saturated at %.3g: growth rate "
+                  "fitted over the growing phase (tau %.6g to %.6g)",
+                  std::abs(e.value) / std::abs(p[ks].value), e.tau, level, p[ks].tau, e.tau);
+  } else {
+    const Peak& s0 = ke == 0 ? rel : p[ke - 1];
+    g.ok = true;
+    g.tau0 = s0.tau;
+    g.tau_end = e.tau + 1e-9 * std::abs(e.tau);
+    g.n_peaks = 2;
+    g.h0 = std::abs(s0.value);
+    g.prefactor = 1.0;
+    g.growth_rate = std::log(std::abs(e.value) / g.h0) / (e.tau - s0.tau);
+    std::snprintf(b, sizeof b,
+                  "|h/b| grew by a factor %.3g within one half cycle (tau %.6g%s to %.6g) and "
+                  "saturated at %.3g: too fast a rise to fit, the growth rate is the mean rate "
+                  "of its two peaks",
+                  std::abs(e.value) / g.h0, s0.tau, ke == 0 ? ", the release" : "", e.tau, level);
+  }
   note = b;
   return g;
 }
@@ -419,7 +513,7 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
                         std::to_string(tau_lco) + ")");
     }
   }
-  // Growth that saturated early into a large, irregular motion (saturated_growth).
+  // Growth that saturated into a large motion without a limit cycle (saturated_growth).
   // The growth from the original equilibrium is seen in the peaks about zero even
   // when the late motion is centred elsewhere (about a new centre the small early
   // oscillations do not even cross the reference).
@@ -427,12 +521,33 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
   const std::vector<Peak>* fit_peaks = &s.peaks;
   if (!s.lco) {
     std::string note;
-    GrowthFit g = saturated_growth(s.peaks, tau0, opt.h0, note);
+    const double t_half = 0.5 * (free_from + tend);
+    // The release's half cycle counts when it lasted a quarter period (not a sliver
+    // cut just before a zero crossing).
+    SaturationReference sr;
+    sr.free_from = free_from;
+    for (size_t i = 0; i < tau.size() && tau[i] < free_from; ++i)
+      sr.alpha_forced = std::max(sr.alpha_forced, std::abs(r.alpha_deg[i]));
+    {
+      std::vector<Peak> ap =
+          half_cycle_peaks(tau, r.alpha_deg, s.new_equilibrium ? ac : 0.0, t_half);
+      std::vector<double> v;
+      for (const auto& q : ap) v.push_back(std::abs(q.value));
+      if (v.size() >= 6) {
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        sr.alpha_level = v[v.size() / 2];
+      }
+    }
+    auto release = [&](double ref) {
+      double half_cycle = 0.0;
+      sr.release = release_peak(tau, r.h_over_b, ref, free_from, half_cycle);
+      const double quarter = std::isfinite(w_est) && w_est > 0 ? 0.5 * M_PI / w_est : 0.0;
+      if (half_cycle < quarter) sr.release = {};
+      return sr;
+    };
+    GrowthFit g = saturated_growth(s.peaks, release(s.reference_h_over_b), t_half, opt.h0, note);
     if (!g.ok && s.new_equilibrium) {
-      double t0 = opt.tau0;
-      const size_t skip = static_cast<size_t>(std::max(0, 2 * opt.skip_cycles));
-      if (std::isnan(t0)) t0 = peaks0.size() > skip ? peaks0[skip].tau : free_from;
-      g = saturated_growth(peaks0, t0, opt.h0, note);
+      g = saturated_growth(peaks0, release(0.0), t_half, opt.h0, note);
       if (g.ok) fit_peaks = &peaks0, note += " (peaks about the original equilibrium)";
     }
     if (g.ok) {
@@ -475,11 +590,16 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     // the motion saturated).
     s.frequency_ratio = s.saturated ? frequency_from_peaks(*fit_peaks, s.fit.tau0, fit_end)
                                     : frequency_from_peaks(s.peaks, tau0);
+    // A rise too short for three peaks: the frequency of the saturated motion.
+    if (s.saturated && std::isnan(s.frequency_ratio))
+      s.frequency_ratio = frequency_from_peaks(*fit_peaks, fit_end);
     // Spectrum of the oscillation with the fitted envelope divided out: a strongly
-    // growing (or decaying) record would otherwise be all end (or all start).
+    // growing (or decaying) record would otherwise be all end (or all start). A
+    // saturated record's envelope is not the rise's exponential: left as it is.
     std::vector<double> flat(r.h_over_b);
+    const double flatten = s.saturated ? 0.0 : s.growth_rate;
     for (size_t i = 0; i < flat.size(); ++i)
-      flat[i] = (flat[i] - s.reference_h_over_b) * std::exp(-s.growth_rate * (tau[i] - tau0));
+      flat[i] = (flat[i] - s.reference_h_over_b) * std::exp(-flatten * (tau[i] - tau0));
     s.frequency_ratio_spectrum = frequency_from_spectrum(tau, flat, tau0);
     if (std::isnan(s.frequency_ratio)) s.frequency_ratio = s.frequency_ratio_spectrum;
   }

@@ -382,6 +382,86 @@ TEST(ResponseAnalysis, GrowthThatSaturatesInTheTransient) {
   EXPECT_NEAR(d.growth_rate, -0.02, 1e-5);
 }
 
+// A rise that ends in an envelope still creeping up (the free-transition
+// Isogai section at M 0.875, V_F 2.4, docs/viscous_flutter.md: |h/b| peaks
+// rising by a factor 9 in 4 peaks, then an irregular motion drifting from 0.09
+// to 0.14): the late envelope holds, so the rise's rate is reported though
+// later peaks exceed 1.5 times the rise's last. Envelope 0.01 e^{a t} up to
+// 0.09, then 0.09 (1 + 0.55 (1 - e^{-(t - ts)/15})) (1 + 0.06 sin 0.37 (t - ts)):
+// the rise's peaks are exactly exponential (ratio e^{a pi / w}).
+TEST(ResponseAnalysis, GrowthThatSaturatesIntoACreepingEnvelope) {
+  const double a = 0.3, w = 1.5;
+  auto shape = [](double t, double a, double w) {
+    const double ts = std::log(9.0) / a;
+    const double env = t < ts ? 0.01 * std::exp(a * t)
+                              : 0.09 * (1.0 + 0.55 * (1.0 - std::exp(-(t - ts) / 15.0))) *
+                                    (1.0 + 0.06 * std::sin(0.37 * (t - ts)));
+    return env * std::sin(w * t + 0.3);
+  };
+  ResponseSeries r = synthetic(a, w, 2 * M_PI / w / 400, 100.0, shape);
+  ResponseSummary s = analyze_response(r);
+  EXPECT_FALSE(s.lco);
+  ASSERT_TRUE(s.saturated);
+  EXPECT_NEAR(s.growth_rate / a, 1.0, 1e-3);
+  EXPECT_EQ(s.classification, "unstable_about_original");
+  double later = 0.0, rise_end = 0.0;
+  for (const auto& p : s.peaks) {
+    if (p.tau > s.fit.tau_end) later = std::max(later, std::abs(p.value));
+    if (p.tau <= s.fit.tau_end) rise_end = std::abs(p.value);
+  }
+  std::printf("rise %.6f (%d peaks to tau %.3f, last %.4f); later peaks up to %.4f\n",
+              s.growth_rate, s.fit.n_peaks, s.fit.tau_end, rise_end, later);
+  EXPECT_GT(later, 1.5 * rise_end);  // what the earlier test (later <= 1.5 x) missed
+  // The same rise held at 2.7 times the release (as the M 0.875 V_F 2.0 record): not
+  // beyond a transient exchange between the modes, so not taken for saturated growth.
+  ResponseSeries low =
+      synthetic(0.1, w, 2 * M_PI / w / 400, 100.0, [](double t, double a, double w) {
+        return 0.01 * std::min(std::exp(a * t), 2.7) * (1.0 + 0.06 * std::sin(0.37 * t)) *
+               std::sin(w * t + 0.3);
+      });
+  EXPECT_FALSE(analyze_response(low).saturated);
+}
+
+// A pitch release that turns violent within its first half cycle (the
+// free-transition Isogai section at M 0.875, V_F 2.8: alpha forced to 1 deg,
+// released at h/b 0, |h/b| 0.136 at the first peak, then an irregular motion
+// of alpha +-10 deg): h/b has no rise to fit, so the growth shows in alpha
+// against the forcing: the mean rate ln(level / 1 deg) / (tau of the first
+// peak - free_from), positive, where the whole-window fit is about zero.
+TEST(ResponseAnalysis, PitchReleaseThatSaturatesWithinTheFirstHalfCycle) {
+  const double w = 1.9, dt = 0.01, t_free = 10.0, t_end = 90.0;
+  ResponseSeries r;
+  for (long long k = 0; k * dt <= t_end; ++k) {
+    const double t = k * dt, u = t - t_free, sliver = M_PI / 12.0;
+    double h = 0.0, alpha = std::sin(w * t);  // forced: 1 deg, h/b 0
+    if (u >= 0.0) {
+      h = u < sliver ? 0.004 * std::sin(12.0 * u)
+                     : -0.13 * (1.0 - std::exp(-4.0 * (u - sliver))) *
+                           (1.0 + 0.1 * std::sin(0.3 * u)) * std::sin(w * (u - sliver));
+      alpha = -80.0 * h;
+    }
+    r.tau.push_back(t);
+    r.h_over_b.push_back(h);
+    r.alpha_deg.push_back(alpha);
+  }
+  ResponseAnalysisOptions o;
+  o.free_from = t_free;
+  ResponseSummary s = analyze_response(r, o);
+  ASSERT_TRUE(s.saturated);
+  EXPECT_EQ(s.classification, "unstable_about_original");
+  ASSERT_FALSE(s.peaks.empty());
+  const double expected = std::log(80.0 * 0.13) / (s.peaks.front().tau - t_free);
+  const GrowthFit whole = fit_growth(s.peaks, s.peaks[4].tau, 0.0);
+  std::printf("rate %.4f (expected about %.4f); whole window %.6f; omega %.4f\n", s.growth_rate,
+              expected, whole.growth_rate, s.frequency_ratio);
+  EXPECT_NEAR(s.growth_rate / expected, 1.0, 0.03);
+  EXPECT_LT(std::abs(whole.growth_rate), 0.01);
+  EXPECT_NEAR(s.frequency_ratio / w, 1.0, 0.02);
+  bool said = false;
+  for (const auto& n : s.notes) said |= n.find("first half cycle") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(ResponseCsv, ErrorsNameTheProblem) {
   auto msg = [](const std::string& text) {
     try {
