@@ -234,6 +234,8 @@ void FreeTransition::add_summary(nlohmann::json& j) const {
                                   : m.envelope == tr::EnvelopeModel::DrelaGiles1987 ? "drela1987"
                                                                                     : "sturdza"},
                      {"laminar_separation", m.laminar_bubbles ? "bubble" : "transition"},
+                     {"no_laminar_solution",
+                      m.extrapolate_singular_separation ? "extrapolated" : "interval_start"},
                      {"upper", surf(st_.upper, true)},
                      {"lower", surf(st_.lower, false)},
                      {"updates", st_.updates},

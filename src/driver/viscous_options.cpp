@@ -118,6 +118,13 @@ void declare_viscous_options(Schema& s) {
            "Free transition: a laminar separation before N_crit sets transition there (the "
            "seed's direct method), or the laminar march continues through the bubble")
       .def("transition");
+  s.choice("transition.no_laminar_solution", {"interval_start", "extrapolated"},
+           "Free transition: where an interval without a laminar solution (the direct "
+           "method's Goldstein singularity) puts the separation that sets x_tr: at its start, "
+           "the last converged laminar station (steps from face to face as the pressure "
+           "changes), or inside it where C_f^2 of the last two laminar stations extrapolates "
+           "to 0 (continuous in the pressure)")
+      .def("interval_start");
   s.add("transition.relaxation", OptType::Real,
         "Free transition, steady runs: under-relaxation omega of x_tr, x_tr += omega "
         "(predicted - x_tr) at every update")
@@ -217,8 +224,9 @@ void transition_options(const Config& c, ViscousOptions& o) {
   if (!c.has("transition.mode"))
     for (const char* k :
          {"transition.ncrit", "transition.model", "transition.closure", "transition.envelope",
-          "transition.laminar_separation", "transition.relaxation", "transition.first_update",
-          "transition.xtr_initial", "transition.unsteady_relaxation", "transition.xtr_tolerance"})
+          "transition.laminar_separation", "transition.no_laminar_solution",
+          "transition.relaxation", "transition.first_update", "transition.xtr_initial",
+          "transition.unsteady_relaxation", "transition.xtr_tolerance"})
       if (c.has(k))
         throw InputError(c.origin(k) + ": key '" + k +
                          "' applies to transition.mode = \"free\" only, and transition.mode "
@@ -250,6 +258,7 @@ void transition_options(const Config& c, ViscousOptions& o) {
   }
   m.n_crit = c.real("transition.ncrit");
   m.laminar_bubbles = c.string("transition.laminar_separation") == "bubble";
+  m.extrapolate_singular_separation = c.string("transition.no_laminar_solution") == "extrapolated";
   m.viscosity = tr::ViscosityLaw::Sutherland;  // as the flow solver's laminar viscosity
   p.forced_xtr_upper = t.xtr_upper;
   p.forced_xtr_lower = t.xtr_lower;

@@ -79,6 +79,7 @@ class Marcher {
 
   bool solve_similarity(Node& out);
   bool solve_laminar(const Node& a, int k, Node& out);
+  double goldstein_weight(int k) const;
   bool solve_turbulent(const Node& a, int k, Node& out, bool& inverse);
   bool solve_transition(const Node& a, int k, const Node& guess, bool free, double& w, Node& out,
                         double& n_tr);
@@ -404,6 +405,23 @@ void Marcher::store(int k, const Node& n, Regime r, bool inverse, bool converged
   if (inverse) ++sol_.inverse_stations;
 }
 
+// Weight in (xi_{k-1}, xi_k] of the separation of an interval without a
+// laminar solution: C_f^2 of the laminar stations k-2 and k-1 extrapolated
+// linearly to 0 (Goldstein 1948: C_f ~ (xi_s - xi)^(1/2) ahead of a
+// separation), clamped to [0, 1]; 0 (the interval start) unless both stations
+// are converged laminar ones with C_f falling.
+double Marcher::goldstein_weight(int k) const {
+  if (k < 2) return 0.0;
+  const BlStation& s1 = sol_.stations[k - 2];
+  const BlStation& s2 = sol_.stations[k - 1];
+  if (s1.regime != Regime::Laminar || s2.regime != Regime::Laminar || !s1.converged ||
+      !s2.converged || !(s2.cf > 0.0) || !(s1.cf > s2.cf))
+    return 0.0;
+  const double c1 = s1.cf * s1.cf, c2 = s2.cf * s2.cf;
+  const double xs = s2.xi + c2 / (c1 - c2) * (s2.xi - s1.xi);
+  return std::clamp((xs - s2.xi) / (p_.xi[k] - s2.xi), 0.0, 1.0);
+}
+
 SideSolution Marcher::run() {
   const int n = static_cast<int>(p_.xi.size());
   sol_.stations.assign(n, BlStation{});
@@ -441,7 +459,7 @@ SideSolution Marcher::run() {
     // prescribed deceleration: the separation is put at the interval start.
     double w_sep = 2.0;
     if (!lam_ok) {
-      w_sep = 0.0;
+      w_sep = m_.extrapolate_singular_separation ? goldstein_weight(k) : 0.0;
     } else {
       const double cfb = props(lam, Regime::Laminar).cf;
       const double cfa = sol_.stations[k - 1].cf;

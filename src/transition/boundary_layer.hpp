@@ -43,6 +43,13 @@ struct BoundaryLayerModel {
   // separation bubble until N reaches N_crit, as XFOIL does (only meaningful
   // when U_e already carries the bubble's displacement, e.g. XFOIL's own).
   bool laminar_bubbles = false;
+  // An interval without a laminar solution (the direct method's Goldstein
+  // singularity): false puts the separation at the interval start (the last
+  // converged laminar station); true inside the interval, where C_f^2 of the
+  // last two laminar stations extrapolates linearly to 0 (Goldstein's
+  // C_f ~ (xi_s - xi)^(1/2) near separation), at most its end: a location that
+  // moves continuously with U_e instead of from station to station.
+  bool extrapolate_singular_separation = false;
 };
 
 // Numerical controls of the station Newton iterations.

@@ -14,6 +14,7 @@
 //   DG87      2.5904        0.6641               0.4411     |   2.2401       0.2904          0.7149
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -193,4 +194,66 @@ TEST(Similarity, SturdzaTransitionOnAFlatPlate) {
   std::printf("flat plate M 0.5, N_crit 9: Re_x,tr DG87 %.4g, Sturdza adiabatic %.4g\n",
               re * d.xi_tr, re * sa.xi_tr);
   EXPECT_GT(sa.xi_tr, 1.2 * d.xi_tr);
+}
+
+// Howarth's linearly retarded flow U_e = 1 - x/L from a flat plate's leading
+// edge: on a coarse station spacing the direct laminar march finds no solution
+// in the interval before separation (the Goldstein singularity). The default
+// rule puts the separation at that interval's start; the extrapolated one
+// where C_f^2 of the last two laminar stations falls linearly to 0, exactly
+// that algebra on the stored stations, inside the interval and nearer the
+// separation the same march converges to on fine spacings (x/L 0.1237 for
+// this closure; the exact Howarth value is 0.1199).
+TEST(Similarity, HowarthSeparationWithoutALaminarSolution) {
+  auto howarth = [](double slope, int n) {
+    tr::SideProblem p;
+    p.fs.mach = 0.0;
+    p.fs.reynolds = 1e6;
+    const double x0 = 1e-3, x1 = 0.216 * slope;
+    for (int i = 0; i < n; ++i) {
+      const double x = x0 + (x1 - x0) * i / (n - 1.0);
+      p.xi.push_back(x);
+      p.ue.push_back(1.0 - x / slope);
+    }
+    return p;
+  };
+  tr::BoundaryLayerModel m;
+  m.similarity_m = 0.0;
+  m.n_crit = 1e6;  // separation, not N_crit, ends the laminar layer
+  const double fine = tr::march_side(howarth(0.5, 640), m).xi_tr / 0.5;
+  EXPECT_NEAR(fine, 0.1237, 5e-4);
+  int singular = 0;
+  for (double slope : {8.0, 2.0, 0.5})
+    for (int n : {40, 80, 160}) {
+      const tr::SideProblem p = howarth(slope, n);
+      m.extrapolate_singular_separation = false;
+      const tr::SideSolution a = tr::march_side(p, m);
+      m.extrapolate_singular_separation = true;
+      const tr::SideSolution b = tr::march_side(p, m);
+      ASSERT_EQ(a.kind, tr::TransitionKind::LaminarSeparation);
+      ASSERT_EQ(b.kind, tr::TransitionKind::LaminarSeparation);
+      if (!a.laminar_singular) {
+        // A laminar solution everywhere up to C_f = 0: the option changes nothing.
+        EXPECT_EQ(a.xi_tr, b.xi_tr);
+        continue;
+      }
+      ++singular;
+      ASSERT_TRUE(b.laminar_singular);
+      const int k = a.transition_station;
+      ASSERT_EQ(b.transition_station, k);
+      ASSERT_GE(k, 2);
+      EXPECT_EQ(a.xi_tr, p.xi[k - 1]);  // the interval start
+      const tr::BlStation &s1 = b.stations[k - 2], &s2 = b.stations[k - 1];
+      const double c1 = s1.cf * s1.cf, c2 = s2.cf * s2.cf;
+      const double xs = s2.xi + c2 / (c1 - c2) * (s2.xi - s1.xi);
+      const double w = std::clamp((xs - p.xi[k - 1]) / (p.xi[k] - p.xi[k - 1]), 0.0, 1.0);
+      std::printf(
+          "U_e = 1 - x/%g, %d stations: x_sep/L interval start %.5f, extrapolated %.5f "
+          "(weight %.3f), fine spacing %.5f\n",
+          slope, n, a.xi_tr / slope, b.xi_tr / slope, w, fine);
+      EXPECT_NEAR(b.xi_tr, p.xi[k - 1] + w * (p.xi[k] - p.xi[k - 1]), 1e-12 * p.xi[k]);
+      EXPECT_GT(b.xi_tr, a.xi_tr);
+      EXPECT_LT(std::abs(b.xi_tr / slope - fine), std::abs(a.xi_tr / slope - fine));
+    }
+  EXPECT_GE(singular, 3);  // the case this is about occurs
 }
