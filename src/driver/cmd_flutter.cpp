@@ -206,7 +206,10 @@ json point_json(const st::FlutterPoint& p) {
           {"kind", p.onset ? "onset" : "recovery"},
           {"vf_lo", json_number(p.vf_lo)},
           {"vf_hi", json_number(p.vf_hi)},
-          {"iterations", p.iterations}};
+          {"iterations", p.iterations},
+          {"frequency_lo", json_number(p.frequency_lo)},
+          {"frequency_hi", json_number(p.frequency_hi)},
+          {"mode_change", p.mode_change}};
 }
 
 struct FlutterCliOptions {
@@ -332,6 +335,12 @@ void run_flutter(const FlutterCliOptions& o) {
           std::cout << "  (eigenvalues: " << ref_points[k].vf << ", difference "
                     << 100.0 * (p.vf - ref_points[k].vf) / ref_points[k].vf << " %)";
         std::cout << "\n";
+        if (p.mode_change)
+          std::cout << "           the bracket's samples oscillate at different frequencies ("
+                    << p.frequency_lo << " at V_F " << p.vf_lo << ", " << p.frequency_hi
+                    << " at V_F " << p.vf_hi
+                    << "): growth rates of different motions, not one mode's flutter point "
+                       "(mode_change in summary.json)\n";
       }
     }
   }

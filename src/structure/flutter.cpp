@@ -302,6 +302,10 @@ std::vector<FlutterSearchResult> find_flutter_boundary(AeroModel& model,
     p.vf_hi = b.hi.vf;
     p.vf = linear_zero(b.lo, b.hi);
     p.frequency_ratio = lerp_at(p.vf, b.lo.vf, b.lo.frequency_ratio, b.hi.vf, b.hi.frequency_ratio);
+    p.frequency_lo = b.lo.frequency_ratio, p.frequency_hi = b.hi.frequency_ratio;
+    const double f_min = std::min(p.frequency_lo, p.frequency_hi);
+    const double f_max = std::max(p.frequency_lo, p.frequency_hi);
+    p.mode_change = f_min > 0.0 && f_max > kModeChangeRatio * f_min;
     p.kappa = opt.mu > 0 ? p.frequency_ratio / (p.vf * std::sqrt(opt.mu)) : 0.0;
     res[b.mach_index].points.push_back(p);
   }

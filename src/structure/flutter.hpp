@@ -137,7 +137,18 @@ struct FlutterPoint {
   bool onset = true;                // stable below, unstable above (false: stable again above)
   double vf_lo = 0.0, vf_hi = 0.0;  // final bracket
   int iterations = 0;
+  // omega/omega_alpha of the bracket's two samples, and whether they differ by
+  // more than kModeChangeRatio: the growth rates then belong to different
+  // motions (a decaying mode below, another mode or the flow's own oscillation
+  // above), and the sign change interpolated between them is not one mode's
+  // flutter point.
+  double frequency_lo = 0.0, frequency_hi = 0.0;
+  bool mode_change = false;
 };
+// A mode's frequency varies smoothly with V_F (a few per cent between the
+// samples of a sweep, up to about 30 % across a coalescence); a factor 1.5
+// between a bracket's ends is another motion.
+inline constexpr double kModeChangeRatio = 1.5;
 
 struct FlutterSearchResult {
   double mach = 0.0;

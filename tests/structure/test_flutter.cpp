@@ -75,8 +75,53 @@ TEST(FlutterSearch, FindsEverySignChange) {
                   r == RefineMethod::Interpolate ? 0.03 : 1e-6);
       EXPECT_NEAR(res.points[k].kappa,
                   res.points[k].frequency_ratio / (res.points[k].vf * std::sqrt(60.0)), 1e-12);
+      EXPECT_FALSE(res.points[k].mode_change);  // one mode: 1 + V_F across each bracket
     }
   }
+}
+
+namespace {
+
+// A mode at omega 0.8 damped at -0.01 whatever V_F, and one at omega 2.5
+// growing as 0.1 (V_F - 1.05): below about 0.95 the first is the least
+// stable, above the second, and the sign change lies on the second's branch
+// inside the bracket where the dominance changes.
+class TwoMotionsModel : public AeroModel {
+ public:
+  std::string name() const override { return "two motions"; }
+  StabilityEvaluation evaluate(double mach, double vf) override {
+    StabilityEvaluation e;
+    e.mach = mach;
+    e.vf = vf;
+    const double gb = 0.1 * (vf - 1.05);
+    e.eigenvalues = {{-0.01, 0.8}, {-0.01, -0.8}, {gb, 2.5}, {gb, -2.5}};
+    return e;
+  }
+};
+
+}  // namespace
+
+// The bracket's ends are different motions (the case of the M 0.875
+// free-transition sweep, docs/viscous_flutter.md: a decaying mode at 0.79
+// omega_alpha below, the flow's own oscillation at 2.5 above): the point is
+// reported with both frequencies and flagged.
+TEST(FlutterSearch, FlagsABracketBetweenDifferentMotions) {
+  TwoMotionsModel model;
+  FlutterSearchOptions o;
+  o.vf_min = 0.1;
+  o.vf_max = 2.1;
+  o.n_sweep = 11;  // samples every 0.2: the bracket 0.9-1.1
+  o.refine = RefineMethod::Interpolate;
+  FlutterSearchResult res = find_flutter_points(model, 0.8, o);
+  ASSERT_EQ(res.points.size(), 1u);
+  const FlutterPoint& p = res.points.front();
+  EXPECT_NEAR(p.vf_lo, 0.9, 1e-12);
+  EXPECT_NEAR(p.vf_hi, 1.1, 1e-12);
+  EXPECT_NEAR(p.frequency_lo, 0.8, 1e-12);
+  EXPECT_NEAR(p.frequency_hi, 2.5, 1e-12);
+  EXPECT_TRUE(p.mode_change);
+  // Interpolated between -0.01 and +0.005: 1.0333, not the second mode's own 1.05.
+  EXPECT_NEAR(p.vf, 0.9 + 0.2 * 0.01 / 0.015, 1e-9);
 }
 
 namespace {
