@@ -332,10 +332,12 @@ bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, doubl
     par::broadcast(saved);
     if (!saved.empty()) {
       bool same = false;
+      std::string theirs;
       par::every_rank([&] {
         try {
           const nlohmann::json j = nlohmann::json::parse(saved);
-          same = j.value("case_crc32", "") == key;
+          theirs = j.value("case_crc32", "");
+          same = theirs == key;
           Failure f = Failure::None;
           std::string err;
           if (same) unpack(j.at("evaluation"), e, f, err);
@@ -349,6 +351,14 @@ bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, doubl
                     << "/evaluation.json" << std::endl;
         return true;
       }
+      // Never silently: the folder's run is of another resolved case (its keys,
+      // or the defaults of the build that wrote it), so this one runs again.
+      if (!quiet_ && par::root())
+        std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << dir
+                  << "/evaluation.json is of another resolved case (case_crc32 " << theirs
+                  << ", this run's " << key
+                  << ": changed keys, or the defaults of another build): running it again"
+                  << std::endl;
     }
   }
   return false;
@@ -397,10 +407,13 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   int have_ckpt = 0;
   if (resume_ && !dir.empty())
     par::root_only([&] {
-      have_ckpt = std::filesystem::exists(ckpt) && std::filesystem::exists(ckpt_key) &&
-                          read_file_bytes(ckpt_key) == key
-                      ? 1
-                      : 0;
+      if (!std::filesystem::exists(ckpt)) return;
+      have_ckpt = std::filesystem::exists(ckpt_key) && read_file_bytes(ckpt_key) == key ? 1 : 0;
+      if (!have_ckpt && !quiet_)
+        std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << ckpt
+                  << " is of another resolved case (or has no case_crc32 beside it): starting "
+                     "afresh"
+                  << std::endl;
     });
   have_ckpt = par::max(have_ckpt);
   if (!dir.empty()) par::root_only([&] { std::filesystem::create_directories(dir); });

@@ -299,6 +299,8 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
   ASSERT_EQ(
       run(kFlutter + " -o " + ref.string() + " --resume --case-set unsteady.inner_max=7", log), 0);
   EXPECT_EQ(slurp(log).find("resumed from"), std::string::npos) << slurp(log);
+  // ... and says so, per run.
+  EXPECT_NE(slurp(log).find("is of another resolved case"), std::string::npos) << slurp(log);
 }
 
 // A full disk while writing each output: exit 4 with the file and the
