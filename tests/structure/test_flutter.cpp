@@ -22,9 +22,12 @@ class CubicEigenModel : public AeroModel {
     StabilityEvaluation e;
     e.mach = mach;
     e.vf = vf;
-    double g = 0.1 * (vf - 0.5) * (vf - 1.5) * (vf - 2.5);
-    e.eigenvalues = {{g, 1.0 + vf}, {g, -1.0 - vf}, {-0.3, 0.0}};
+    e.eigenvalues = eigenvalues(vf);
     return e;
+  }
+  virtual std::vector<std::complex<double>> eigenvalues(double vf) const {
+    const double g = 0.1 * (vf - 0.5) * (vf - 1.5) * (vf - 2.5);
+    return {{g, 1.0 + vf}, {g, -1.0 - vf}, {-0.3, 0.0}};
   }
 };
 
@@ -86,16 +89,11 @@ namespace {
 // growing as 0.1 (V_F - 1.05): below about 0.95 the first is the least
 // stable, above the second, and the sign change lies on the second's branch
 // inside the bracket where the dominance changes.
-class TwoMotionsModel : public AeroModel {
+class TwoMotionsModel : public CubicEigenModel {
  public:
-  std::string name() const override { return "two motions"; }
-  StabilityEvaluation evaluate(double mach, double vf) override {
-    StabilityEvaluation e;
-    e.mach = mach;
-    e.vf = vf;
+  std::vector<std::complex<double>> eigenvalues(double vf) const override {
     const double gb = 0.1 * (vf - 1.05);
-    e.eigenvalues = {{-0.01, 0.8}, {-0.01, -0.8}, {gb, 2.5}, {gb, -2.5}};
-    return e;
+    return {{-0.01, 0.8}, {-0.01, -0.8}, {gb, 2.5}, {gb, -2.5}};
   }
 };
 
