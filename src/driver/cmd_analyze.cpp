@@ -87,9 +87,13 @@ void run_analyze(const AnalyzeOptions& o) {
 
   if (s.determined)
     std::cout << "growth rate " << s.growth_rate << " per unit tau (tau0 " << s.fit.tau0 << ", "
-              << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << "), omega/omega_alpha "
-              << s.frequency_ratio << ", " << s.classification << (s.lco ? ", LCO" : "")
-              << (s.saturated ? ", saturated" : "") << "\n";
+              << s.fit.n_peaks << " peaks, R^2 " << s.fit.r_squared << ", ln scatter "
+              << s.fit.ln_scatter << "), omega/omega_alpha " << s.frequency_ratio << ", "
+              << s.classification << (s.lco ? ", LCO" : "") << (s.saturated ? ", saturated" : "")
+              << (s.irregular ? ", irregular" : "") << "\n";
+  if (s.irregular)
+    std::cout << "  irregular peaks: BDF2's error at dtau " << s.dtau << " not removed ("
+              << s.steps_per_period << " steps per period)\n";
   if (std::isfinite(s.growth_rate_dt0))
     std::cout << "  with BDF2's error at dtau " << s.dtau << " removed: growth rate "
               << s.growth_rate_dt0 << ", omega/omega_alpha " << s.frequency_ratio_dt0 << " ("

@@ -60,7 +60,7 @@ void put_number(std::ostream& os, double v) {
 
 std::string sweep_class_header() {
   return ",class,new_equilibrium,mean_h_over_b,mean_alpha_deg,mean_cl,mean_cm,lco,lco_h_over_b,"
-         "lco_alpha_deg,saturated,steps,unconverged_steps";
+         "lco_alpha_deg,saturated,steps,unconverged_steps,irregular";
 }
 
 void write_sweep_class_columns(std::ostream& os, const st::StabilitySample& s) {
@@ -74,7 +74,8 @@ void write_sweep_class_columns(std::ostream& os, const st::StabilitySample& s) {
     os << ",";
     put_number(os, v);
   }
-  os << "," << (s.saturated ? 1 : 0) << "," << s.steps << "," << s.unconverged_steps;
+  os << "," << (s.saturated ? 1 : 0) << "," << s.steps << "," << s.unconverged_steps << ","
+     << (s.irregular ? 1 : 0);
 }
 
 std::vector<ClassChange> class_changes(const st::FlutterSearchResult& r) {

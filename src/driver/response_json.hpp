@@ -38,10 +38,12 @@ inline void add_response_summary(nlohmann::json& j, const structure::ResponseSum
   j["lco_alpha_deg"] = json_number(s.lco_alpha_deg);
   j["time_to_lco"] = json_number(s.time_to_lco);
   j["saturated"] = s.saturated;
+  j["irregular"] = s.irregular;
   j["tau0"] = json_number(s.fit.tau0);
   j["h0"] = json_number(s.fit.h0);
   j["fit_prefactor"] = json_number(s.fit.prefactor);
   j["r_squared"] = json_number(s.fit.r_squared);
+  j["ln_scatter"] = json_number(s.fit.ln_scatter);
   j["n_peaks"] = s.fit.n_peaks;
   j["notes"] = s.notes;
 }

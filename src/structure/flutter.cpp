@@ -91,6 +91,7 @@ StabilitySample assess_stability(const StabilityEvaluation& e, double mu,
     // linear response at a flutter point (motion_class), whose envelope also holds.
     s.lco = s.motion_class.rfind("lco", 0) == 0;
     s.saturated = r.saturated;
+    s.irregular = r.irregular;
     s.mean_h_over_b = r.mean_h_over_b;
     s.mean_alpha_deg = r.mean_alpha_deg;
     s.mean_cl = r.mean_cl;

@@ -93,6 +93,9 @@ struct StabilitySample {
   // LCO amplitudes (half peak-to-peak) only where the class is lco_*.
   std::string motion_class = "undetermined";
   bool new_equilibrium = false, lco = false, saturated = false;
+  // The peaks are no one mode's envelope (ResponseSummary::irregular): the
+  // growth rate is the raw fit's even with bdf2_correction.
+  bool irregular = false;
   double mean_h_over_b = std::numeric_limits<double>::quiet_NaN();
   double mean_alpha_deg = std::numeric_limits<double>::quiet_NaN();
   double mean_cl = std::numeric_limits<double>::quiet_NaN();

@@ -218,6 +218,7 @@ GrowthFit fit_growth(const std::vector<Peak>& peaks, double tau0, double h0, dou
   f.growth_rate = a;
   f.prefactor = std::exp(c) / f.h0;
   f.r_squared = ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
+  f.ln_scatter = std::sqrt(ss_res / m);
   return f;
 }
 
@@ -585,6 +586,16 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     s.notes.push_back(b);
   }
   s.growth_rate = s.fit.growth_rate;
+  s.irregular = s.determined && s.fit.ln_scatter > opt.irregular_scatter;
+  if (s.irregular) {
+    char b[300];
+    std::snprintf(b, sizeof b,
+                  "the %d peaks scatter by %.3g (rms of ln) about the fitted exponential: not the "
+                  "envelope of one free oscillation (forced by the flow's own unsteadiness?), so "
+                  "BDF2's step error is not removed",
+                  s.fit.n_peaks, s.fit.ln_scatter);
+    s.notes.push_back(b);
+  }
   if (s.determined) {
     // The frequency of the phase the growth rate describes (all peaks from tau0 unless
     // the motion saturated).
@@ -611,7 +622,7 @@ ResponseSummary analyze_response(const ResponseSeries& r, const ResponseAnalysis
     if (s.frequency_ratio * s.dtau < 2.2) {
       const double omega = bdf2_true_frequency(s.frequency_ratio, s.dtau);
       s.bdf2_damping = bdf2_image(omega, s.dtau).growth_rate;
-      if (s.fit.ok) {
+      if (s.fit.ok && !s.irregular) {
         const Bdf2Image c = bdf2_preimage(s.growth_rate, s.frequency_ratio, s.dtau);
         s.growth_rate_dt0 = c.growth_rate;
         s.frequency_ratio_dt0 = c.frequency;

@@ -38,6 +38,9 @@ struct GrowthFit {
   double h0 = std::numeric_limits<double>::quiet_NaN();
   double prefactor = std::numeric_limits<double>::quiet_NaN();  // C
   double r_squared = std::numeric_limits<double>::quiet_NaN();
+  // rms of ln|peak| about the fitted line: how far the peaks are from one
+  // exponential envelope (R^2 does not say: a clean neutral oscillation has R^2 ~ 0).
+  double ln_scatter = std::numeric_limits<double>::quiet_NaN();
   double tau_end = std::numeric_limits<double>::infinity();
   int n_peaks = 0;
 };
@@ -63,7 +66,12 @@ struct ResponseAnalysisOptions {
   double vf = std::numeric_limits<double>::quiet_NaN();  // for kappa (3.1)
   double mu = 60.0;
   double lco_tolerance = 0.02;  // relative spread of the last peaks that counts as a limit cycle
-  bool modal = true;            // matrix pencil on eta1, eta2
+  // GrowthFit::ln_scatter above which the peaks are not one free mode's envelope
+  // (ResponseSummary::irregular): a factor 1.42 rms. Clean free responses of the
+  // viscous Isogai runs scatter by at most 0.11, the flow-forced ones by 0.73-1.26
+  // (docs/structure.md, section 6).
+  double irregular_scatter = 0.35;
+  bool modal = true;  // matrix pencil on eta1, eta2
   MatrixPencilOptions pencil;
 };
 
@@ -84,6 +92,12 @@ struct ResponseSummary {
   // (bdf2_preimage): the dtau -> 0 values of a linear response, NaN without a fit.
   double growth_rate_dt0 = std::numeric_limits<double>::quiet_NaN();
   double frequency_ratio_dt0 = std::numeric_limits<double>::quiet_NaN();
+  // The fitted peaks scatter about their exponential by more than
+  // opt.irregular_scatter: not the envelope of one free oscillation (a motion
+  // driven by the flow's own unsteadiness, several modes). Its BDF2 correction
+  // is not made (the preimage maps one free mode's step error): growth_rate_dt0
+  // and frequency_ratio_dt0 stay NaN, and a note says so.
+  bool irregular = false;
   // Stability needs the growth-rate fit (fit.ok: 3 peaks of |h/b| from tau0).
   // Without it (a zero, constant or too short record) the response is
   // undetermined: determined false, classification "undetermined", stable

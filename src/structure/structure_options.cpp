@@ -281,7 +281,8 @@ void declare_flutter_options(Schema& s) {
   s.add("flutter.bdf2_correction", OptType::Bool,
         "decide by each time-domain response's growth rate and frequency with BDF2's error at "
         "its step removed (the fitted per-step factor z mapped back by s = (3 - 4/z + 1/z^2) / "
-        "(2 dtau), exact for a linear response; sweep.csv growth_rate_dt0)")
+        "(2 dtau), exact for a linear response; sweep.csv growth_rate_dt0); not for an irregular "
+        "record, whose peaks are no one mode's envelope (sweep.csv irregular)")
       .def(false);
   s.add("flutter.tau0", OptType::Real,
         "start of the growth fit (absolute tau); unset: automatic (skip_cycles after the release)")

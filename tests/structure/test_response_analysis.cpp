@@ -462,6 +462,84 @@ TEST(ResponseAnalysis, PitchReleaseThatSaturatesWithinTheFirstHalfCycle) {
   EXPECT_TRUE(said);
 }
 
+// A free mode that decays below a motion driven by the flow's own unsteadiness
+// (the M 0.875 free-transition records: the shock-foot transition point jumping at
+// 2.4-3.3 omega_alpha): narrow-band noise there, 12 tones of random phase and
+// amplitude, marched at the records' step (about 17 steps per period of the noise).
+// Its peaks scatter about any exponential (Rayleigh-like envelope), and BDF2's
+// step-error correction, which maps one free mode's per-step factor, would turn the
+// fit's small decay into growth: the analysis flags the record irregular and keeps
+// the raw rate. The same mode without the noise, and a clean neutral oscillation
+// (R^2 ~ 0 with a flat envelope), are regular and corrected.
+TEST(ResponseAnalysis, FlowForcedMotionIsIrregularAndNotStepCorrected) {
+  const double dt = 0.137616422069, t_free = 26.42, t_end = 105.7;
+  Noise noise;
+  std::vector<double> wn, an, ph;
+  for (int k = 0; k < 12; ++k) {
+    wn.push_back(2.4 + 0.9 * noise.uniform());
+    an.push_back(0.0008 * (0.5 + noise.uniform()));
+    ph.push_back(2.0 * M_PI * noise.uniform());
+  }
+  auto record = [&](double a, double amp_noise) {
+    ResponseSeries r;
+    for (long long k = 0; k * dt <= t_end; ++k) {
+      const double t = k * dt, u = t - t_free;
+      double h = 0.0, alpha = std::sin(0.8 * t);  // forced pitch, h/b 0
+      if (u >= 0.0) {
+        h = 0.01 * std::exp(a * u) * std::sin(0.8 * u);
+        for (size_t j = 0; j < wn.size(); ++j) h += amp_noise * an[j] * std::sin(wn[j] * t + ph[j]);
+        alpha = -40.0 * h;
+      }
+      r.tau.push_back(t);
+      r.h_over_b.push_back(h);
+      r.alpha_deg.push_back(alpha);
+    }
+    return r;
+  };
+  ResponseAnalysisOptions o;
+  o.free_from = t_free;
+  o.modal = false;
+  const ResponseSummary forced = analyze_response(record(-0.06, 1.0), o);
+  const ResponseSummary clean = analyze_response(record(-0.06, 0.0), o);
+  const ResponseSummary neutral = analyze_response(record(0.0, 0.0), o);
+  std::printf(
+      "forced: rate %+.5f, R^2 %.3f, ln scatter %.3f, omega %.3f (%.1f steps per period)\n"
+      "clean: rate %+.6f -> %+.6f, ln scatter %.2e; neutral: R^2 %.3f, ln scatter %.2e\n",
+      forced.growth_rate, forced.fit.r_squared, forced.fit.ln_scatter, forced.frequency_ratio,
+      forced.steps_per_period, clean.growth_rate, clean.growth_rate_dt0, clean.fit.ln_scatter,
+      neutral.fit.r_squared, neutral.fit.ln_scatter);
+  ASSERT_TRUE(forced.determined);
+  EXPECT_GT(forced.frequency_ratio, 2.0);  // the fit follows the noise, not the mode
+  EXPECT_GT(forced.fit.ln_scatter, o.irregular_scatter);
+  EXPECT_TRUE(forced.irregular);
+  EXPECT_TRUE(std::isnan(forced.growth_rate_dt0));
+  EXPECT_TRUE(std::isfinite(forced.bdf2_damping));  // the step's damping is still reported
+  bool said = false;
+  for (const auto& n : forced.notes) said |= n.find("not removed") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const ResponseSummary* c : {&clean, &neutral}) {
+    EXPECT_FALSE(c->irregular);
+    EXPECT_LT(c->fit.ln_scatter, 1e-3);  // the quartic refinement's error only
+    EXPECT_TRUE(std::isfinite(c->growth_rate_dt0));
+  }
+  EXPECT_LT(neutral.fit.r_squared, 0.5);  // why R^2 is not the test
+
+  // The search's sample keeps the raw rate of an irregular record even with the
+  // correction asked for, and says so in sweep.csv's irregular column.
+  StabilityEvaluation e;
+  e.has_response = true;
+  e.free_from = t_free;
+  e.vf = 1.0;
+  e.response = record(-0.06, 1.0);
+  const StabilitySample s = assess_stability(e, 60.0, o, true);
+  EXPECT_TRUE(s.irregular);
+  EXPECT_EQ(s.growth_rate, forced.growth_rate);
+  e.response = record(-0.06, 0.0);
+  const StabilitySample sc = assess_stability(e, 60.0, o, true);
+  EXPECT_FALSE(sc.irregular);
+  EXPECT_EQ(sc.growth_rate, clean.growth_rate_dt0);
+}
+
 TEST(ResponseCsv, ErrorsNameTheProblem) {
   auto msg = [](const std::string& text) {
     try {
