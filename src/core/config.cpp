@@ -589,4 +589,36 @@ std::string Config::dump() const {
   return os.str();
 }
 
+std::map<std::string, std::string> dump_entries(const std::string& dump_text) {
+  std::map<std::string, std::string> out;
+  std::istringstream is(dump_text);
+  std::string line, section;
+  while (std::getline(is, line)) {
+    if (line.empty()) continue;
+    if (line.front() == '[' && line.back() == ']') {
+      section = line.substr(1, line.size() - 2);
+      continue;
+    }
+    const size_t eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    out[section + "." + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return out;
+}
+
+ResolvedCaseDiff diff_resolved_cases(const std::string& old_dump, const Config& now) {
+  const auto before = dump_entries(old_dump), after = dump_entries(now.dump());
+  ResolvedCaseDiff d;
+  for (const auto& [key, v] : before) {
+    auto it = after.find(key);
+    if (it == after.end())
+      d.removed.push_back(key);
+    else if (it->second != v)
+      d.changed.push_back(key + " (" + v + " -> " + it->second + ")");
+  }
+  for (const auto& [key, v] : after)
+    if (!before.count(key)) (now.has(key) ? d.added_given : d.added_default).push_back(key);
+  return d;
+}
+
 }  // namespace osprey

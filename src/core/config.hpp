@@ -165,4 +165,23 @@ class Config {
   std::map<std::string, std::string> origin_;
 };
 
+// How a run's resolved case (Config::dump text, kept with its results) differs
+// from the case a command resolves now: keys whose values differ (old, new),
+// keys the old text has and this build does not, and keys only this build has,
+// split by whether they stand at their defaults (the options a newer build
+// added: an earlier build behaved as their defaults do, the rule every new key
+// follows) or were given.
+struct ResolvedCaseDiff {
+  std::vector<std::string> changed;  // "key (old -> new)"
+  std::vector<std::string> removed, added_default, added_given;
+  // The old run is this case's, written by an earlier build: nothing differs
+  // but options added since, at their defaults.
+  bool same_but_added_defaults() const {
+    return changed.empty() && removed.empty() && added_given.empty();
+  }
+};
+// The "section.key" -> value text entries of a Config::dump text.
+std::map<std::string, std::string> dump_entries(const std::string& dump_text);
+ResolvedCaseDiff diff_resolved_cases(const std::string& old_dump, const Config& now);
+
 }  // namespace osprey

@@ -319,8 +319,8 @@ CfdAeroModel::RunSetup CfdAeroModel::run_setup(double mach, double vf, double dt
   return r;
 }
 
-bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, double mach, double vf,
-                           st::StabilityEvaluation& e) const {
+bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, const Config& cfg,
+                           double mach, double vf, st::StabilityEvaluation& e) const {
   if (!resume_ || dir.empty()) return false;
   {
     // The group's rank 0 reads; every rank of the group gets the same answer.
@@ -333,11 +333,18 @@ bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, doubl
     if (!saved.empty()) {
       bool same = false;
       std::string theirs;
+      ResolvedCaseDiff diff;
+      bool have_case = false;
       par::every_rank([&] {
         try {
           const nlohmann::json j = nlohmann::json::parse(saved);
           theirs = j.value("case_crc32", "");
           same = theirs == key;
+          if (!same && j.contains("case")) {
+            have_case = true;
+            diff = diff_resolved_cases(j.at("case").get<std::string>(), cfg);
+            same = diff.same_but_added_defaults();
+          }
           Failure f = Failure::None;
           std::string err;
           if (same) unpack(j.at("evaluation"), e, f, err);
@@ -345,26 +352,46 @@ bool CfdAeroModel::resumed(const std::string& dir, const std::string& key, doubl
           throw IoError(dir + "/evaluation.json: damaged (" + std::string(x.what()) + ")");
         }
       });
+      auto list = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (size_t i = 0; i < v.size() && i < 6; ++i) s += (i ? ", " : "") + v[i];
+        if (v.size() > 6) s += ", ... (" + std::to_string(v.size()) + ")";
+        return s;
+      };
       if (same) {
-        if (!quiet_ && par::root())
+        if (!quiet_ && par::root()) {
           std::cout << "  cfd run M " << mach << " V_F " << vf << ": resumed from " << dir
-                    << "/evaluation.json" << std::endl;
+                    << "/evaluation.json";
+          if (theirs != key)
+            std::cout << " (written by a build without " << list(diff.added_default)
+                      << ", at their defaults here)";
+          std::cout << std::endl;
+        }
         return true;
       }
       // Never silently: the folder's run is of another resolved case (its keys,
       // or the defaults of the build that wrote it), so this one runs again.
-      if (!quiet_ && par::root())
+      if (!quiet_ && par::root()) {
         std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << dir
                   << "/evaluation.json is of another resolved case (case_crc32 " << theirs
-                  << ", this run's " << key
-                  << ": changed keys, or the defaults of another build): running it again"
-                  << std::endl;
+                  << ", this run's " << key;
+        if (!have_case)
+          std::cout << ": changed keys, or the defaults of another build";
+        else {
+          if (!diff.changed.empty()) std::cout << "; changed: " << list(diff.changed);
+          if (!diff.removed.empty()) std::cout << "; not in this build: " << list(diff.removed);
+          if (!diff.added_given.empty())
+            std::cout << "; given here, unknown to the build that wrote it: "
+                      << list(diff.added_given);
+        }
+        std::cout << "): running it again" << std::endl;
+      }
     }
   }
   return false;
 }
 
-void CfdAeroModel::write_run(const std::string& dir, const std::string& key,
+void CfdAeroModel::write_run(const std::string& dir, const std::string& key, const Config& cfg,
                              const st::StabilityEvaluation& e, const std::string& response_csv,
                              const std::string& steps_csv) const {
   if (dir.empty()) return;
@@ -373,7 +400,10 @@ void CfdAeroModel::write_run(const std::string& dir, const std::string& key,
     std::filesystem::create_directories(dir);
     write_file_atomic(dir + "/response.csv", response_csv);
     write_file_atomic(dir + "/steps.csv", steps_csv);
-    const nlohmann::json j{{"case_crc32", key}, {"evaluation", pack(0, e, Failure::None, "")}};
+    // The resolved case itself too, so that a later build can tell options it
+    // added (at their defaults) from a changed case.
+    const nlohmann::json j{
+        {"case_crc32", key}, {"case", cfg.dump()}, {"evaluation", pack(0, e, Failure::None, "")}};
     write_file_atomic(dir + "/evaluation.json", j.dump(1) + "\n");
     // The evaluation supersedes the run's checkpoint.
     std::error_code ec;
@@ -393,7 +423,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   const std::string key = hex32(crc32(cfg.dump()));
   {
     st::StabilityEvaluation e;
-    if (resumed(dir, key, mach, vf, e)) return e;
+    if (resumed(dir, key, cfg, mach, vf, e)) return e;
   }
   const st::TypicalSection section(st::section_from_config(cfg));
   const st::MotionSpec motion = st::motion_from_config(cfg);
@@ -463,7 +493,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   e.steps = run.steps_done();
   e.unconverged_steps = run.unconverged_steps();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run(dir, key, e, run.response_csv(), run.steps_csv());
+  write_run(dir, key, cfg, e, run.response_csv(), run.steps_csv());
   if (!quiet_ && par::root()) {
     const st::ResponseSummary a = run.analyze();
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
@@ -492,7 +522,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
     cfgs.push_back(case_config(p.mach, p.vf, p.dtau));
     dirs.push_back(out_dir_.empty() ? "" : run_dir(p.mach, p.vf, p.dtau));
     keys.push_back(hex32(crc32(cfgs.back().dump())));
-    if (!resumed(dirs[k], keys[k], p.mach, p.vf, out[k])) todo.push_back(k);
+    if (!resumed(dirs[k], keys[k], cfgs[k], p.mach, p.vf, out[k])) todo.push_back(k);
   }
   if (todo.empty()) return out;
   if (todo.size() == 1) {  // no batch of one: the run on its own
@@ -534,7 +564,7 @@ std::vector<st::StabilityEvaluation> CfdAeroModel::evaluate_batch(
     e.free_from = run.free_from(c);
     e.steps = run.steps_done(c);
     e.unconverged_steps = run.unconverged_steps(c);
-    write_run(dirs[k], keys[k], e, st::response_csv_text(e.response), run.steps_csv(c));
+    write_run(dirs[k], keys[k], cfgs[k], e, st::response_csv_text(e.response), run.steps_csv(c));
     if (!quiet_ && par::root()) {
       const st::ResponseSummary a = run.analyze(c);
       std::cout << "  cfd run M " << e.mach << " V_F " << e.vf << ": growth rate " << a.growth_rate

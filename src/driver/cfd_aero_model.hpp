@@ -98,11 +98,14 @@ class CfdAeroModel : public structure::AeroModel {
   std::vector<structure::StabilityEvaluation> evaluate_batch(
       const std::vector<structure::MachVf>& points, std::vector<char>& failed);
   // A finished evaluation of a stopped search in `dir` (resume), if any.
-  bool resumed(const std::string& dir, const std::string& key, double mach, double vf,
-               structure::StabilityEvaluation& e) const;
+  // Taken when its case_crc32 is `key`, or when its resolved case (the "case"
+  // text kept since December 2026) differs from cfg's only by options added
+  // since, at their defaults (diff_resolved_cases); said either way.
+  bool resumed(const std::string& dir, const std::string& key, const Config& cfg, double mach,
+               double vf, structure::StabilityEvaluation& e) const;
   // response.csv (its text: with free transition x_tr per sample, as `osprey
   // run` writes it), steps.csv and evaluation.json of a finished run in `dir`.
-  void write_run(const std::string& dir, const std::string& key,
+  void write_run(const std::string& dir, const std::string& key, const Config& cfg,
                  const structure::StabilityEvaluation& e, const std::string& response_csv,
                  const std::string& steps_csv) const;
   int batch_ = 1;

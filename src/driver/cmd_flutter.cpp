@@ -721,7 +721,9 @@ void add_flutter_boundary_command(CLI::App& app, CommandResult& result) {
       "(section.key=value, repeatable; Mach, V_F and [structure] come from the search)");
   cmd->add_flag("--resume", o->resume,
                 "aero = cfd: continue a stopped search in the same -o folder (finished runs are "
-                "taken from runs/, a stopped run continues from its checkpoint)");
+                "taken from runs/, a stopped run continues from its checkpoint; a run of another "
+                "resolved case runs again, one of an earlier build whose case lacks only options "
+                "at their defaults here is taken)");
   cmd->add_option("-g,--group-size", o->group_size,
                   "MPI ranks per coupled run (default: flutter.group_size)")
       ->check(CLI::PositiveNumber);

@@ -293,6 +293,38 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
     for (const char* f : {"sweep.csv", "boundary.csv"})
       EXPECT_EQ(slurp(cut / f), slurp(ref / f)) << f;
   }
+  // Runs of an earlier build (one option fewer in their resolved case, so another
+  // case_crc32) are taken when that option stands at its default here.
+  {
+    const fs::path old = scratch("flutter_old_build");
+    fs::remove_all(old);
+    fs::copy(ref, old, fs::copy_options::recursive);
+    int edited = 0;
+    for (const auto& d : fs::directory_iterator(old / "runs")) {
+      const fs::path f = d.path() / "evaluation.json";
+      if (!fs::exists(f)) continue;
+      nlohmann::json j = nlohmann::json::parse(slurp(f));
+      std::string text = j.at("case").get<std::string>();
+      const std::string line = "no_laminar_solution = \"interval_start\"\n";
+      const size_t at = text.find(line);
+      ASSERT_NE(at, std::string::npos) << text;
+      j["case"] = text.erase(at, line.size());
+      j["case_crc32"] = "00000000";
+      std::ofstream(f) << j.dump(1) << "\n";
+      ++edited;
+    }
+    ASSERT_GE(edited, 2);
+    const fs::path olog = old.string() + ".log";
+    ASSERT_EQ(run(kFlutter + " -o " + old.string() + " --resume", olog), 0) << slurp(olog);
+    const std::string text = slurp(olog);
+    EXPECT_NE(text.find("(written by a build without transition.no_laminar_solution, at their "
+                        "defaults here)"),
+              std::string::npos)
+        << text;
+    EXPECT_EQ(text.find("running it again"), std::string::npos) << text;
+    for (const char* f : {"sweep.csv", "boundary.csv"})
+      EXPECT_EQ(slurp(old / f), slurp(ref / f)) << f;
+  }
   // A folder of another set-up is never taken for this one's: a resume with a
   // changed case runs everything again.
   const fs::path log = ref.string() + ".other.log";
@@ -301,6 +333,8 @@ TEST(FaultInjection, FlutterBoundaryResumesToTheUninterruptedBoundary) {
   EXPECT_EQ(slurp(log).find("resumed from"), std::string::npos) << slurp(log);
   // ... and says so, per run.
   EXPECT_NE(slurp(log).find("is of another resolved case"), std::string::npos) << slurp(log);
+  // ... naming what differs.
+  EXPECT_NE(slurp(log).find("changed: unsteady.inner_max ("), std::string::npos) << slurp(log);
 }
 
 // A full disk while writing each output: exit 4 with the file and the

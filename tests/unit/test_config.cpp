@@ -217,6 +217,42 @@ TEST(Config, RunRecordReadsBackToTheSameValues) {
   EXPECT_NE(s.markdown("o").find("`0.666666666667`"), std::string::npos);
 }
 
+// A run record read by a later build (flutter-boundary --resume): only the
+// options that build added, at their defaults, may differ; a changed value, a
+// key the later build lacks or a new key given explicitly makes it another case.
+TEST(Config, ResolvedCaseDiffTellsAddedDefaultsFromChanges) {
+  const Schema old_schema = schema();
+  Schema new_schema = schema();
+  new_schema.add("run.new_key", OptType::Int, "added later").def(3);
+  const std::string text = "[flow]\nmach = 0.8\n";
+  const std::string record = Config::parse(old_schema, text, "case.toml").dump();
+
+  const ResolvedCaseDiff later = diff_resolved_cases(record, Config::parse(new_schema, text, "c"));
+  EXPECT_TRUE(later.same_but_added_defaults());
+  EXPECT_EQ(later.added_default, std::vector<std::string>{"run.new_key"});
+  EXPECT_TRUE(diff_resolved_cases(record, Config::parse(old_schema, text, "c")).changed.empty());
+
+  const ResolvedCaseDiff given =
+      diff_resolved_cases(record, Config::parse(new_schema, text, "c", {"run.new_key=3"}));
+  EXPECT_FALSE(given.same_but_added_defaults());
+  EXPECT_EQ(given.added_given, std::vector<std::string>{"run.new_key"});
+
+  const ResolvedCaseDiff changed = diff_resolved_cases(
+      record, Config::parse(new_schema, "[flow]\nmach = 0.85\n", "c", {"output.tags=[\"a b\"]"}));
+  EXPECT_FALSE(changed.same_but_added_defaults());
+  ASSERT_EQ(changed.changed.size(), 2u);
+  EXPECT_EQ(changed.changed[0], "flow.mach (0.8 -> 0.85)");
+  EXPECT_EQ(changed.changed[1], "output.tags ([] -> [\"a b\"])");
+
+  const std::string newer = Config::parse(new_schema, text, "c").dump();
+  const ResolvedCaseDiff removed = diff_resolved_cases(newer, Config::parse(old_schema, text, "c"));
+  EXPECT_FALSE(removed.same_but_added_defaults());
+  EXPECT_EQ(removed.removed, std::vector<std::string>{"run.new_key"});
+  // Every key of the record is read back, sections included.
+  EXPECT_EQ(dump_entries(newer).at("flow.mach"), "0.8");
+  EXPECT_EQ(dump_entries(newer).size(), dump_entries(record).size() + 1);
+}
+
 // A bare --set word is taken as a string; TOML text is UTF-8, so one that is
 // not would make a run record that does not read back.
 TEST(Config, BareOverrideWordsMustBeUtf8) {
