@@ -531,6 +531,11 @@ std::string StateFault::describe() const {
     m << " cells i " << i0 << "-" << i1 - 1 << ", j " << j0 << "-" << j1 - 1
       << " (one cell of level " << level << ")";
   m << ": density " << rho << ", pressure " << p;
+  // The cell named is the first in (block, j, i) order, not where the fault
+  // began when many are flagged at once.
+  if (cells > 1)
+    m << " (the first in block, j, i order of " << cells << " such cells of the level's "
+      << level_cells << ")";
   return m.str();
 }
 
@@ -559,6 +564,8 @@ StateFault FlowSolver::locate(int l, const BadCell& b) const {
   f.i0 = static_cast<int>(par::sum(mine ? static_cast<double>(gi) : 0.0));
   f.j0 = static_cast<int>(par::sum(mine ? static_cast<double>(gj) : 0.0));
   f.rho = par::sum(mine ? b.rho : 0.0);
+  f.cells = static_cast<long>(par::sum(static_cast<double>(b.count)));
+  f.level_cells = static_cast<long>(par::sum(static_cast<double>(b.cells)));
   f.p = par::sum(mine ? b.p : 0.0);
   f.i1 = f.i0 + span, f.j1 = f.j0 + span;
   return f;

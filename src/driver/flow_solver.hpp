@@ -93,7 +93,8 @@ struct StateFault {
   int level = 0;
   int block = -1, i0 = 0, i1 = 0, j0 = 0, j1 = 0;
   Real rho = 0, p = 0;
-  std::string phase;  // the step of the cycle that produced it (diagnose_cycle)
+  long cells = 0, level_cells = 0;  // non-physical cells of the level, and all its cells
+  std::string phase;                // the step of the cycle that produced it (diagnose_cycle)
   std::string describe() const;
 };
 

@@ -64,6 +64,16 @@ BadCell first_flagged(const Geometry& g, const FlowFields& f, const Gas& gas, co
       Kokkos::Min<long>(first));
   BadCell bc;
   const bool here = first != Kokkos::reduction_identity<long>::min();
+  // How many are flagged (one first cell may be one of thousands: the
+  // report then says that the level broke as a whole; only on the fault path).
+  if (here)
+    Kokkos::parallel_reduce(
+        "count_flagged", box_policy(0, 0, 0, g.ext.nb, njm, nim),
+        KOKKOS_LAMBDA(int b, int j, int i, long& n) {
+          if (i < ni(b) && j < nj(b) && flag(b, j, i)) ++n;
+        },
+        bc.count);
+  for (int b = 0; b < g.ext.nb; ++b) bc.cells += static_cast<long>(g.ext.ni_h(b)) * g.ext.nj_h(b);
   if (g.halo && par::max(here ? 1.0 : 0.0) > 0.0 && !here) {
     bc.found = true;  // on another rank (which reports the cell)
     return bc;

@@ -35,6 +35,7 @@ struct BadCell {
   bool found = false;
   int block = -1, j = -1, i = -1;
   Real rho = 0, p = 0;
+  long count = 0, cells = 0;  // flagged cells of this rank's part of the level, all its cells
 };
 BadCell find_bad_cell(const Geometry& g, const FlowFields& f, const Gas& gas);
 // First interior cell whose residual f.res is not finite (rho and p: its state).
