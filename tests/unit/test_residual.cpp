@@ -202,3 +202,33 @@ TEST(Boundary, FarFieldKeepsFreeStreamAndConnectionsCopyDonors) {
     EXPECT_NEAR(w2(0, 3, 7, i), c.rE, 1e-14);
   }
 }
+
+// The fault locator names the first non-physical cell in (block, j, i) order
+// and counts all of them: one cell of thousands says the level broke as a
+// whole, not that the fault began there.
+TEST(Reductions, BadCellIsTheFirstInOrderAndAllAreCounted) {
+  osprey::testing::BoxSpec s;
+  s.ni = 12;
+  s.nj = 8;
+  FlowCase t(osprey::testing::make_box(s));
+  const Cons c = t.gas.cons(t.bp.far.fs.prim());
+  const double nan = std::nan("");
+  // Negative density at (i 9, j 5), NaN momentum at (2, 6), negative pressure
+  // at (7, 1) (the first in order), a NaN in a ghost (-1, 0) (not counted).
+  osprey::testing::set_field4(t.f.w, NVAR, [&](int, int v, int j, int i) {
+    const Real w[4] = {c.r, c.ru, c.rv, c.rE};
+    if (i == 9 && j == 5 && v == 0) return -w[0];
+    if (i == 2 && j == 6 && v == 1) return nan;
+    if (i == 7 && j == 1 && v == 3) return 0.1 * w[3];
+    if (i == -1 && j == 0) return nan;
+    return w[v];
+  });
+  const BadCell b = find_bad_cell(t.g, t.f, t.gas);
+  ASSERT_TRUE(b.found);
+  EXPECT_EQ(b.block, 0);
+  EXPECT_EQ(b.j, 1);
+  EXPECT_EQ(b.i, 7);
+  EXPECT_LT(b.p, 0.0);
+  EXPECT_EQ(b.count, 3);
+  EXPECT_EQ(b.cells, 12 * 8);
+}
