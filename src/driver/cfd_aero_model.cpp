@@ -1,5 +1,6 @@
 #include "driver/cfd_aero_model.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -260,7 +261,25 @@ st::StabilityEvaluation CfdAeroModel::evaluate(double mach, double vf) {
 }
 
 void CfdAeroModel::check_case(double mach) const {
-  (void)case_config(mach, 1.0, 0.0);
+  const Config cfg = case_config(mach, 1.0, 0.0);
+  // A record that ends before the release does holds no free response to
+  // analyse: refuse it here, not after every run of the search. The release
+  // and the record are periods of in-vacuo modes: the same for every V_F.
+  const st::MotionSpec motion = st::motion_from_config(cfg);
+  if (motion.kind != st::MotionKind::Release) return;
+  const st::TypicalSection section(st::section_from_config(cfg));
+  const RunTiming t = unsteady_timing(section, motion, unsteady_settings(cfg));
+  const double end = t.dtau * static_cast<double>(t.total_steps);
+  const double free = st::free_response_start(section, motion);
+  if (!(free < end)) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "key 'unsteady.periods' (flutter.periods) %g: each coupled run ends at tau "
+                  "%.4g, before its free response starts at tau %.4g (motion.release_periods "
+                  "%g): give more periods than the release has",
+                  cfg.real("unsteady.periods"), end, free, motion.release.periods);
+    throw InputError(msg);
+  }
 }
 
 Config CfdAeroModel::case_config(double mach, double vf, double dtau) const {
@@ -462,10 +481,19 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     par::root_only([&] { write_file_atomic(ckpt_key, key); });
   };
   const bool decomposed = solver.decomposition() != nullptr;
+  // A viscous coupled run takes 10-40 minutes: a line every tenth of the steps
+  // shows in a log that it progresses and how its inner iterations converge.
+  const long tenth = std::max(1L, run.total_steps() / 10);
   st::StabilityEvaluation e;
   try {
     while (!run.done()) {
       const StepReport r = run.step();
+      if (!quiet_ && par::root() && r.step % tenth == 0)
+        std::cout << "  cfd run M " << mach << " V_F " << vf << ": step " << r.step << " / "
+                  << run.total_steps() << ", " << run.total_cycles() << " inner cycles, "
+                  << run.unconverged_steps() << " steps unconverged, "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                  << " s" << std::endl;
       if (us.checkpoint_interval > 0 && r.step % us.checkpoint_interval == 0) checkpoint();
       if (run.done()) break;
       if (const int sig = stop_signal(decomposed)) {

@@ -333,6 +333,22 @@ TEST(OspreyFlutterBoundary, CfdBoundaryRefusesAMotionKeyItsRunsWouldNotUse) {
   EXPECT_FALSE(fs::exists(scratch("motion_unused_out") / "runs")) << text;
 }
 
+// A record no longer than the release (flutter.periods 1, the release 1
+// period of the same mode) has no free response: refused before any run,
+// naming both keys, where it used to fail in the analysis after the runs.
+TEST(OspreyFlutterBoundary, CfdBoundaryRefusesARecordThatEndsBeforeTheRelease) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/small_flutter.toml";
+  const fs::path log = scratch("record_short.log");
+  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("record_short_out").string() +
+                    " --set flutter.periods=1.0",
+                log),
+            2);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("flutter.periods"), std::string::npos) << text;
+  EXPECT_NE(text.find("motion.release_periods 1"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(scratch("record_short_out") / "runs")) << text;
+}
+
 // aero = cfd with free transition: each run's response.csv carries the x_tr
 // of every sample (as `osprey run` writes it), the same as its steps.csv
 // (sample k + 1 is step k's prediction, the first the steady start's). A
