@@ -316,37 +316,35 @@ TEST(OspreyFlutterBoundary, RomBoundaryEqualsTheAnalyticOne) {
   EXPECT_NE(slurp(blog).find("'A'"), std::string::npos) << slurp(blog);
 }
 
+// `flutter-boundary` on the small CFD case (tests/parallel/small_flutter.toml)
+// with `set` exits 2 before any run (no runs/ folder), its log naming each
+// of `names`.
+static void expect_small_cfd_boundary_refused(const std::string& tag, const std::string& set,
+                                              const std::vector<std::string>& names) {
+  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/small_flutter.toml";
+  const fs::path log = scratch(tag + ".log"), out = scratch(tag + "_out");
+  EXPECT_EQ(run("flutter-boundary " + input + " -o " + out.string() + " --set " + set, log), 2);
+  const std::string text = slurp(log);
+  for (const std::string& n : names)
+    EXPECT_NE(text.find(n), std::string::npos) << n << "\n" << text;
+  EXPECT_FALSE(fs::exists(out / "runs")) << text;
+}
+
 // aero = cfd: the runs take [motion] from flutter.case, so a [motion] key of
 // the boundary file that differs from the case's is refused before any run,
 // naming the key, both values and the way to give it to the runs; the
 // boundary file's own [motion] (equal to the case's) passes.
 TEST(OspreyFlutterBoundary, CfdBoundaryRefusesAMotionKeyItsRunsWouldNotUse) {
-  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/small_flutter.toml";
-  const fs::path log = scratch("motion_unused.log");
-  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("motion_unused_out").string() +
-                    " --set motion.release_sign=-1",
-                log),
-            2);
-  const std::string text = slurp(log);
-  EXPECT_NE(text.find("motion.release_sign"), std::string::npos) << text;
-  EXPECT_NE(text.find("flutter.case_set"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(scratch("motion_unused_out") / "runs")) << text;
+  expect_small_cfd_boundary_refused("motion_unused", "motion.release_sign=-1",
+                                    {"motion.release_sign", "flutter.case_set"});
 }
 
 // A record no longer than the release (flutter.periods 1, the release 1
 // period of the same mode) has no free response: refused before any run,
 // naming both keys, where it used to fail in the analysis after the runs.
 TEST(OspreyFlutterBoundary, CfdBoundaryRefusesARecordThatEndsBeforeTheRelease) {
-  const std::string input = std::string(OSPREY_SOURCE_DIR) + "/tests/parallel/small_flutter.toml";
-  const fs::path log = scratch("record_short.log");
-  EXPECT_EQ(run("flutter-boundary " + input + " -o " + scratch("record_short_out").string() +
-                    " --set flutter.periods=1.0",
-                log),
-            2);
-  const std::string text = slurp(log);
-  EXPECT_NE(text.find("flutter.periods"), std::string::npos) << text;
-  EXPECT_NE(text.find("motion.release_periods 1"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(scratch("record_short_out") / "runs")) << text;
+  expect_small_cfd_boundary_refused("record_short", "flutter.periods=1.0",
+                                    {"flutter.periods", "motion.release_periods 1"});
 }
 
 // aero = cfd with free transition: each run's response.csv carries the x_tr
