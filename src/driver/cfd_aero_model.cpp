@@ -489,9 +489,7 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     while (!run.done()) {
       const StepReport r = run.step();
       if (!quiet_ && par::root() && r.step % tenth == 0)
-        std::cout << "  cfd run M " << mach << " V_F " << vf << ": step " << r.step << " / "
-                  << run.total_steps() << ", " << run.total_cycles() << " inner cycles, "
-                  << run.unconverged_steps() << " steps unconverged, "
+        std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << run.progress() << ", "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                   << " s" << std::endl;
       if (us.checkpoint_interval > 0 && r.step % us.checkpoint_interval == 0) checkpoint();

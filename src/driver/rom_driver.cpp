@@ -151,9 +151,7 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
   while (!run.done()) {
     run.step();
     if (!quiet && par::root() && run.steps_done() % tenth == 0)
-      std::cout << "    step " << run.steps_done() << " / " << run.total_steps() << ", "
-                << run.total_cycles() << " inner cycles, " << run.unconverged_steps()
-                << " steps unconverged, "
+      std::cout << "    " << run.progress() << ", "
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                 << " s" << std::endl;
   }

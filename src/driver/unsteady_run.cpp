@@ -249,6 +249,12 @@ std::string UnsteadyRun::response_csv() const {
   return out;
 }
 
+std::string UnsteadyRun::progress() const {
+  return "step " + std::to_string(step_) + " / " + std::to_string(total_steps_) + ", " +
+         std::to_string(total_cycles_) + " inner cycles, " + std::to_string(unconverged_) +
+         " steps unconverged";
+}
+
 double UnsteadyRun::free_from() const {
   return st::free_response_start(section_, motion_spec_);
 }

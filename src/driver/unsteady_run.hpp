@@ -133,6 +133,9 @@ class UnsteadyRun {
   const structure::AeroLoads& loads() const { return loads_; }
   long total_cycles() const { return total_cycles_; }
   long unconverged_steps() const { return unconverged_; }
+  // "step N / M, C inner cycles, U steps unconverged": the progress of a long
+  // run for a log (the ROM's excitation runs, flutter-boundary's coupled runs).
+  std::string progress() const;
   structure::ResponseSummary analyze() const;
   // Where the flow broke, after step() threw DivergenceError (the solver then
   // holds the state the failing cycle started from).
