@@ -488,6 +488,9 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
   try {
     while (!run.done()) {
       const StepReport r = run.step();
+      if (!quiet_ && par::root() && r.retries > 0)
+        std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << run.retry_note(r)
+                  << std::endl;
       if (!quiet_ && par::root() && r.step % tenth == 0)
         std::cout << "  cfd run M " << mach << " V_F " << vf << ": " << run.progress() << ", "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
@@ -525,8 +528,11 @@ st::StabilityEvaluation CfdAeroModel::evaluate_at_step(double mach, double vf, d
     std::cout << "  cfd run M " << mach << " V_F " << vf << ": growth rate " << a.growth_rate
               << ", omega/omega_alpha " << a.frequency_ratio << " (" << a.steps_per_period
               << " steps per period, dtau " << run.dtau() << "), " << run.steps_done() << " steps ("
-              << run.unconverged_steps() << " with unconverged inner iterations), "
-              << run.total_cycles() << " cycles, " << s << " s";
+              << run.unconverged_steps() << " with unconverged inner iterations"
+              << (run.retried_steps() > 0
+                      ? ", " + std::to_string(run.retried_steps()) + " redone at a smaller CFL"
+                      : std::string())
+              << "), " << run.total_cycles() << " cycles, " << s << " s";
     if (!e.stopped.empty())
       std::cout << " (diverged after the release: " << e.stopped << "; fitted up to there)";
     std::cout << std::endl;

@@ -134,9 +134,20 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
       par::root_only([&] {
         write_file_atomic(out + "/response.csv", run.response_csv());
         write_file_atomic(out + "/steps.csv", run.steps_csv());
+        write_file_atomic(out + "/summary.json",
+                          json{{"status", "diverged"},
+                               {"message", e.what()},
+                               {"real_steps", run.steps_done()},
+                               {"planned_steps", run.total_steps()},
+                               {"retried_steps", run.retried_steps()},
+                               {"checkpoint", std::filesystem::exists(ckpt) ? ckpt : ""}}
+                                  .dump(2) +
+                              "\n");
       });
       throw DivergenceError(m.str());
     }
+    if (r.retries > 0 && root && !quiet)
+      std::cout << (tty ? "\n" : "") << run.retry_note(r) << std::endl;
     if (u.checkpoint_interval > 0 && r.step % u.checkpoint_interval == 0) write_checkpoint();
     if (u.surface_interval > 0 && r.step % u.surface_interval == 0) {
       char name[64];
@@ -205,6 +216,7 @@ int run_unsteady_case(const Config& cfg, const std::string& case_file, const std
     j["inner_cycles_mean"] =
         run.steps_done() > 0 ? static_cast<double>(run.total_cycles()) / run.steps_done() : 0.0;
     j["unconverged_steps"] = run.unconverged_steps();
+    j["retried_steps"] = run.retried_steps();  // redone at a smaller CFL (unsteady.cfl_retries)
     j["inner_drop_target"] = u.inner_drop;
     j["inner_max"] = u.inner_max;
     j["first_step"] = u.first_step_bdf2 ? "bdf2" : "backward_euler";

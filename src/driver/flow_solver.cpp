@@ -195,7 +195,7 @@ void FlowSolver::residual(int l, const StageSpec& st, bool ghosts_current) {
   // which read them.
   if (st.dissipation || st.time_step || opt_.smoothing.mode == Smoothing::Variable ||
       opt_.lusgs.enabled)
-    compute_cell_aux(L.g, L.f, opt_.gas, st.time_step ? L.cfl : 0.0);
+    compute_cell_aux(L.g, L.f, opt_.gas, st.time_step ? L.cfl * cfl_scale_ : 0.0);
   fused_residual(L.g, L.f, L.diss, opt_.bc, opt_.gas, {st.dissipation, st.beta, st.scale});
 }
 
@@ -212,7 +212,7 @@ Real LusgsOptions::cfl_at(long iteration) const {
 void FlowSolver::lusgs_step(int l, ResidualNorms* norms, bool ghosts_current) {
   Level& L = *levels_[l];
   prof::Scope step("lusgs_step", l);
-  const Real cfl = opt_.lusgs.cfl_at(iterations_ - 1);
+  const Real cfl = opt_.lusgs.cfl_at(iterations_ - 1) * cfl_scale_;
   // Viscous flow: the residual's first pass also sets the cell viscosities
   // and mu_T the operator reads, and f.dt = cfl_sa V / (lam + c_visc lam_v)
   // with cfl_sa = min(cfl, lusgs_sa_cfl): the SA pseudo step, which the SA
@@ -734,7 +734,8 @@ void FlowSolver::viscous_step_start(int l) {
   Level& L = *levels_[l];
   viscous_state(L.g, L.f, L.visc, opt_.viscous);
   if (l == 0) update_eddy_viscosity(L.g, L.visc, opt_.viscous);
-  viscous_time_step(L.g, L.f, L.visc, opt_.viscous, opt_.lusgs.enabled ? L.cfl_step : L.cfl);
+  viscous_time_step(L.g, L.f, L.visc, opt_.viscous,
+                    opt_.lusgs.enabled ? L.cfl_step : L.cfl * cfl_scale_);
 }
 
 void FlowSolver::viscous_fluxes(int l, bool state_current) {

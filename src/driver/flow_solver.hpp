@@ -236,6 +236,11 @@ class FlowSolver {
   // continues the count.
   long iterations() const { return iterations_; }
   void set_iterations(long n) { iterations_ = n; }
+  // Multiplies the pseudo-time CFL number of every level and smoother (RK,
+  // LU-SGS and its SA step) by `s`: a real step redone after its inner
+  // iterations broke (UnsteadyRun::step, unsteady.cfl_retries). 1 by default.
+  void set_cfl_scale(Real s) { cfl_scale_ = s; }
+  Real cfl_scale() const { return cfl_scale_; }
   // After gamma_tr of the finest level was set from outside (a checkpoint):
   // the coarse levels' copies, as update_transition makes them.
   void restrict_intermittency_levels();
@@ -298,6 +303,7 @@ class FlowSolver {
   bool start_valid_ = false, in_fmg_ = false;
 
   long iterations_ = 0;
+  Real cfl_scale_ = 1.0;
   Real sa_residual_ = 0;
   std::shared_ptr<FreeTransition> free_;
   bool transition_cycles_ = true;

@@ -149,7 +149,9 @@ CfdRecord run_excitation(const std::string& case_file, const std::vector<std::st
   // shows in a log that it is progressing and how its inner iterations converge.
   const long tenth = std::max(1L, run.total_steps() / 10);
   while (!run.done()) {
-    run.step();
+    const StepReport sr = run.step();
+    if (!quiet && par::root() && sr.retries > 0)
+      std::cout << "    " << run.retry_note(sr) << std::endl;
     if (!quiet && par::root() && run.steps_done() % tenth == 0)
       std::cout << "    " << run.progress() << ", "
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()

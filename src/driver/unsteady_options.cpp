@@ -37,6 +37,12 @@ void declare_unsteady_options(Schema& s) {
         "cycles between structure updates inside a step (1: after every cycle)")
       .def(1)
       .range(1, 1000);
+  s.add("unsteady.cfl_retries", OptType::Int,
+        "times a real step whose inner iterations break (a non-physical state) is redone from "
+        "its start, each time at a quarter of the pseudo-time CFL number of the try before; the "
+        "next step starts at the case's CFL again (0: the first break stops the run)")
+      .def(3)
+      .range(0, 10);
   s.choice("unsteady.first_step", {"backward_euler", "bdf2"},
            "first real step of the flow: backward Euler (keeps 2nd order when the motion "
            "starts with a non-zero rate), or BDF2 with W^-1 = W^0 (exact only for a motion "
@@ -84,6 +90,7 @@ UnsteadySettings unsteady_settings(const Config& c) {
                      " exceeds unsteady.inner_max = " + std::to_string(u.inner_max));
   u.inner_drop = c.real("unsteady.inner_drop");
   u.structure_interval = static_cast<int>(c.integer("unsteady.structure_interval"));
+  u.cfl_retries = static_cast<int>(c.integer("unsteady.cfl_retries"));
   u.first_step_bdf2 = c.string("unsteady.first_step") == "bdf2";
   u.checkpoint_interval = c.integer("unsteady.checkpoint_interval");
   u.surface_interval = c.integer("unsteady.surface_interval");

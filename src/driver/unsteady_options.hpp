@@ -21,8 +21,11 @@ struct UnsteadySettings {
   double periods = 5.0;  // run length, in periods of the reference frequency
   int inner_max = 50;    // multigrid cycles per real step (cap)
   int inner_min = 2;
-  double inner_drop = 3.0;        // orders of the density residual of R* within a step
-  int structure_interval = 1;     // cycles between structure updates (strong coupling)
+  double inner_drop = 3.0;     // orders of the density residual of R* within a step
+  int structure_interval = 1;  // cycles between structure updates (strong coupling)
+  // Times a real step whose inner iterations break is redone from its start,
+  // each time at a quarter of the pseudo-time CFL number of the try before.
+  int cfl_retries = 3;
   bool first_step_bdf2 = false;   // false: backward Euler on the first step
   long checkpoint_interval = 0;   // real steps (0: at the end only)
   long surface_interval = 0;      // real steps between surface_<step>.csv snapshots (0: none)

@@ -136,6 +136,11 @@ void DualTimeFlow::end_step() {
   }
 }
 
+void DualTimeFlow::restore_step_start() {
+  Kokkos::deep_copy(s_.fields(0).w.view(), wn_.view());
+  if (s_.turbulent()) Kokkos::deep_copy(s_.viscous_level(0).t.nt.view(), san_.view());
+}
+
 void DualTimeFlow::stop() {
   for (int l = 0; l < s_.levels(); ++l) {
     s_.fields(l).time_coef = 0.0;
@@ -252,7 +257,18 @@ std::string UnsteadyRun::response_csv() const {
 std::string UnsteadyRun::progress() const {
   return "step " + std::to_string(step_) + " / " + std::to_string(total_steps_) + ", " +
          std::to_string(total_cycles_) + " inner cycles, " + std::to_string(unconverged_) +
-         " steps unconverged";
+         " steps unconverged" +
+         (retried_steps_ > 0 ? ", " + std::to_string(retried_steps_) + " redone at a smaller CFL"
+                             : std::string());
+}
+
+std::string UnsteadyRun::retry_note(const StepReport& r) const {
+  if (r.retries == 0) return "";
+  char f[32];
+  std::snprintf(f, sizeof f, "%g", std::pow(0.25, r.retries));
+  return "real step " + std::to_string(r.step) + " redone at " + f + " of the CFL number (" +
+         std::to_string(r.retries) + " tr" + (r.retries > 1 ? "ies" : "y") +
+         " broke; the last: " + last_retry_ + ")";
 }
 
 double UnsteadyRun::free_from() const {
@@ -297,7 +313,40 @@ SteadyResult UnsteadyRun::start(long max_iterations, double target_drop) {
   return r;
 }
 
+// A try that breaks leaves nothing behind: the structure's accepted state,
+// W^n and rho nu~^n (what the step started from: end_step and reset_history
+// leave W = W^n) and the cycle count are put back, and the redo at a smaller
+// pseudo step is the step a run at that CFL number would take. Nothing of the
+// back-off outlives the step, so checkpoints and restarts are unaffected.
 StepReport UnsteadyRun::step() {
+  const std::string accepted = u_.cfl_retries > 0 ? model_->checkpoint() : std::string();
+  const long cycles = s_.iterations();
+  for (int retry = 0;; ++retry) {
+    s_.set_cfl_scale(std::pow(0.25, retry));
+    try {
+      StepReport r = advance();
+      r.retries = retry;
+      if (retry > 0) ++retried_steps_;
+      s_.set_cfl_scale(1.0);
+      return r;
+    } catch (const DivergenceError& e) {
+      if (retry >= u_.cfl_retries) {
+        s_.set_cfl_scale(1.0);
+        if (retry == 0) throw;
+        char f[32];
+        std::snprintf(f, sizeof f, "%g", std::pow(0.25, retry));
+        throw DivergenceError(std::string(e.what()) + " (the step's try " +
+                              std::to_string(retry + 1) + ", at " + f + " of the CFL number)");
+      }
+      last_retry_ = e.what();
+      model_->restore(accepted);
+      flow_.restore_step_start();
+      s_.set_iterations(cycles);
+    }
+  }
+}
+
+StepReport UnsteadyRun::advance() {
   StepReport r;
   r.step = step_ + 1;
   st::SectionMotion m = model_->begin_step();
@@ -465,6 +514,7 @@ void UnsteadyRun::write_checkpoint(const std::string& path) const {
   st::StateWriter solver;
   solver.put("model", model_name(s_.options().viscous.model));
   solver.put("iterations", static_cast<long long>(s_.iterations()));
+  solver.put("retried_steps", static_cast<long long>(retried_steps_));
   // Every rank takes part in the gathers; rank 0 writes.
   std::vector<std::pair<std::string, std::string>> rec = {
       {"meta", meta.str()},
@@ -513,7 +563,7 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
     if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
   // The flow model must be the case's: a RANS-SA restart needs rho nu~ and its history.
   const std::string model = model_name(s_.options().viscous.model);
-  long iterations = 0;
+  long iterations = 0, retried = 0;
   if (format == 1) {
     if (s_.turbulent())
       throw InputError(path +
@@ -528,6 +578,8 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
       throw InputError(path + ": written by a flow.model = \"" + written +
                        "\" run, this case has flow.model = \"" + model + "\"");
     iterations = static_cast<long>(sv.integer("iterations"));
+    // Written since unsteady.cfl_retries (December 2026); none before.
+    if (sv.remaining() > 0) retried = static_cast<long>(sv.integer("retried_steps"));
     if (s_.turbulent())
       for (const char* k : {"sa_nt", "sa_nt_n", "sa_nt_nm1", "sa_gamma"})
         if (!rec.count(k)) throw InputError(path + ": checkpoint lacks the record '" + k + "'");
@@ -553,7 +605,8 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   const long step = static_cast<long>(meta.integer("step"));
   const long total_cycles = static_cast<long>(meta.integer("total_cycles"));
   const long unconverged = static_cast<long>(meta.integer("unconverged"));
-  if (step < 0 || total_cycles < 0 || unconverged < 0 || unconverged > step)
+  if (step < 0 || total_cycles < 0 || unconverged < 0 || unconverged > step || retried < 0 ||
+      retried > step)
     throw InputError(path + ": inconsistent step counts (step " + std::to_string(step) + ")");
   const double dt = meta.real("dtau");
   if (dt != dtau_)
@@ -582,6 +635,7 @@ void UnsteadyRun::read_checkpoint(const std::string& path) {
   step_ = step;
   total_cycles_ = total_cycles;
   unconverged_ = unconverged;
+  retried_steps_ = retried;
   s_.set_circulation(meta.real("circulation"));
   loads_.cl = meta.real("loads.cl");
   loads_.cm_ea = meta.real("loads.cm_ea");

@@ -55,6 +55,8 @@ class DualTimeFlow {
   void begin_step_cases(const std::vector<double>& dt, bool bdf2);
   // Closes it: W^(n-1) = W^n, W^n = W (and rho nu~).
   void end_step();
+  // W = W^n (and rho nu~): the state the open step started from, to redo it.
+  void restore_step_start();
   // Back to steady pseudo-time iterations (no time terms).
   void stop();
   FlowSolver& solver() { return s_; }
@@ -86,6 +88,9 @@ struct StepReport {
   // first cycle; a step is converged only when both drops reach inner_drop.
   double drop_sa = 0;
   bool converged = false;
+  // Tries of this step that broke and were redone at a quarter of the CFL
+  // number each (unsteady.cfl_retries): the step ran at 4^-retries of it.
+  int retries = 0;
 };
 
 // Real-time step, run length and limit-cycle check interval of a coupled run
@@ -122,7 +127,9 @@ class UnsteadyRun {
   // Converges the steady state at the initial position of the motion (grid at
   // rest) and starts the real-time history there.
   SteadyResult start(long max_iterations, double target_drop);
-  StepReport step();  // throws DivergenceError with the step, cycle and cell
+  // Throws DivergenceError with the step, cycle and cell once the step broke
+  // unsteady.cfl_retries + 1 times.
+  StepReport step();
 
   const structure::ResponseSeries& response() const { return response_; }
   // response.csv: the series' columns, and with free transition the applied
@@ -133,6 +140,11 @@ class UnsteadyRun {
   const structure::AeroLoads& loads() const { return loads_; }
   long total_cycles() const { return total_cycles_; }
   long unconverged_steps() const { return unconverged_; }
+  // Steps redone at a smaller CFL number (unsteady.cfl_retries).
+  long retried_steps() const { return retried_steps_; }
+  // For a log: "" for a step that did not break, else what the redone step
+  // `r` (just returned by step()) ran at and where its last broken try broke.
+  std::string retry_note(const StepReport& r) const;
   // "step N / M, C inner cycles, U steps unconverged": the progress of a long
   // run for a log (the ROM's excitation runs, flutter-boundary's coupled runs).
   std::string progress() const;
@@ -151,6 +163,7 @@ class UnsteadyRun {
   void read_checkpoint(const std::string& path);
 
  private:
+  StepReport advance();  // one try of step()
   structure::AeroLoads current_loads();
   structure::RigidGridMotion rigid(const structure::SectionMotion& m) const;
   void record(const StepReport& r);
@@ -171,6 +184,8 @@ class UnsteadyRun {
   DualTimeFlow flow_;
   double omega_ref_ = 1, dtau_ = 0, dt_flow_ = 0;
   long total_steps_ = 0, step_ = 0, total_cycles_ = 0, unconverged_ = 0;
+  long retried_steps_ = 0;
+  std::string last_retry_;
   structure::AeroLoads loads_;
   structure::ResponseSeries response_;
   std::string steps_csv_;

@@ -481,6 +481,44 @@ TEST(FaultInjection, MultigridDivergenceNamesTheFirstBrokenCell) {
   EXPECT_NE(at, std::string::npos) << text;
 }
 
+// An unsteady run whose inner iterations break redoes the step from its start
+// at a quarter of the CFL number, up to unsteady.cfl_retries times. Restarted
+// at CFL 48 (the case runs at 6; 24 and 12 already break in the first step's
+// first cycle), every step breaks at 48 and 12 and is redone at 3: the run is
+// then the run at CFL 3, bit for bit, because a broken try leaves nothing
+// behind (the structure, W^n, rho nu~^n and the cycle count are restored).
+// With one retry it stops as before, naming the try and its CFL.
+TEST(FaultInjection, BrokenRealStepsAreRedoneAtASmallerCfl) {
+  const fs::path start = scratch("backoff_start"), low = scratch("backoff_cfl3"),
+                 high = scratch("backoff_cfl48"), short_ = scratch("backoff_one_retry");
+  ASSERT_EQ(
+      run(kAero + " --set unsteady.periods=0.25 -q -o " + start.string(), start.string() + ".log"),
+      0);
+  const std::string cont = kAero + " --set unsteady.periods=0.5 --set unsteady.restart=" +
+                           (start / "checkpoint.bin").string() + " -o ";
+  ASSERT_EQ(run(cont + low.string() + " --set numerics.cfl=3", low.string() + ".log"), 0);
+  ASSERT_EQ(run(cont + high.string() + " --set numerics.cfl=48", high.string() + ".log"), 0)
+      << slurp(high.string() + ".log");
+  EXPECT_EQ(slurp(low / "response.csv"), slurp(high / "response.csv"));
+  EXPECT_EQ(slurp(low / "steps.csv"), slurp(high / "steps.csv"));
+  const auto s = summary(high);
+  EXPECT_EQ(s["retried_steps"].get<long>(), 8) << "every step of the run (9 to 16)";
+  EXPECT_EQ(summary(low)["retried_steps"].get<long>(), 0);
+  const std::string text = slurp(high.string() + ".log");
+  EXPECT_NE(text.find("real step 9 redone at 0.0625 of the CFL number (2 tries broke; the "
+                      "last: real step 9, cycle"),
+            std::string::npos)
+      << text;
+  const int rc = run(cont + short_.string() + " --set numerics.cfl=48 --set unsteady.cfl_retries=1",
+                     short_.string() + ".log");
+  const std::string failed = slurp(short_.string() + ".log");
+  EXPECT_EQ(rc, 3) << failed;
+  EXPECT_NE(failed.find("real step 9, cycle"), std::string::npos) << failed;
+  EXPECT_NE(failed.find("(the step's try 2, at 0.25 of the CFL number)"), std::string::npos)
+      << failed;
+  EXPECT_EQ(summary(short_)["status"], "diverged");
+}
+
 // `-o` at the folder of the case file, named case.toml: refused, nothing written.
 TEST(FaultInjection, OutputFolderHoldingTheCaseFileIsRefused) {
   const fs::path dir = scratch("own_case");
