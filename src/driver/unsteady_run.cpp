@@ -324,7 +324,7 @@ StepReport UnsteadyRun::step() {
   for (int retry = 0;; ++retry) {
     s_.set_cfl_scale(std::pow(0.25, retry));
     try {
-      StepReport r = advance();
+      StepReport r = advance(retry < u_.cfl_retries);
       r.retries = retry;
       if (retry > 0) ++retried_steps_;
       s_.set_cfl_scale(1.0);
@@ -346,7 +346,7 @@ StepReport UnsteadyRun::step() {
   }
 }
 
-StepReport UnsteadyRun::advance() {
+StepReport UnsteadyRun::advance(bool may_retry) {
   StepReport r;
   r.step = step_ + 1;
   st::SectionMotion m = model_->begin_step();
@@ -387,6 +387,21 @@ StepReport UnsteadyRun::advance() {
       r.converged = true;
       break;
     }
+  }
+  // Inner iterations that end above where they began diverge, finite or not,
+  // and such a step taken hands the next one a state it breaks on
+  // (docs/viscous_flutter.md). The bounds from some 10^4 steps of the viscous
+  // flutter runs at CFL 50 and 1000: no healthy step ended with the density
+  // residual less than 0.08 orders below its first cycle's, nor the SA
+  // residual more than 0.73 orders above. The last try is taken.
+  if (may_retry && !r.converged && (r.drop < 0.0 || (sa && r.drop_sa < -1.0))) {
+    const bool mean = r.drop < 0.0;
+    char d[32];
+    std::snprintf(d, sizeof d, "%.3g", mean ? -r.drop : -r.drop_sa);
+    throw DivergenceError("real step " + std::to_string(r.step) +
+                          ": the inner iterations diverge (the " + (mean ? "density" : "SA") +
+                          " residual " + d + " orders above the step's first cycle after " +
+                          std::to_string(r.cycles) + " cycles)");
   }
   loads_ = current_loads();
   model_->update(loads_);

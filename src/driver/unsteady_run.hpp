@@ -163,7 +163,9 @@ class UnsteadyRun {
   void read_checkpoint(const std::string& path);
 
  private:
-  StepReport advance();  // one try of step()
+  // One try of step(); `may_retry`: a try whose inner iterations end above
+  // their first cycle's residual throws DivergenceError instead of being taken.
+  StepReport advance(bool may_retry);
   structure::AeroLoads current_loads();
   structure::RigidGridMotion rigid(const structure::SectionMotion& m) const;
   void record(const StepReport& r);
