@@ -38,9 +38,10 @@ void declare_unsteady_options(Schema& s) {
       .def(1)
       .range(1, 1000);
   s.add("unsteady.cfl_retries", OptType::Int,
-        "times a real step whose inner iterations break (a non-physical state) is redone from "
-        "its start, each time at a quarter of the pseudo-time CFL number of the try before; the "
-        "next step starts at the case's CFL again (0: the first break stops the run)")
+        "times a real step whose inner iterations break (a non-physical state, or residuals "
+        "ending above the step's first cycle's: docs/reliability.md) is redone from its start, "
+        "each time at a quarter of the pseudo-time CFL number of the try before; the next step "
+        "starts at the case's CFL again (0: the first break stops the run)")
       .def(3)
       .range(0, 10);
   s.choice("unsteady.first_step", {"backward_euler", "bdf2"},
