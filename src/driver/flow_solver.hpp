@@ -240,7 +240,6 @@ class FlowSolver {
   // LU-SGS and its SA step) by `s`: a real step redone after its inner
   // iterations broke (UnsteadyRun::step, unsteady.cfl_retries). 1 by default.
   void set_cfl_scale(Real s) { cfl_scale_ = s; }
-  Real cfl_scale() const { return cfl_scale_; }
   // After gamma_tr of the finest level was set from outside (a checkpoint):
   // the coarse levels' copies, as update_transition makes them.
   void restrict_intermittency_levels();
